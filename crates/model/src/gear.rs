@@ -1,0 +1,398 @@
+//! The gear: cached characteristic states and the equilibrium solver.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::fmt;
+
+use crate::geometry::{alpha_from, trig, Eval, Geometry, Kinematics};
+use crate::params::{num, positive_finite, ParamError, Params};
+use crate::predictor::Predictor;
+
+/// Relative tolerance on alpha at which [`Gear::solve`] stops: the Newton correction at the
+/// returned point is at most this times alpha.
+pub const ALPHA_TOLERANCE: f64 = 2.5e-13;
+
+/// Most load-law evaluations one solve may use; only reached if rounding stalls the bracket.
+const MAX_EVALUATIONS: u32 = 100;
+
+/// The gear in one configuration (an equilibrium, or any angle on the branch).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// rad
+    pub alpha: f64,
+    /// `pi - alpha`, rad
+    pub beta: f64,
+    /// Spring inclination, rad
+    pub theta3: f64,
+    /// Angle DBC, rad
+    pub theta4: f64,
+    /// m
+    pub spring_length: f64,
+    /// Spring tension `k_s (L - L0)`, N
+    pub spring_force: f64,
+    /// Height of the law (`h` or `X_m`), m
+    pub height: f64,
+    /// `height0 - height`, m
+    pub deflection: f64,
+    /// Vertical load `W(alpha)`, N
+    pub load: f64,
+    /// Tangent stiffness `dW/dx`, N/m
+    pub stiffness: f64,
+}
+
+/// The end of the stable branch that a load beyond its range was clamped to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// Load above the snap-through capacity: state at the peak.
+    Capacity,
+    /// Pull beyond the full-extension load: state at alpha = 90 deg.
+    FullExtension,
+}
+
+/// Result of [`Gear::solve`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution {
+    pub state: State,
+    /// `Some` when the load was outside `[full_extension_load, capacity]`.
+    pub overloaded: Option<Limit>,
+    /// Load-law evaluations used (value and derivatives together count once), including the
+    /// one that produced `state`.
+    pub evaluations: u32,
+}
+
+/// Why [`Gear::solve`] could not run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolveError {
+    /// The load was NaN or infinite.
+    NonFiniteLoad,
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveError::NonFiniteLoad => f.write_str("the load must be a finite number of newtons"),
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+/// A validated gear with its unloaded state, snap-through peak and branch ends cached.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gear {
+    params: Params,
+    geo: Geometry,
+    alpha0: f64,
+    c2_0: f64,
+    s2_0: f64,
+    height0: f64,
+    alpha_peak: f64,
+    c2_peak: f64,
+    s2_peak: f64,
+    /// capacity / k_s
+    cap_n: f64,
+    /// full-extension load / k_s
+    full_n: f64,
+    capacity: f64,
+    full_extension_load: f64,
+    predictor: Predictor,
+}
+
+/// One end of the solver's bracket.
+#[derive(Clone, Copy)]
+struct End {
+    alpha: f64,
+    c2: f64,
+    s2: f64,
+}
+
+impl Gear {
+    /// Validates the parameters and finds the unloaded state, the peak and the branch ends.
+    pub fn new(params: Params) -> Result<Gear, ParamError> {
+        params.validate()?;
+        let geo = Geometry::new(&params);
+        let (c2_0, s2_0) = geo.unloaded_trig();
+        let alpha0 = alpha_from(c2_0, s2_0);
+        let height0 = geo.eval_trig(c2_0, s2_0, s2_0.sqrt()).height;
+        let alpha_peak = find_peak(&geo, alpha0);
+        let (sp, cp) = trig(alpha_peak);
+        let (c2_peak, s2_peak) = (cp * cp, sp * sp);
+        let cap_n = geo.eval_trig(c2_peak, s2_peak, sp).w;
+        let full_n = geo.eval_trig(0.0, 1.0, 1.0).w;
+        let predictor = Predictor::build(&geo, c2_peak, s2_peak, cap_n);
+        let k_s = params.k_s;
+        let gear = Gear {
+            params,
+            geo,
+            alpha0,
+            c2_0,
+            s2_0,
+            height0,
+            alpha_peak,
+            c2_peak,
+            s2_peak,
+            cap_n,
+            full_n,
+            capacity: k_s * cap_n,
+            full_extension_load: k_s * full_n,
+            predictor,
+        };
+        let sane = [
+            alpha0,
+            height0,
+            alpha_peak,
+            gear.capacity,
+            gear.full_extension_load,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+            && alpha_peak > 0.0
+            && alpha_peak < alpha0
+            && gear.capacity > 0.0
+            && gear.full_extension_load <= 0.0;
+        if sane {
+            Ok(gear)
+        } else {
+            Err(ParamError::new(
+                "L0",
+                format!(
+                    "a = {} m, b = {} m, L0 = {} m, k_s = {} N/m: no stable branch could be computed (values at the limit of floating point)",
+                    num(params.a),
+                    num(params.b),
+                    num(params.l0),
+                    num(params.k_s)
+                ),
+            ))
+        }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The same gear with another spring constant. Angles do not depend on k_s and loads are
+    /// linear in it, so nothing is re-solved; the result equals `Gear::new` with that k_s.
+    pub fn with_spring_constant(&self, k_s: f64) -> Result<Gear, ParamError> {
+        let params = Params { k_s, ..self.params };
+        positive_finite("k_s", k_s, "N/m")?;
+        let (capacity, full_extension_load) = (k_s * self.cap_n, k_s * self.full_n);
+        if !(capacity.is_finite() && full_extension_load.is_finite()) {
+            return Err(ParamError::new(
+                "k_s",
+                format!(
+                    "k_s = {} N/m is too large for this geometry: the loads overflow",
+                    num(k_s)
+                ),
+            ));
+        }
+        // Keep the order of checks of `validate`, so both paths give the same answer.
+        params.validate()?;
+        Ok(Gear {
+            params,
+            capacity,
+            full_extension_load,
+            ..self.clone()
+        })
+    }
+
+    /// Unloaded angle alpha0 (L = L0), rad.
+    pub fn alpha_unloaded(&self) -> f64 {
+        self.alpha0
+    }
+
+    /// Snap-through angle, where k_t = 0, rad.
+    pub fn alpha_peak(&self) -> f64 {
+        self.alpha_peak
+    }
+
+    /// Largest load on the stable branch, `W(alpha_peak) > 0`, N.
+    pub fn capacity(&self) -> f64 {
+        self.capacity
+    }
+
+    /// Load at full extension, `W(pi/2) <= 0` (the strongest pull the branch holds), N.
+    pub fn full_extension_load(&self) -> f64 {
+        self.full_extension_load
+    }
+
+    /// Height of the law at the unloaded state, m.
+    pub fn height_unloaded(&self) -> f64 {
+        self.height0
+    }
+
+    /// Linkage configuration at `alpha`. Any f64 is accepted; outside (0, pi/2] the formulas
+    /// are merely extrapolated.
+    pub fn kinematics(&self, alpha: f64) -> Kinematics {
+        self.geo.kinematics(alpha)
+    }
+
+    /// Vertical load `W(alpha)`, N.
+    pub fn load_at(&self, alpha: f64) -> f64 {
+        self.params.k_s * self.geo.eval(alpha).w
+    }
+
+    /// Tangent stiffness `k_t = dW/dx` at `alpha`, N/m.
+    pub fn stiffness_at(&self, alpha: f64) -> f64 {
+        self.params.k_s * self.geo.eval(alpha).kt
+    }
+
+    /// Full state at `alpha`.
+    pub fn state_at(&self, alpha: f64) -> State {
+        self.state_from(alpha, &self.geo.eval(alpha))
+    }
+
+    /// State at alpha0: no load, no deflection.
+    pub fn unloaded(&self) -> State {
+        let ev = self.geo.eval_trig(self.c2_0, self.s2_0, self.s2_0.sqrt());
+        self.state_from(self.alpha0, &ev)
+    }
+
+    /// State at the snap-through peak.
+    pub fn at_capacity(&self) -> State {
+        self.state_at(self.alpha_peak)
+    }
+
+    fn state_from(&self, alpha: f64, ev: &Eval) -> State {
+        let k_s = self.params.k_s;
+        let kin = self.geo.kinematics(alpha);
+        State {
+            alpha,
+            beta: PI - alpha,
+            theta3: kin.theta3,
+            theta4: kin.theta4,
+            spring_length: ev.length,
+            spring_force: k_s * (ev.length - self.params.l0),
+            height: ev.height,
+            deflection: self.height0 - ev.height,
+            load: k_s * ev.w,
+            stiffness: k_s * ev.kt,
+        }
+    }
+
+    /// Equilibrium on the stable branch `[alpha_peak, pi/2]` under the vertical load `load` (N).
+    ///
+    /// `warm` is a previous alpha; it is ignored if not finite or off the branch, and used
+    /// instead of the tabulated cold guess only when it agrees with that guess to within the
+    /// table's accuracy (then it is the better start, e.g. for a repeated or slowly varying load).
+    ///
+    /// Safeguarded Newton in `u = cos^2 alpha` (where `W` stays steep at 90 deg), inside a
+    /// bracket that every evaluation shrinks, bisecting in u when a step leaves the bracket or
+    /// does not halve. It stops at an evaluated point whose Newton correction is at most
+    /// [`ALPHA_TOLERANCE`]` * alpha` (so alpha is within about that of the root), or whose
+    /// residual is at the rounding level of the law, which is what limits alpha where
+    /// `dW/dalpha -> 0` (at the peak and at 90 deg). The residual `|W(alpha) - load|` is then
+    /// far below `1e-9 * max(|load|, capacity)`.
+    ///
+    /// A load above the capacity gives the peak state with `Some(Limit::Capacity)`, below the
+    /// full-extension load the 90 deg state with `Some(Limit::FullExtension)`; loads equal to
+    /// either limit are in range.
+    pub fn solve(&self, load: f64, warm: Option<f64>) -> Result<Solution, SolveError> {
+        if !load.is_finite() {
+            return Err(SolveError::NonFiniteLoad);
+        }
+        let at_end = |alpha: f64, overloaded| Solution {
+            state: self.state_at(alpha),
+            overloaded,
+            evaluations: 1,
+        };
+        if load >= self.capacity {
+            let limit = (load > self.capacity).then_some(Limit::Capacity);
+            return Ok(at_end(self.alpha_peak, limit));
+        }
+        if load <= self.full_extension_load {
+            let limit = (load < self.full_extension_load).then_some(Limit::FullExtension);
+            return Ok(at_end(FRAC_PI_2, limit));
+        }
+        let target = load / self.params.k_s;
+        let (c2, s2) = self.predictor.guess_trig(target);
+        let mut alpha = alpha_from(c2, s2);
+        if let Some(w) = warm.filter(|w| (self.alpha_peak..=FRAC_PI_2).contains(w)) {
+            let (_, cw) = trig(w);
+            if (cw * cw - c2).abs() <= self.predictor.tolerance {
+                alpha = w;
+            }
+        }
+        let mut lo = End {
+            alpha: self.alpha_peak,
+            c2: self.c2_peak,
+            s2: self.s2_peak,
+        };
+        let mut hi = End {
+            alpha: FRAC_PI_2,
+            c2: 0.0,
+            s2: 1.0,
+        };
+        let mut best: Option<(f64, f64, Eval)> = None;
+        let mut last_step = f64::INFINITY;
+        let mut evaluations = 0;
+        while evaluations < MAX_EVALUATIONS {
+            let ev = self.geo.eval(alpha);
+            evaluations += 1;
+            let r = ev.w - target;
+            if best.as_ref().map_or(true, |(b, _, _)| r.abs() < *b) {
+                best = Some((r.abs(), alpha, ev));
+            }
+            if r.abs() <= ev.w_err + 4.0 * f64::EPSILON * target.abs() {
+                break;
+            }
+            // W falls with alpha: carrying more than the load means the root lies at larger alpha.
+            let here = End {
+                alpha,
+                c2: ev.c2,
+                s2: ev.s2,
+            };
+            if r > 0.0 {
+                lo = here;
+            } else {
+                hi = here;
+            }
+            let du = -r / ev.w_u;
+            let newton = alpha_from(ev.c2 + du, ev.s2 - du);
+            if du.is_finite() && (newton - alpha).abs() <= ALPHA_TOLERANCE * alpha {
+                break;
+            }
+            let inside = newton > lo.alpha && newton < hi.alpha;
+            let (next, step) = if du.is_finite() && inside && du.abs() <= 0.5 * last_step {
+                (newton, du.abs())
+            } else {
+                let mid = (lo.c2 + hi.c2) / 2.0;
+                let next = alpha_from(mid, (lo.s2 + hi.s2) / 2.0);
+                (next, (mid - ev.c2).abs())
+            };
+            if !(next > lo.alpha && next < hi.alpha) {
+                // The bracket is down to adjacent floating-point numbers.
+                break;
+            }
+            last_step = step;
+            alpha = next;
+        }
+        let (alpha, ev) = match best {
+            Some((_, alpha, ev)) => (alpha, ev),
+            None => (alpha, self.geo.eval(alpha)),
+        };
+        Ok(Solution {
+            state: self.state_from(alpha, &ev),
+            overloaded: None,
+            evaluations,
+        })
+    }
+}
+
+/// The peak: the root of k_t in (0, alpha0), where k_t < 0 at 0 and > 0 at alpha0.
+/// Bisection to adjacent floating-point numbers; returns the k_t >= 0 side so the peak state
+/// still belongs to the stable branch.
+fn find_peak(geo: &Geometry, alpha0: f64) -> f64 {
+    let kt = |alpha: f64| geo.eval(alpha).kt;
+    let (mut lo, mut hi) = (0.0_f64, alpha0);
+    for _ in 0..200 {
+        let mid = lo + (hi - lo) / 2.0;
+        if !(mid > lo && mid < hi) {
+            break;
+        }
+        if kt(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}

@@ -1,0 +1,20 @@
+//! Static model of the four-bar landing gear of Son, Adipta & Bur (Int. J. Technology, 2019).
+//!
+//! Joint C sits at the origin, y up; links DE and BF stay parallel at angle alpha to the
+//! horizontal, BC and AD at beta = pi - alpha, and the coil spring is the diagonal DB. A vertical
+//! load between the upper pin E (main mass) and the lower pin F (wheel) flattens the links,
+//! stretches the spring and lowers the gear until the snap-through peak, past which there is no
+//! stable equilibrium. See `shared/design/physics.md` for the derivation.
+//!
+//! Pure safe Rust, no panics: invalid parameters and non-finite loads are errors.
+
+#![forbid(unsafe_code)]
+
+mod gear;
+mod geometry;
+mod params;
+mod predictor;
+
+pub use gear::{Gear, Limit, Solution, SolveError, State, ALPHA_TOLERANCE};
+pub use geometry::{Joints, Kinematics};
+pub use params::{ForceLaw, ParamError, Params};
