@@ -1,0 +1,782 @@
+//! The 44 functions of `fmi2Functions.h`. Each one checks its pointers,
+//! turns them into safe values, runs the operation inside `catch_unwind` so
+//! no panic reaches the host, and turns the result into a status and a log
+//! message. This is the only module with `unsafe` code.
+#![allow(non_snake_case)]
+
+use crate::instance::{Call, Failure, Instance, Result, State, MAGIC};
+use crate::logging::Logger;
+use crate::model::Outcome;
+use crate::types::*;
+use crate::vars::GUID;
+use std::ffi::CStr;
+use std::os::raw::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+
+/// The instance behind `c`, if `c` is one of ours and still alive.
+///
+/// # Safety
+/// `c` must be null or a pointer returned by `fmi2Instantiate`.
+unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
+    let instance = unsafe { c.cast::<Instance>().as_mut()? };
+    (instance.magic == MAGIC).then_some(instance)
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("unknown panic")
+}
+
+/// Runs `op` on the instance after the state check, and reports the result.
+fn run(c: fmi2Component, call: Call, op: impl FnOnce(&mut Instance) -> Result) -> fmi2Status {
+    // SAFETY: the host passes the pointer fmi2Instantiate gave it (or null).
+    let Some(inst) = (unsafe { instance(c) }) else {
+        return fmi2Error;
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        inst.check_state(call)?;
+        op(inst)
+    }));
+    let name = call.name();
+    match result {
+        Ok(Ok(Outcome::Ok)) => fmi2OK,
+        Ok(Ok(Outcome::Warning(message))) => {
+            inst.logger
+                .log_status(fmi2Warning, &format!("{name}: {message}"));
+            fmi2Warning
+        }
+        Ok(Err(Failure::Discard(message))) => {
+            inst.logger
+                .log_status(fmi2Discard, &format!("{name}: {message}"));
+            fmi2Discard
+        }
+        Ok(Err(Failure::Error(message))) => {
+            inst.logger
+                .log_status(fmi2Error, &format!("{name}: {message}"));
+            if inst.state != State::Fatal {
+                inst.state = State::Error;
+            }
+            fmi2Error
+        }
+        Err(payload) => {
+            inst.state = State::Fatal;
+            let message = panic_message(payload.as_ref());
+            inst.logger.log_status(
+                fmi2Fatal,
+                &format!(
+                    "{name}: internal error, the instance is unusable (please report): {message}"
+                ),
+            );
+            fmi2Fatal
+        }
+    }
+}
+
+/// `n` values at `p`, or an error naming the argument when `p` is null.
+///
+/// # Safety
+/// If `p` is not null it must point to `n` valid values.
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T]> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(Failure::Error(format!(
+            "argument {what} is NULL but {n} values were passed"
+        )));
+    }
+    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+        return Err(Failure::Error(format!(
+            "{n} values for argument {what} cannot be addressed"
+        )));
+    }
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// # Safety
+/// As [`slice`], for writing.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
+    unsafe { slice(p as *const T, n, what)? };
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// # Safety
+/// `p` must be null or a NUL-terminated string.
+unsafe fn string<'a>(p: fmi2String, what: &str) -> Result<&'a str> {
+    if p.is_null() {
+        return Err(Failure::Error(format!("argument {what} is NULL")));
+    }
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .map_err(|_| Failure::Error(format!("argument {what} is not valid UTF-8")))
+}
+
+/// # Safety
+/// `p` must be null or point to a writable value.
+unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T> {
+    unsafe { p.as_mut() }.ok_or_else(|| Failure::Error(format!("argument {what} is NULL")))
+}
+
+fn not_enabled(flag: &str) -> Result {
+    Err(Failure::Error(format!(
+        "{flag} is false in modelDescription.xml: this FMU does not support the call"
+    )))
+}
+
+// ---------------------------------------------------------------------------
+// Common functions
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    TYPES_PLATFORM.as_ptr().cast()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    VERSION.as_ptr().cast()
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    run(c, Call::SetDebugLogging, |inst| {
+        let pointers = unsafe { slice(categories, nCategories, "categories")? };
+        let mut names = Vec::with_capacity(pointers.len());
+        for (i, &p) in pointers.iter().enumerate() {
+            names.push(unsafe { string(p, &format!("categories[{i}]"))? });
+        }
+        let unknown = inst.logger.set_debug_logging(loggingOn != fmi2False, names);
+        if unknown.is_empty() {
+            Ok(Outcome::Ok)
+        } else {
+            Ok(Outcome::Warning(format!(
+                "unknown log categories {unknown:?} ignored; the categories are {:?}",
+                crate::vars::LOG_CATEGORIES
+            )))
+        }
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    _fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    // Without callbacks there is no way to say what went wrong.
+    let Some(functions) = (unsafe { functions.as_ref() }) else {
+        return ptr::null_mut();
+    };
+    let functions = *functions;
+    if functions.logger.is_none() {
+        return ptr::null_mut();
+    }
+    let instantiate = || -> std::result::Result<Box<Instance>, (Logger, String)> {
+        let name = unsafe { string(instanceName, "instanceName") }.unwrap_or("");
+        let logger = Logger::new(
+            functions.logger,
+            functions.componentEnvironment,
+            if name.is_empty() { "?" } else { name },
+            loggingOn != fmi2False,
+        );
+        if name.is_empty() {
+            return Err((logger, "instanceName must be a non-empty string".into()));
+        }
+        if fmuType != fmi2CoSimulation {
+            return Err((logger, format!(
+                "fmuType {fmuType} is not supported: this FMU implements Co-Simulation (fmi2CoSimulation = 1) only"
+            )));
+        }
+        let guid = match unsafe { string(fmuGUID, "fmuGUID") } {
+            Ok(g) => g,
+            Err(_) => return Err((logger, "fmuGUID is NULL or not valid UTF-8".into())),
+        };
+        if guid != GUID {
+            return Err((logger, format!(
+                "fmuGUID {guid} does not match this binary's {GUID}: the modelDescription.xml and the binary come from different builds"
+            )));
+        }
+        Ok(Box::new(Instance::new(logger)))
+    };
+    match catch_unwind(AssertUnwindSafe(instantiate)) {
+        Ok(Ok(instance)) => Box::into_raw(instance).cast(),
+        Ok(Err((logger, message))) => {
+            logger.log_status(fmi2Error, &format!("fmi2Instantiate: {message}"));
+            ptr::null_mut()
+        }
+        Err(_) => ptr::null_mut(),
+    }
+}
+
+/// # Safety
+/// `c` must be null or a live instance; it is invalid afterwards.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    let _ = catch_unwind(|| {
+        if let Some(inst) = unsafe { instance(c) } {
+            inst.logger.log_call(|| "fmi2FreeInstance".into());
+            inst.magic = 0;
+            // SAFETY: created by Box::into_raw in fmi2Instantiate; the magic
+            // was live, so it has not been freed before.
+            drop(unsafe { Box::from_raw(c.cast::<Instance>()) });
+        }
+    });
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    run(c, Call::SetupExperiment, |inst| {
+        inst.setup_experiment(
+            (toleranceDefined != fmi2False).then_some(tolerance),
+            startTime,
+            (stopTimeDefined != fmi2False).then_some(stopTime),
+        )
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    run(
+        c,
+        Call::EnterInitializationMode,
+        Instance::enter_initialization_mode,
+    )
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    run(
+        c,
+        Call::ExitInitializationMode,
+        Instance::exit_initialization_mode,
+    )
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    run(c, Call::Terminate, Instance::terminate)
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    run(c, Call::Reset, Instance::reset)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    run(c, Call::GetReal, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let values = unsafe { slice_mut(value, nvr, "value")? };
+        inst.get_real(vr, values)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    run(c, Call::GetInteger, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let values = unsafe { slice_mut(value, nvr, "value")? };
+        inst.get_integer(vr, values)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    run(c, Call::GetBoolean, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let values = unsafe { slice_mut(value, nvr, "value")? };
+        let mut flags = [false; 1];
+        let mut outcome = Outcome::Ok;
+        // In chunks, so no allocation is needed for any nvr.
+        for (vr, values) in vr.chunks(flags.len()).zip(values.chunks_mut(flags.len())) {
+            outcome = inst.get_boolean(vr, &mut flags[..vr.len()])?;
+            for (v, &f) in values.iter_mut().zip(&flags) {
+                *v = if f { fmi2True } else { fmi2False };
+            }
+        }
+        Ok(outcome)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    run(c, Call::GetString, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        unsafe { slice_mut(value, nvr, "value")? };
+        inst.string_variable(vr)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    run(c, Call::SetReal, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let values = unsafe { slice(value, nvr, "value")? };
+        inst.set_real(vr, values)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    run(c, Call::SetInteger, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let values = unsafe { slice(value, nvr, "value")? };
+        inst.set_integer(vr, values)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    run(c, Call::SetBoolean, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        unsafe { slice(value, nvr, "value")? };
+        inst.set_boolean(vr)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    run(c, Call::SetString, |inst| {
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        unsafe { slice(value, nvr, "value")? };
+        inst.string_variable(vr)
+    })
+}
+
+// ---------------------------------------------------------------------------
+// FMU state, directional derivatives
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    _FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    run(c, Call::GetFMUstate, |_| {
+        not_enabled("canGetAndSetFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, _FMUstate: fmi2FMUstate) -> fmi2Status {
+    run(c, Call::SetFMUstate, |_| {
+        not_enabled("canGetAndSetFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    _FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    run(c, Call::FreeFMUstate, |_| {
+        not_enabled("canGetAndSetFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    _FMUstate: fmi2FMUstate,
+    _size: *mut usize,
+) -> fmi2Status {
+    run(c, Call::SerializedFMUstateSize, |_| {
+        not_enabled("canSerializeFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    _FMUstate: fmi2FMUstate,
+    _serializedState: *mut fmi2Byte,
+    _size: usize,
+) -> fmi2Status {
+    run(c, Call::SerializeFMUstate, |_| {
+        not_enabled("canSerializeFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    _serializedState: *const fmi2Byte,
+    _size: usize,
+    _FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    run(c, Call::DeSerializeFMUstate, |_| {
+        not_enabled("canSerializeFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    run(c, Call::GetDirectionalDerivative, |_| {
+        not_enabled("providesDirectionalDerivative")
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Co-Simulation
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    run(c, Call::SetRealInputDerivatives, |_| {
+        not_enabled("canInterpolateInputs")
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    run(c, Call::GetRealOutputDerivatives, |_| {
+        Err(Failure::Error("maxOutputDerivativeOrder is 0 in modelDescription.xml: this FMU provides no output derivatives".into()))
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    let status = run(c, Call::DoStep, |inst| {
+        inst.do_step(currentCommunicationPoint, communicationStepSize)
+    });
+    if let Some(inst) = unsafe { instance(c) } {
+        inst.last_step_status = status;
+    }
+    status
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    // Allowed only while a step is in progress, which never happens here:
+    // fmi2DoStep is synchronous, so the state check always answers.
+    run(c, Call::CancelStep, |_| {
+        Err(Failure::Error("no step is in progress".into()))
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    run(c, Call::GetStatus, |inst| {
+        let value = unsafe { out(value, "value")? };
+        *value = inst.get_status(s)?;
+        Ok(Outcome::Ok)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    run(c, Call::GetRealStatus, |inst| {
+        let value = unsafe { out(value, "value")? };
+        *value = inst.get_real_status(s)?;
+        Ok(Outcome::Ok)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    run(c, Call::GetIntegerStatus, |_| {
+        unsafe { out(value, "value")? };
+        Err(Failure::Discard(format!(
+            "FMI 2.0 defines no Integer status (kind {s} asked)"
+        )))
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    run(c, Call::GetBooleanStatus, |inst| {
+        let value = unsafe { out(value, "value")? };
+        *value = if inst.get_boolean_status(s)? {
+            fmi2True
+        } else {
+            fmi2False
+        };
+        Ok(Outcome::Ok)
+    })
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    run(c, Call::GetStringStatus, |_| {
+        unsafe { out(value, "value")? };
+        Err(Failure::Discard(format!(
+            "no String status is available (kind {s}): fmi2DoStep is synchronous, so nothing is ever pending"
+        )))
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Model Exchange: not declared, so each call is refused with a message.
+
+fn model_exchange(c: fmi2Component, name: &'static str) -> fmi2Status {
+    run(c, Call::ModelExchange(name), |_| {
+        Err(Failure::Error(
+            "this FMU implements Co-Simulation only".into(),
+        ))
+    })
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    model_exchange(c, "fmi2EnterEventMode")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    _eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    model_exchange(c, "fmi2NewDiscreteStates")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    model_exchange(c, "fmi2EnterContinuousTimeMode")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    _enterEventMode: *mut fmi2Boolean,
+    _terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    model_exchange(c, "fmi2CompletedIntegratorStep")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
+    model_exchange(c, "fmi2SetTime")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    _x: *const fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    model_exchange(c, "fmi2SetContinuousStates")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    _derivatives: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    model_exchange(c, "fmi2GetDerivatives")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    _eventIndicators: *mut fmi2Real,
+    _ni: usize,
+) -> fmi2Status {
+    model_exchange(c, "fmi2GetEventIndicators")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    _x: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    model_exchange(c, "fmi2GetContinuousStates")
+}
+
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    _x_nominal: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    model_exchange(c, "fmi2GetNominalsOfContinuousStates")
+}

@@ -1,0 +1,517 @@
+//! One FMU instance: the standard's state machine, checked in one place
+//! ([`Instance::check_state`]), and the operations behind each FMI function,
+//! written in safe code on slices that `export.rs` has already checked.
+
+use crate::logging::Logger;
+use crate::model::{Model, ModelError, Outcome};
+use crate::types::*;
+use crate::vars::{lookup, Causality, Var, VarType, Variability};
+
+/// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
+/// function can name the set of states it is allowed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    Instantiated = 1 << 0,
+    InitializationMode = 1 << 1,
+    StepComplete = 1 << 2,
+    StepInProgress = 1 << 3,
+    StepFailed = 1 << 4,
+    StepCanceled = 1 << 5,
+    Terminated = 1 << 6,
+    Error = 1 << 7,
+    Fatal = 1 << 8,
+}
+
+impl State {
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::StepInProgress => "StepInProgress",
+            State::StepFailed => "StepFailed",
+            State::StepCanceled => "StepCanceled",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
+    }
+}
+
+const INSTANTIATED: u32 = State::Instantiated as u32;
+const INIT: u32 = State::InitializationMode as u32;
+const STEP_COMPLETE: u32 = State::StepComplete as u32;
+const STEP_IN_PROGRESS: u32 = State::StepInProgress as u32;
+const STEP_FAILED: u32 = State::StepFailed as u32;
+const STEP_CANCELED: u32 = State::StepCanceled as u32;
+const TERMINATED: u32 = State::Terminated as u32;
+const ERROR: u32 = State::Error as u32;
+
+/// The FMI functions that take an instance, with the states the standard
+/// allows each in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+    /// A Model Exchange function: this FMU declares Co-Simulation only.
+    ModelExchange(&'static str),
+}
+
+impl Call {
+    pub fn name(self) -> &'static str {
+        match self {
+            Call::SetDebugLogging => "fmi2SetDebugLogging",
+            Call::SetupExperiment => "fmi2SetupExperiment",
+            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Call::Terminate => "fmi2Terminate",
+            Call::Reset => "fmi2Reset",
+            Call::GetReal => "fmi2GetReal",
+            Call::GetInteger => "fmi2GetInteger",
+            Call::GetBoolean => "fmi2GetBoolean",
+            Call::GetString => "fmi2GetString",
+            Call::SetReal => "fmi2SetReal",
+            Call::SetInteger => "fmi2SetInteger",
+            Call::SetBoolean => "fmi2SetBoolean",
+            Call::SetString => "fmi2SetString",
+            Call::GetFMUstate => "fmi2GetFMUstate",
+            Call::SetFMUstate => "fmi2SetFMUstate",
+            Call::FreeFMUstate => "fmi2FreeFMUstate",
+            Call::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
+            Call::SerializeFMUstate => "fmi2SerializeFMUstate",
+            Call::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
+            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Call::DoStep => "fmi2DoStep",
+            Call::CancelStep => "fmi2CancelStep",
+            Call::GetStatus => "fmi2GetStatus",
+            Call::GetRealStatus => "fmi2GetRealStatus",
+            Call::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Call::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Call::GetStringStatus => "fmi2GetStringStatus",
+            Call::ModelExchange(name) => name,
+        }
+    }
+
+    /// The states the call is allowed in (FMI 2.0, section 4.2.4).
+    fn allowed(self) -> u32 {
+        const ANY_BUT_FATAL: u32 = INSTANTIATED
+            | INIT
+            | STEP_COMPLETE
+            | STEP_IN_PROGRESS
+            | STEP_FAILED
+            | STEP_CANCELED
+            | TERMINATED
+            | ERROR;
+        const AFTER_INIT: u32 =
+            INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+        match self {
+            Call::SetDebugLogging => ANY_BUT_FATAL,
+            Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
+            Call::ExitInitializationMode => INIT,
+            Call::Terminate => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED,
+            Call::Reset => ANY_BUT_FATAL & !STEP_IN_PROGRESS,
+            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => AFTER_INIT,
+            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
+                INSTANTIATED | INIT | STEP_COMPLETE
+            }
+            Call::GetFMUstate
+            | Call::SetFMUstate
+            | Call::FreeFMUstate
+            | Call::SerializedFMUstateSize
+            | Call::SerializeFMUstate
+            | Call::DeSerializeFMUstate => ANY_BUT_FATAL & !STEP_IN_PROGRESS,
+            Call::GetDirectionalDerivative => AFTER_INIT,
+            Call::SetRealInputDerivatives => INSTANTIATED | INIT | STEP_COMPLETE,
+            Call::GetRealOutputDerivatives => {
+                STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR
+            }
+            Call::DoStep => STEP_COMPLETE,
+            Call::CancelStep => STEP_IN_PROGRESS,
+            Call::GetStatus
+            | Call::GetRealStatus
+            | Call::GetIntegerStatus
+            | Call::GetBooleanStatus
+            | Call::GetStringStatus => {
+                STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | STEP_CANCELED | TERMINATED
+            }
+            // Allowed nowhere: the modelDescription declares no Model Exchange.
+            Call::ModelExchange(_) => 0,
+        }
+    }
+}
+
+/// What an operation returns to the glue: the status it earned and, when
+/// not OK, the message the host must see.
+pub type Result<T = Outcome> = std::result::Result<T, Failure>;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// fmi2Discard: the call did nothing, and the instance is as before.
+    Discard(String),
+    /// fmi2Error: the instance moves to the Error state.
+    Error(String),
+}
+
+impl From<ModelError> for Failure {
+    fn from(message: ModelError) -> Failure {
+        Failure::Error(message)
+    }
+}
+
+fn error<T>(message: impl Into<String>) -> Result<T> {
+    Err(Failure::Error(message.into()))
+}
+
+/// Marks a live instance, so that a stale or foreign pointer is refused
+/// instead of being used (as far as a pointer can be checked at all).
+pub const MAGIC: u64 = 0x4c47_464d_5532_0001;
+
+pub struct Instance {
+    pub magic: u64,
+    pub logger: Logger,
+    pub state: State,
+    pub model: Model,
+    pub time: f64,
+    pub stop_time: Option<f64>,
+    pub last_step_status: fmi2Status,
+}
+
+impl Instance {
+    pub fn new(logger: Logger) -> Instance {
+        Instance {
+            magic: MAGIC,
+            logger,
+            state: State::Instantiated,
+            model: Model::new(),
+            time: 0.0,
+            stop_time: None,
+            last_step_status: fmi2OK,
+        }
+    }
+
+    /// The one place the state machine is checked.
+    pub fn check_state(&self, call: Call) -> Result<()> {
+        if call.allowed() & self.state as u32 != 0 {
+            return Ok(());
+        }
+        if let Call::ModelExchange(_) = call {
+            return error(
+                "this FMU implements Co-Simulation only: modelDescription.xml declares no ModelExchange interface",
+            );
+        }
+        error(format!(
+            "illegal call sequence in state {}",
+            self.state.name()
+        ))
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result {
+        self.logger.log_call(|| format!("fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start_time}, stopTime={stop_time:?})"));
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return error(format!("tolerance = {tol} must be positive and finite"));
+            }
+        }
+        if !start_time.is_finite() {
+            return error(format!("startTime = {start_time} s is not a finite number"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return error(format!(
+                    "stopTime = {stop} s must be finite and not before startTime = {start_time} s"
+                ));
+            }
+        }
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Ok(Outcome::Ok)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result {
+        self.state = State::InitializationMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// Parameters are checked and the gear is built here; outputs are
+    /// consistent from now on, before any step.
+    pub fn exit_initialization_mode(&mut self) -> Result {
+        let outcome = self.model.initialize()?;
+        self.state = State::StepComplete;
+        Ok(outcome)
+    }
+
+    pub fn terminate(&mut self) -> Result {
+        self.state = State::Terminated;
+        Ok(Outcome::Ok)
+    }
+
+    /// Back to the instantiated defaults; debug logging stays as it is.
+    pub fn reset(&mut self) -> Result {
+        self.model = Model::new();
+        self.time = 0.0;
+        self.stop_time = None;
+        self.last_step_status = fmi2OK;
+        self.state = State::Instantiated;
+        Ok(Outcome::Ok)
+    }
+
+    /// Outputs must reflect the current inputs and parameters before they
+    /// are read (direct feedthrough), from initialization mode on.
+    fn refresh(&mut self) -> Result {
+        if !self.model.is_dirty()
+            || !matches!(self.state, State::InitializationMode | State::StepComplete)
+        {
+            return Ok(Outcome::Ok);
+        }
+        if self.model.gear().is_none() {
+            return Ok(self.model.initialize()?);
+        }
+        Ok(self.model.update()?)
+    }
+
+    fn variable(ty: VarType, vr: u32) -> Result<Var> {
+        lookup(ty, vr).map(|info| info.var).ok_or_else(|| {
+            Failure::Error(format!(
+                "no {} variable has value reference {vr}",
+                ty.name()
+            ))
+        })
+    }
+
+    fn needs_refresh(var: Var) -> bool {
+        matches!(
+            var.info().causality,
+            Causality::Output | Causality::CalculatedParameter
+        )
+    }
+
+    /// Checks every value reference of a get before reading any, and
+    /// refreshes the outputs if one of them is calculated. No allocation:
+    /// this is on the path of every communication step.
+    fn prepare_get(&mut self, ty: VarType, vr: &[u32]) -> Result {
+        let mut calculated = false;
+        for &r in vr {
+            calculated |= Self::needs_refresh(Self::variable(ty, r)?);
+        }
+        if calculated {
+            self.refresh()
+        } else {
+            Ok(Outcome::Ok)
+        }
+    }
+
+    pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result {
+        let outcome = self.prepare_get(VarType::Real, vr)?;
+        for (value, &r) in values.iter_mut().zip(vr) {
+            let var = Self::variable(VarType::Real, r)?;
+            *value = self
+                .model
+                .get_real(var)
+                .ok_or_else(|| Failure::Error(format!("{} has no Real value", var.info().name)))?;
+        }
+        Ok(outcome)
+    }
+
+    pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result {
+        for (value, &r) in values.iter_mut().zip(vr) {
+            let var = Self::variable(VarType::Integer, r)?;
+            *value = self.model.get_integer(var).ok_or_else(|| {
+                Failure::Error(format!("{} has no Integer value", var.info().name))
+            })?;
+        }
+        Ok(Outcome::Ok)
+    }
+
+    pub fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result {
+        let outcome = self.prepare_get(VarType::Boolean, vr)?;
+        for (value, &r) in values.iter_mut().zip(vr) {
+            let var = Self::variable(VarType::Boolean, r)?;
+            *value = self.model.get_boolean(var).ok_or_else(|| {
+                Failure::Error(format!("{} has no Boolean value", var.info().name))
+            })?;
+        }
+        Ok(outcome)
+    }
+
+    /// Which variables may be set now (FMI 2.0, section 4.2.4 and the
+    /// causality/variability table).
+    fn check_settable(&self, var: Var) -> Result<()> {
+        let info = var.info();
+        match info.causality {
+            Causality::Input => Ok(()),
+            Causality::Parameter => match (info.variability, self.state) {
+                (Variability::Tunable, _) | (_, State::Instantiated | State::InitializationMode) => Ok(()),
+                _ => error(format!(
+                    "{} is a fixed parameter: it can be set only before fmi2ExitInitializationMode (reset the instance to change it)",
+                    info.name
+                )),
+            },
+            _ => error(format!("{} is a {} and cannot be set", info.name, causality_name(info.causality))),
+        }
+    }
+
+    pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result {
+        // All or nothing: check every pair before the first is stored.
+        for (&r, &value) in vr.iter().zip(values) {
+            let var = Self::variable(VarType::Real, r)?;
+            self.check_settable(var)?;
+            self.model.check_real(var, value)?;
+        }
+        for (&r, &value) in vr.iter().zip(values) {
+            self.model
+                .set_real(Self::variable(VarType::Real, r)?, value)?;
+        }
+        Ok(Outcome::Ok)
+    }
+
+    pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result {
+        let mut staged = self.model.clone();
+        for (&r, &value) in vr.iter().zip(values) {
+            let var = Self::variable(VarType::Integer, r)?;
+            self.check_settable(var)?;
+            staged.set_integer(var, value)?;
+        }
+        self.model = staged;
+        Ok(Outcome::Ok)
+    }
+
+    pub fn set_boolean(&mut self, vr: &[u32]) -> Result {
+        for &r in vr {
+            let var = Self::variable(VarType::Boolean, r)?;
+            self.check_settable(var)?;
+        }
+        match vr.first() {
+            None => Ok(Outcome::Ok),
+            Some(&r) => error(format!(
+                "no settable Boolean variable has value reference {r}"
+            )),
+        }
+    }
+
+    /// This model has no String variables: any value reference is unknown.
+    pub fn string_variable(&self, vr: &[u32]) -> Result {
+        match vr.first() {
+            None => Ok(Outcome::Ok),
+            Some(&r) => Self::variable(VarType::String, r).map(|_| Outcome::Ok),
+        }
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result {
+        self.logger.log_call(|| {
+            format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})")
+        });
+        if !t.is_finite() || !h.is_finite() {
+            return error(format!("currentCommunicationPoint = {t} s and communicationStepSize = {h} s must be finite"));
+        }
+        if h <= 0.0 {
+            return error(format!("communicationStepSize = {h} s must be positive"));
+        }
+        let eps = 1e-9 * self.time.abs().max(1.0);
+        if (t - self.time).abs() > eps {
+            return error(format!(
+                "currentCommunicationPoint = {t} s is not the instance's time {} s: steps must follow each other",
+                self.time
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + eps {
+                return error(format!("the step from {t} s by {h} s passes the stopTime {stop} s of fmi2SetupExperiment"));
+            }
+        }
+        self.model.update()?;
+        self.time = t + h;
+        Ok(self
+            .model
+            .overload_warning()
+            .map_or(Outcome::Ok, Outcome::Warning))
+    }
+
+    pub fn get_status(&self, kind: fmi2StatusKind) -> Result<fmi2Status> {
+        match kind {
+            fmi2DoStepStatus => Ok(self.last_step_status),
+            _ => Err(Failure::Discard(format!(
+                "status kind {} is not available from fmi2GetStatus",
+                kind_name(kind)
+            ))),
+        }
+    }
+
+    pub fn get_real_status(&self, kind: fmi2StatusKind) -> Result<f64> {
+        match kind {
+            fmi2LastSuccessfulTime => Ok(self.time),
+            _ => Err(Failure::Discard(format!(
+                "status kind {} is not available from fmi2GetRealStatus",
+                kind_name(kind)
+            ))),
+        }
+    }
+
+    pub fn get_boolean_status(&self, kind: fmi2StatusKind) -> Result<bool> {
+        match kind {
+            // The gear never asks the master to end the simulation.
+            fmi2Terminated => Ok(false),
+            _ => Err(Failure::Discard(format!(
+                "status kind {} is not available from fmi2GetBooleanStatus",
+                kind_name(kind)
+            ))),
+        }
+    }
+}
+
+fn kind_name(kind: fmi2StatusKind) -> String {
+    match kind {
+        fmi2DoStepStatus => "fmi2DoStepStatus".into(),
+        fmi2PendingStatus => {
+            "fmi2PendingStatus (no step is ever pending: fmi2DoStep is synchronous)".into()
+        }
+        fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime".into(),
+        fmi2Terminated => "fmi2Terminated".into(),
+        other => format!("{other} (not an fmi2StatusKind)"),
+    }
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculated parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local variable",
+        Causality::Independent => "independent variable",
+    }
+}

@@ -1,0 +1,189 @@
+//! Messages to the host's logger, filtered by the log categories of the
+//! modelDescription. Errors and fatal errors always reach the host: an
+//! importer that turned logging off still needs to learn why a call failed.
+
+use crate::types::*;
+use std::ffi::CString;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    StatusWarning,
+    StatusError,
+    StatusFatal,
+    Calls,
+}
+
+impl Category {
+    pub const ALL: [Category; 4] = [
+        Category::StatusWarning,
+        Category::StatusError,
+        Category::StatusFatal,
+        Category::Calls,
+    ];
+    /// The pseudo-category that switches every other one.
+    pub const LOG_ALL: &'static str = "logAll";
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::StatusWarning => "logStatusWarning",
+            Category::StatusError => "logStatusError",
+            Category::StatusFatal => "logStatusFatal",
+            Category::Calls => "logCalls",
+        }
+    }
+
+    fn for_status(status: fmi2Status) -> Category {
+        match status {
+            fmi2Error => Category::StatusError,
+            fmi2Fatal => Category::StatusFatal,
+            _ => Category::StatusWarning,
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; Category::ALL.len()],
+}
+
+// SAFETY: the environment pointer is only handed back to the host's logger;
+// the standard lets the host call an instance from any thread, one at a time.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Logger {
+        let mut logger = Logger {
+            callback,
+            environment,
+            instance_name: to_c_string(instance_name),
+            enabled: [false; Category::ALL.len()],
+        };
+        logger.set_defaults(logging_on);
+        logger
+    }
+
+    /// With logging off the host still hears of warnings (overloads); with
+    /// logging on it hears everything, calls included.
+    pub fn set_defaults(&mut self, logging_on: bool) {
+        for c in Category::ALL {
+            self.enabled[c as usize] = logging_on || c != Category::Calls;
+        }
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    pub fn is_enabled(&self, category: Category) -> bool {
+        self.enabled[category as usize]
+    }
+
+    /// fmi2SetDebugLogging: no categories means all of them. Returns the
+    /// names it did not know.
+    pub fn set_debug_logging<'a>(
+        &mut self,
+        logging_on: bool,
+        categories: impl IntoIterator<Item = &'a str>,
+    ) -> Vec<String> {
+        let mut unknown = Vec::new();
+        let mut any = false;
+        for name in categories {
+            any = true;
+            if name == Category::LOG_ALL {
+                self.enabled = [logging_on; Category::ALL.len()];
+            } else if let Some(c) = Category::from_name(name) {
+                self.enabled[c as usize] = logging_on;
+            } else {
+                unknown.push(name.to_string());
+            }
+        }
+        if !any {
+            self.enabled = [logging_on; Category::ALL.len()];
+        }
+        unknown
+    }
+
+    /// Sends `message` under the category of `status`.
+    pub fn log_status(&self, status: fmi2Status, message: &str) {
+        let category = Category::for_status(status);
+        if status >= fmi2Error || self.is_enabled(category) {
+            self.send(status, category, message);
+        }
+    }
+
+    /// Sends a call trace, built only when logCalls is on.
+    pub fn log_call(&self, message: impl FnOnce() -> String) {
+        if self.is_enabled(Category::Calls) {
+            self.send(fmi2OK, Category::Calls, &message());
+        }
+    }
+
+    fn send(&self, status: fmi2Status, category: Category, message: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        // The host formats the message with printf rules: a literal '%' must be "%%".
+        let text = to_c_string(&message.replace('%', "%%"));
+        let category = to_c_string(category.name());
+        // SAFETY: the host gave us this logger for this environment; every
+        // string is NUL-terminated and lives across the call, and the
+        // message has no conversion left, so no variadic argument is read.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                text.as_ptr(),
+            )
+        };
+    }
+}
+
+/// A C string of `s`, with any interior NUL replaced so nothing is cut off silently.
+pub fn to_c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{2400}")).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn categories_are_those_of_the_model_description() {
+        let mut names: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
+        names.push(Category::LOG_ALL);
+        let mut declared = crate::vars::LOG_CATEGORIES.to_vec();
+        names.sort();
+        declared.sort();
+        assert_eq!(names, declared);
+    }
+
+    #[test]
+    fn set_debug_logging_switches_categories() {
+        let mut l = Logger::new(None, std::ptr::null_mut(), "x", false);
+        assert!(l.is_enabled(Category::StatusWarning) && !l.is_enabled(Category::Calls));
+        assert!(l.set_debug_logging(true, ["logCalls"]).is_empty());
+        assert!(l.is_enabled(Category::Calls));
+        assert_eq!(
+            l.set_debug_logging(false, ["logStatusWarning", "nope"]),
+            vec!["nope".to_string()]
+        );
+        assert!(!l.is_enabled(Category::StatusWarning) && l.is_enabled(Category::Calls));
+        l.set_debug_logging(false, []);
+        assert!(Category::ALL.iter().all(|&c| !l.is_enabled(c)));
+        l.set_debug_logging(true, ["logAll"]);
+        assert!(Category::ALL.iter().all(|&c| l.is_enabled(c)));
+    }
+}

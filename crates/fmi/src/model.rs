@@ -1,0 +1,358 @@
+//! The landing gear behind the variable table: parameter and input values,
+//! the cached outputs, and the equilibrium update. Safe code, no FFI: the
+//! glue in `export.rs` turns its results into FMI statuses and log messages.
+
+use crate::vars::{Start, Var};
+use landing_gear_model::{ForceLaw, Gear, Params, State};
+
+/// What an operation tells the host besides its values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    Ok,
+    /// The call did its job but something is not quite right (an overload).
+    Warning(String),
+}
+
+/// An error the host must hear about; the model's values are unchanged.
+pub type ModelError = String;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    pub vertical_load: f64,
+    pub deflection: f64,
+    pub height: f64,
+    pub alpha: f64,
+    pub beta: f64,
+    pub theta3: f64,
+    pub theta4: f64,
+    pub spring_length: f64,
+    pub spring_force: f64,
+    pub stiffness: f64,
+    pub capacity: f64,
+    pub overloaded: bool,
+}
+
+impl Outputs {
+    fn from_state(s: &State, vertical_load: f64, capacity: f64, overloaded: bool) -> Outputs {
+        Outputs {
+            vertical_load,
+            deflection: s.deflection,
+            height: s.height,
+            alpha: s.alpha,
+            beta: s.beta,
+            theta3: s.theta3,
+            theta4: s.theta4,
+            spring_length: s.spring_length,
+            spring_force: s.spring_force,
+            stiffness: s.stiffness,
+            capacity,
+            overloaded,
+        }
+    }
+
+    fn all_finite(&self) -> bool {
+        [
+            self.vertical_load,
+            self.deflection,
+            self.height,
+            self.alpha,
+            self.beta,
+            self.theta3,
+            self.theta4,
+            self.spring_length,
+            self.spring_force,
+            self.stiffness,
+            self.capacity,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub a: f64,
+    pub b: f64,
+    pub l0: f64,
+    pub k_s: f64,
+    pub g: f64,
+    pub force_law: i32,
+    pub mass: f64,
+    pub load: f64,
+    gear: Option<Gear>,
+    outputs: Outputs,
+    /// Last equilibrium angle: the warm start of the next solve.
+    last_alpha: Option<f64>,
+    /// Inputs or k_s changed since the outputs were computed.
+    dirty: bool,
+    /// Load-law evaluations of the last update (for benchmarks).
+    pub last_evaluations: u32,
+}
+
+fn start_real(var: Var) -> f64 {
+    match var.info().start {
+        Start::Real(x) => x,
+        _ => f64::NAN,
+    }
+}
+
+fn start_integer(var: Var) -> i32 {
+    match var.info().start {
+        Start::Integer(x) => x,
+        _ => 0,
+    }
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model::new()
+    }
+}
+
+impl Model {
+    /// The instantiated defaults: the start values of the modelDescription.
+    pub fn new() -> Model {
+        Model {
+            a: start_real(Var::A),
+            b: start_real(Var::B),
+            l0: start_real(Var::L0),
+            k_s: start_real(Var::KS),
+            g: start_real(Var::G),
+            force_law: start_integer(Var::ForceLaw),
+            mass: start_real(Var::Mass),
+            load: start_real(Var::Load),
+            gear: None,
+            outputs: Outputs::default(),
+            last_alpha: None,
+            dirty: true,
+            last_evaluations: 0,
+        }
+    }
+
+    pub fn gear(&self) -> Option<&Gear> {
+        self.gear.as_ref()
+    }
+
+    pub fn outputs(&self) -> &Outputs {
+        &self.outputs
+    }
+
+    pub fn is_dirty(&self) -> bool {
+        self.dirty
+    }
+
+    pub fn params(&self) -> Result<Params, ModelError> {
+        let law = ForceLaw::from_code(self.force_law).ok_or_else(|| {
+            format!(
+                "forceLaw = {} must be 1 (exact) or 2 (paper eq. 8)",
+                self.force_law
+            )
+        })?;
+        Ok(Params {
+            a: self.a,
+            b: self.b,
+            l0: self.l0,
+            k_s: self.k_s,
+            law,
+        })
+    }
+
+    pub fn total_load(&self) -> f64 {
+        self.mass * self.g + self.load
+    }
+
+    /// The value of a Real variable. Outputs are the cached results of the
+    /// last update.
+    pub fn get_real(&self, var: Var) -> Option<f64> {
+        let o = &self.outputs;
+        Some(match var {
+            Var::A => self.a,
+            Var::B => self.b,
+            Var::L0 => self.l0,
+            Var::KS => self.k_s,
+            Var::G => self.g,
+            Var::Mass => self.mass,
+            Var::Load => self.load,
+            Var::VerticalLoad => o.vertical_load,
+            Var::Deflection => o.deflection,
+            Var::Height => o.height,
+            Var::Alpha => o.alpha,
+            Var::Beta => o.beta,
+            Var::Theta3 => o.theta3,
+            Var::Theta4 => o.theta4,
+            Var::SpringLength => o.spring_length,
+            Var::SpringForce => o.spring_force,
+            Var::Stiffness => o.stiffness,
+            Var::Capacity => o.capacity,
+            Var::ForceLaw | Var::Overloaded => return None,
+        })
+    }
+
+    /// Checks a Real value for `var` without storing it (so that a vector of
+    /// values is applied all or nothing).
+    pub fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {
+        let info = var.info();
+        if !value.is_finite() {
+            return Err(format!("{} = {value} is not a finite number", info.name));
+        }
+        match var {
+            Var::Mass if value < 0.0 => Err(format!("mass = {value} kg must not be negative")),
+            Var::KS if value <= 0.0 => {
+                Err(format!("k_s = {value} N/m must be positive and finite"))
+            }
+            Var::G if value < 0.0 => Err(format!("g = {value} m/s2 must not be negative")),
+            _ => Ok(()),
+        }
+    }
+
+    /// Stores a checked Real value. A new k_s rescales the gear at once (it
+    /// is tunable); the geometry waits for `initialize`.
+    pub fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
+        self.check_real(var, value)?;
+        match var {
+            Var::A => self.a = value,
+            Var::B => self.b = value,
+            Var::L0 => self.l0 = value,
+            Var::G => self.g = value,
+            Var::Mass => self.mass = value,
+            Var::Load => self.load = value,
+            Var::KS => {
+                if let Some(gear) = &self.gear {
+                    self.gear = Some(
+                        gear.with_spring_constant(value)
+                            .map_err(|e| e.to_string())?,
+                    );
+                }
+                self.k_s = value;
+            }
+            Var::VerticalLoad
+            | Var::Deflection
+            | Var::Height
+            | Var::Alpha
+            | Var::Beta
+            | Var::Theta3
+            | Var::Theta4
+            | Var::SpringLength
+            | Var::SpringForce
+            | Var::Stiffness
+            | Var::Capacity
+            | Var::ForceLaw
+            | Var::Overloaded => return Err(format!("{} cannot be set", var.info().name)),
+        }
+        if matches!(var, Var::A | Var::B | Var::L0 | Var::G) {
+            self.gear = None;
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    pub fn get_integer(&self, var: Var) -> Option<i32> {
+        match var {
+            Var::ForceLaw => Some(self.force_law),
+            _ => None,
+        }
+    }
+
+    pub fn set_integer(&mut self, var: Var, value: i32) -> Result<(), ModelError> {
+        match var {
+            Var::ForceLaw if ForceLaw::from_code(value).is_some() => {
+                self.force_law = value;
+                self.gear = None;
+                self.dirty = true;
+                Ok(())
+            }
+            Var::ForceLaw => Err(format!(
+                "forceLaw = {value} must be 1 (exact, virtual work) or 2 (paper eq. 8)"
+            )),
+            _ => Err(format!("{} is not an Integer variable", var.info().name)),
+        }
+    }
+
+    pub fn get_boolean(&self, var: Var) -> Option<bool> {
+        match var {
+            Var::Overloaded => Some(self.outputs.overloaded),
+            _ => None,
+        }
+    }
+
+    /// Builds the gear from the parameters (fixed from here on) and computes
+    /// the outputs for the current inputs.
+    pub fn initialize(&mut self) -> Result<Outcome, ModelError> {
+        if !(self.g.is_finite() && self.g >= 0.0) {
+            return Err(format!(
+                "g = {} m/s2 must be finite and not negative",
+                self.g
+            ));
+        }
+        let gear = Gear::new(self.params()?).map_err(|e| e.to_string())?;
+        self.gear = Some(gear);
+        self.last_alpha = None;
+        self.dirty = true;
+        self.update()
+    }
+
+    /// Outputs for the current inputs, if they changed; warm-started from the
+    /// last equilibrium. On error the outputs keep their last valid values.
+    pub fn update(&mut self) -> Result<Outcome, ModelError> {
+        let Some(gear) = &self.gear else {
+            return Err(
+                "the gear is not built yet: parameters are checked in fmi2ExitInitializationMode"
+                    .into(),
+            );
+        };
+        if !self.dirty {
+            return Ok(Outcome::Ok);
+        }
+        let w = self.total_load();
+        if !w.is_finite() {
+            return Err(format!(
+                "the total load mass*g + load = {} kg * {} m/s2 + {} N is not finite",
+                self.mass, self.g, self.load
+            ));
+        }
+        let solution = gear
+            .solve(w, self.last_alpha)
+            .map_err(|e| format!("equilibrium for W = {w} N: {e}"))?;
+        let outputs = Outputs::from_state(
+            &solution.state,
+            w,
+            gear.capacity(),
+            solution.overloaded.is_some(),
+        );
+        if !outputs.all_finite() {
+            return Err(format!(
+                "internal error: the equilibrium for W = {w} N is not finite; outputs unchanged"
+            ));
+        }
+        self.last_evaluations = solution.evaluations;
+        self.outputs = outputs;
+        self.last_alpha = Some(solution.state.alpha);
+        self.dirty = false;
+        Ok(self
+            .overload_warning()
+            .map_or(Outcome::Ok, Outcome::Warning))
+    }
+
+    /// The warning the host must see while the load is outside the stable range.
+    pub fn overload_warning(&self) -> Option<String> {
+        let gear = self.gear.as_ref()?;
+        if !self.outputs.overloaded {
+            return None;
+        }
+        let w = self.outputs.vertical_load;
+        if w > gear.capacity() {
+            Some(format!(
+                "overloaded: W = {w:.6} N exceeds the capacity {:.6} N (snap-through at beta = {:.4} deg); \
+                 outputs hold the snap-through configuration",
+                gear.capacity(),
+                (std::f64::consts::PI - gear.alpha_peak()).to_degrees()
+            ))
+        } else {
+            Some(format!(
+                "overloaded: W = {w:.6} N pulls beyond full extension ({:.6} N at alpha = 90 deg); \
+                 outputs hold the fully extended configuration",
+                gear.full_extension_load()
+            ))
+        }
+    }
+}

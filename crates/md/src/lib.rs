@@ -1,0 +1,601 @@
+//! The modelDescription source (`modelDescription/modelDescription.xml`) is the
+//! one place the FMU's interface is written down. This crate reads it, checks
+//! what fmpy's validator would check about its structure, derives the GUID from
+//! the variable table, renders the packaged XML and generates the Rust variable
+//! table that the FMI layer compiles against.
+#![forbid(unsafe_code)]
+
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::{Reader, Writer};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// The placeholder in the source that [`render`] replaces with the GUID.
+pub const GUID_PLACEHOLDER: &str = "{@GUID@}";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    fn from_tag(tag: &str) -> Option<VarType> {
+        Some(match tag {
+            "Real" => VarType::Real,
+            "Integer" => VarType::Integer,
+            "Boolean" => VarType::Boolean,
+            "String" => VarType::String,
+            _ => return None,
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub value_reference: u32,
+    pub description: String,
+    /// As written in the XML, with the standard's defaults filled in.
+    pub causality: String,
+    pub variability: String,
+    pub initial: Option<String>,
+    pub var_type: VarType,
+    pub start: Option<String>,
+    pub unit: Option<String>,
+    pub display_unit: Option<String>,
+    pub min: Option<String>,
+    pub max: Option<String>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ModelDescription {
+    pub fmi_version: String,
+    pub model_name: String,
+    pub guid: String,
+    pub model_identifier: String,
+    /// Attributes of the `<CoSimulation>` element (capability flags).
+    pub co_simulation: BTreeMap<String, String>,
+    pub log_categories: Vec<(String, String)>,
+    pub units: Vec<String>,
+    pub display_units: Vec<String>,
+    pub default_experiment: BTreeMap<String, String>,
+    pub variables: Vec<Variable>,
+    /// 1-based indices into `variables`.
+    pub outputs: Vec<usize>,
+    pub initial_unknowns: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Error(pub String);
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Error {}
+
+fn err<T>(msg: impl Into<String>) -> Result<T, Error> {
+    Err(Error(msg.into()))
+}
+
+fn attributes(e: &BytesStart) -> Result<BTreeMap<String, String>, Error> {
+    let mut map = BTreeMap::new();
+    for attr in e.attributes() {
+        let attr = attr.map_err(|x| Error(format!("malformed attribute: {x}")))?;
+        let key = String::from_utf8_lossy(attr.key.as_ref()).into_owned();
+        let value = attr
+            .unescape_value()
+            .map_err(|x| Error(format!("attribute {key}: {x}")))?
+            .into_owned();
+        map.insert(key, value);
+    }
+    Ok(map)
+}
+
+impl ModelDescription {
+    /// Parses the source and checks its structure (see [`ModelDescription::check`]).
+    pub fn parse(xml: &str) -> Result<ModelDescription, Error> {
+        let mut md = ModelDescription::default();
+        let mut reader = Reader::from_str(xml);
+        let mut path: Vec<String> = Vec::new();
+        let mut current: Option<Variable> = None;
+        loop {
+            let event = reader.read_event().map_err(|e| {
+                Error(format!(
+                    "XML error at byte {}: {e}",
+                    reader.buffer_position()
+                ))
+            })?;
+            let (e, empty) = match &event {
+                Event::Start(e) => (e, false),
+                Event::Empty(e) => (e, true),
+                Event::End(_) => {
+                    if path.pop().as_deref() == Some("ScalarVariable") {
+                        let var = current
+                            .take()
+                            .ok_or_else(|| Error("stray </ScalarVariable>".into()))?;
+                        md.variables.push(var);
+                    }
+                    continue;
+                }
+                Event::Eof => break,
+                _ => continue,
+            };
+            let tag = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+            let attrs = attributes(e)?;
+            let get = |k: &str| attrs.get(k).cloned();
+            let parent = path.last().map(String::as_str).unwrap_or("");
+            match (parent, tag.as_str()) {
+                ("", "fmiModelDescription") => {
+                    md.fmi_version = get("fmiVersion").unwrap_or_default();
+                    md.model_name = get("modelName").unwrap_or_default();
+                    md.guid = get("guid").unwrap_or_default();
+                }
+                ("fmiModelDescription", "CoSimulation") => {
+                    md.model_identifier = get("modelIdentifier").unwrap_or_default();
+                    md.co_simulation = attrs.clone();
+                }
+                ("LogCategories", "Category") => md.log_categories.push((
+                    get("name").unwrap_or_default(),
+                    get("description").unwrap_or_default(),
+                )),
+                ("UnitDefinitions", "Unit") => md.units.push(get("name").unwrap_or_default()),
+                ("Unit", "DisplayUnit") => md.display_units.push(get("name").unwrap_or_default()),
+                ("fmiModelDescription", "DefaultExperiment") => {
+                    md.default_experiment = attrs.clone()
+                }
+                ("ModelVariables", "ScalarVariable") => {
+                    let name =
+                        get("name").ok_or_else(|| Error("a ScalarVariable has no name".into()))?;
+                    let vr = get("valueReference")
+                        .and_then(|v| v.parse::<u32>().ok())
+                        .ok_or_else(|| Error(format!("variable {name}: valueReference missing or not an unsigned integer")))?;
+                    current = Some(Variable {
+                        value_reference: vr,
+                        description: get("description").unwrap_or_default(),
+                        causality: get("causality").unwrap_or_else(|| "local".into()),
+                        variability: get("variability").unwrap_or_else(|| "continuous".into()),
+                        initial: get("initial"),
+                        var_type: VarType::Real,
+                        start: None,
+                        unit: None,
+                        display_unit: None,
+                        min: None,
+                        max: None,
+                        name,
+                    });
+                }
+                ("ScalarVariable", t) => {
+                    let var = current
+                        .as_mut()
+                        .ok_or_else(|| Error(format!("<{t}> outside a ScalarVariable")))?;
+                    var.var_type = VarType::from_tag(t).ok_or_else(|| {
+                        Error(format!(
+                            "variable {}: unsupported type element <{t}>",
+                            var.name
+                        ))
+                    })?;
+                    var.start = get("start");
+                    var.unit = get("unit");
+                    var.display_unit = get("displayUnit");
+                    var.min = get("min");
+                    var.max = get("max");
+                }
+                ("Outputs", "Unknown") | ("InitialUnknowns", "Unknown") => {
+                    let index = get("index")
+                        .and_then(|v| v.parse::<usize>().ok())
+                        .ok_or_else(|| Error(format!("an {parent} Unknown has no valid index")))?;
+                    if parent == "Outputs" {
+                        md.outputs.push(index);
+                    } else {
+                        md.initial_unknowns.push(index);
+                    }
+                }
+                _ => {}
+            }
+            if !empty {
+                path.push(tag);
+            }
+        }
+        md.check()?;
+        Ok(md)
+    }
+
+    /// The structural rules of FMI 2.0 that a hand-edited source gets wrong:
+    /// unique names and value references per type, start values where they are
+    /// required and only there, Outputs and InitialUnknowns exactly as the
+    /// standard defines them, units declared.
+    pub fn check(&self) -> Result<(), Error> {
+        if self.fmi_version != "2.0" {
+            return err(format!(
+                "fmiVersion is {:?}, expected \"2.0\"",
+                self.fmi_version
+            ));
+        }
+        if self.model_identifier.is_empty() {
+            return err("CoSimulation has no modelIdentifier");
+        }
+        let mut names = BTreeMap::new();
+        let mut refs = BTreeMap::new();
+        for v in &self.variables {
+            if names.insert(v.name.clone(), ()).is_some() {
+                return err(format!("variable name {} is used twice", v.name));
+            }
+            if let Some(other) = refs.insert((v.var_type, v.value_reference), v.name.clone()) {
+                return err(format!(
+                    "{} and {} share the {} value reference {}",
+                    other,
+                    v.name,
+                    v.var_type.name(),
+                    v.value_reference
+                ));
+            }
+            let needs_start = matches!(v.causality.as_str(), "parameter" | "input")
+                || matches!(v.initial.as_deref(), Some("exact") | Some("approx"));
+            let forbids_start = v.initial.as_deref() == Some("calculated");
+            if needs_start && v.start.is_none() {
+                return err(format!(
+                    "variable {} ({}) needs a start value",
+                    v.name, v.causality
+                ));
+            }
+            if forbids_start && v.start.is_some() {
+                return err(format!(
+                    "variable {} has initial=\"calculated\" and must not have a start value",
+                    v.name
+                ));
+            }
+            if v.var_type != VarType::Real && v.variability == "continuous" {
+                return err(format!(
+                    "variable {} is a {} and cannot be continuous",
+                    v.name,
+                    v.var_type.name()
+                ));
+            }
+            for u in v.unit.iter() {
+                if !self.units.contains(u) {
+                    return err(format!(
+                        "variable {} uses unit {u}, which UnitDefinitions does not define",
+                        v.name
+                    ));
+                }
+            }
+            for u in v.display_unit.iter() {
+                if !self.display_units.contains(u) {
+                    return err(format!(
+                        "variable {} uses display unit {u}, which UnitDefinitions does not define",
+                        v.name
+                    ));
+                }
+            }
+            if v.description.is_empty() {
+                return err(format!("variable {} has no description", v.name));
+            }
+        }
+        let expected_outputs: Vec<usize> = self.indices_where(|v| v.causality == "output");
+        if self.outputs != expected_outputs {
+            return err(format!(
+                "ModelStructure/Outputs lists {:?} but the outputs are the variables {:?}",
+                self.outputs, expected_outputs
+            ));
+        }
+        let expected_initial = self.indices_where(|v| {
+            (v.causality == "output" && v.initial.as_deref() != Some("exact"))
+                || v.causality == "calculatedParameter"
+        });
+        if self.initial_unknowns != expected_initial {
+            return err(format!(
+                "ModelStructure/InitialUnknowns lists {:?} but it must be {:?} (outputs and calculated parameters)",
+                self.initial_unknowns, expected_initial
+            ));
+        }
+        Ok(())
+    }
+
+    fn indices_where(&self, keep: impl Fn(&Variable) -> bool) -> Vec<usize> {
+        let mut out = Vec::new();
+        for (i, v) in self.variables.iter().enumerate() {
+            if keep(v) {
+                out.push(i + 1);
+            }
+        }
+        out
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// A capability flag of `<CoSimulation>`; absent means false, as in the standard.
+    pub fn capability(&self, flag: &str) -> bool {
+        self.co_simulation
+            .get(flag)
+            .map(|v| v == "true")
+            .unwrap_or(false)
+    }
+
+    /// The canonical text of the interface that the GUID hashes.
+    pub fn interface_text(&self) -> String {
+        let mut s = format!(
+            "fmi {} / {} / {}\n",
+            self.fmi_version, self.model_name, self.model_identifier
+        );
+        for v in &self.variables {
+            s.push_str(&format!(
+                "{}|{}|{}|{}|{}|{}|{}|{}\n",
+                v.name,
+                v.value_reference,
+                v.var_type.name(),
+                v.causality,
+                v.variability,
+                v.initial.as_deref().unwrap_or("-"),
+                v.start.as_deref().unwrap_or("-"),
+                v.unit.as_deref().unwrap_or("-"),
+            ));
+        }
+        s
+    }
+
+    /// Deterministic GUID: 128 bits of FNV-1a over the interface text, so two
+    /// builds of one interface agree and any change of the variable table
+    /// changes it.
+    pub fn derived_guid(&self) -> String {
+        let text = self.interface_text();
+        let hi = fnv1a64(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
+        let lo = fnv1a64(text.as_bytes(), 0x6c62_272e_07bb_0142);
+        format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            hi >> 32,
+            (hi >> 16) & 0xffff,
+            hi & 0xffff,
+            lo >> 48,
+            lo & 0xffff_ffff_ffff
+        )
+    }
+}
+
+fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
+    let mut h = basis;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The packaged modelDescription.xml: the source with its guid placeholder
+/// replaced by the derived GUID, everything else passed through unchanged.
+pub fn render(source: &str) -> Result<String, Error> {
+    let md = ModelDescription::parse(source)?;
+    if md.guid != GUID_PLACEHOLDER {
+        return err(format!(
+            "the source's guid must be the placeholder {GUID_PLACEHOLDER}, found {:?}",
+            md.guid
+        ));
+    }
+    let guid = md.derived_guid();
+    let mut reader = Reader::from_str(source);
+    let mut writer = Writer::new(Vec::new());
+    loop {
+        let event = reader
+            .read_event()
+            .map_err(|e| Error(format!("XML error: {e}")))?;
+        match event {
+            Event::Eof => break,
+            Event::Start(e) if e.name().as_ref() == b"fmiModelDescription" => {
+                let mut out = BytesStart::new("fmiModelDescription");
+                for (key, value) in attributes(&e)? {
+                    let value = if key == "guid" { guid.clone() } else { value };
+                    out.push_attribute((key.as_str(), value.as_str()));
+                }
+                writer.write_event(Event::Start(out))
+            }
+            // The source's comment explains the placeholder; the package has none.
+            Event::Comment(_) => Ok(()),
+            other => writer.write_event(other),
+        }
+        .map_err(|e| Error(format!("writing XML: {e}")))?;
+    }
+    String::from_utf8(writer.into_inner())
+        .map_err(|e| Error(format!("rendered XML is not UTF-8: {e}")))
+}
+
+/// Rust identifier for a variable name: `k_s` -> `KS`, `forceLaw` -> `ForceLaw`.
+pub fn rust_ident(name: &str) -> String {
+    let mut out = String::new();
+    for part in name.split('_') {
+        let mut chars = part.chars();
+        if let Some(c) = chars.next() {
+            out.extend(c.to_uppercase());
+            out.push_str(chars.as_str());
+        }
+    }
+    out
+}
+
+/// Generates the variable table for the FMI layer: an enum with one variant
+/// per variable, its value reference, type, causality, variability and start
+/// value, plus the GUID and the capability flags.
+pub fn generate_rust(md: &ModelDescription) -> String {
+    let mut s = String::new();
+    s.push_str("// @generated by landing-gear-md from modelDescription/modelDescription.xml: do not edit.\n\n");
+    s.push_str(&format!(
+        "pub const GUID: &str = {:?};\n",
+        md.derived_guid()
+    ));
+    s.push_str(&format!(
+        "pub const MODEL_IDENTIFIER: &str = {:?};\n",
+        md.model_identifier
+    ));
+    for (flag, value) in &md.co_simulation {
+        if value == "true" || value == "false" {
+            s.push_str(&format!(
+                "pub const {}: bool = {};\n",
+                const_ident(flag),
+                value
+            ));
+        }
+    }
+    s.push_str(&format!(
+        "pub const MAX_OUTPUT_DERIVATIVE_ORDER: u32 = {};\n",
+        md.co_simulation
+            .get("maxOutputDerivativeOrder")
+            .map(String::as_str)
+            .unwrap_or("0")
+    ));
+    s.push_str("pub const LOG_CATEGORIES: &[&str] = &[");
+    for (name, _) in &md.log_categories {
+        s.push_str(&format!("{name:?}, "));
+    }
+    s.push_str("];\n\n");
+    s.push_str("#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]\npub enum Var {\n");
+    for v in &md.variables {
+        s.push_str(&format!(
+            "    /// {} ({}, {})\n    {},\n",
+            v.description,
+            v.causality,
+            v.variability,
+            rust_ident(&v.name)
+        ));
+    }
+    s.push_str("}\n\n");
+    s.push_str("pub const VARIABLES: &[VarInfo] = &[\n");
+    for v in &md.variables {
+        let start = match (&v.start, v.var_type) {
+            (None, _) => "Start::None".to_string(),
+            (Some(x), VarType::Real) => format!("Start::Real({})", float_literal(x)),
+            (Some(x), VarType::Integer) => format!("Start::Integer({x})"),
+            (Some(x), VarType::Boolean) => format!("Start::Boolean({})", x == "true" || x == "1"),
+            (Some(x), VarType::String) => format!("Start::String({x:?})"),
+        };
+        s.push_str(&format!(
+            "    VarInfo {{ var: Var::{}, name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{}, variability: Variability::{}, start: {} }},\n",
+            rust_ident(&v.name),
+            v.name,
+            v.value_reference,
+            v.var_type.name(),
+            rust_ident(&v.causality),
+            rust_ident(&v.variability),
+            start
+        ));
+    }
+    s.push_str("];\n");
+    s
+}
+
+fn const_ident(flag: &str) -> String {
+    // A word starts at an upper-case letter after a lower-case one, so
+    // "FMUstate" stays one word.
+    let mut out = String::new();
+    let mut prev_lower = false;
+    for c in flag.chars() {
+        if c.is_uppercase() && prev_lower {
+            out.push('_');
+        }
+        prev_lower = c.is_lowercase();
+        out.extend(c.to_uppercase());
+    }
+    out
+}
+
+fn float_literal(x: &str) -> String {
+    if x.contains(['.', 'e', 'E']) {
+        format!("{x}_f64")
+    } else {
+        format!("{x}.0_f64")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SOURCE: &str = include_str!("../../../modelDescription/modelDescription.xml");
+
+    #[test]
+    fn the_source_parses_and_passes_the_structure_checks() {
+        let md = ModelDescription::parse(SOURCE).unwrap();
+        assert_eq!(md.model_identifier, "FourBarLandingGear");
+        assert_eq!(md.variables.len(), 20);
+        for cat in ["logStatusWarning", "logStatusError", "logAll"] {
+            assert!(md.log_categories.iter().any(|(n, _)| n == cat), "{cat}");
+        }
+    }
+
+    #[test]
+    fn guid_is_deterministic_and_follows_the_interface() {
+        let md = ModelDescription::parse(SOURCE).unwrap();
+        let g = md.derived_guid();
+        assert_eq!(g, ModelDescription::parse(SOURCE).unwrap().derived_guid());
+        assert_eq!(g.len(), 38);
+        let changed = SOURCE.replace("start=\"0.24\"", "start=\"0.25\"");
+        assert_ne!(g, ModelDescription::parse(&changed).unwrap().derived_guid());
+        let renamed = SOURCE.replace("name=\"stiffness\"", "name=\"tangentStiffness\"");
+        assert_ne!(g, ModelDescription::parse(&renamed).unwrap().derived_guid());
+    }
+
+    #[test]
+    fn render_fills_in_the_guid_and_keeps_everything_else() {
+        let out = render(SOURCE).unwrap();
+        let md = ModelDescription::parse(&out).unwrap();
+        let src = ModelDescription::parse(SOURCE).unwrap();
+        assert_eq!(md.guid, src.derived_guid());
+        assert_eq!(md.variables, src.variables);
+        assert!(!out.contains(GUID_PLACEHOLDER));
+    }
+
+    #[test]
+    fn structure_errors_are_explained() {
+        let missing_output =
+            SOURCE.replace("<Unknown index=\"20\"/>\n    </Outputs>", "</Outputs>");
+        let e = ModelDescription::parse(&missing_output).unwrap_err();
+        assert!(e.0.contains("Outputs"), "{e}");
+        let dup = SOURCE.replace("valueReference=\"2\"", "valueReference=\"1\"");
+        assert!(ModelDescription::parse(&dup)
+            .unwrap_err()
+            .0
+            .contains("share the Real value reference 1"));
+        let no_start = SOURCE.replace(
+            "<Real unit=\"kg\" min=\"0\" start=\"40\"/>",
+            "<Real unit=\"kg\" min=\"0\"/>",
+        );
+        assert!(ModelDescription::parse(&no_start)
+            .unwrap_err()
+            .0
+            .contains("mass (input) needs a start value"));
+        let bad_unit = SOURCE.replace(
+            "<Real unit=\"N/m\" start=\"100000\"/>",
+            "<Real unit=\"lbf/in\" start=\"100000\"/>",
+        );
+        assert!(ModelDescription::parse(&bad_unit)
+            .unwrap_err()
+            .0
+            .contains("lbf/in"));
+    }
+
+    #[test]
+    fn identifiers() {
+        assert_eq!(rust_ident("k_s"), "KS");
+        assert_eq!(rust_ident("forceLaw"), "ForceLaw");
+        assert_eq!(rust_ident("L0"), "L0");
+        assert_eq!(rust_ident("calculatedParameter"), "CalculatedParameter");
+        assert_eq!(
+            const_ident("canGetAndSetFMUstate"),
+            "CAN_GET_AND_SET_FMUSTATE"
+        );
+    }
+}

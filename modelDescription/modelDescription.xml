@@ -1,0 +1,126 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Source of the FMU's modelDescription.xml. crates/fmi generates its variable
+  table (value references, types, start values, capability flags) from this
+  file, and the packaging step replaces the guid placeholder with a hash of
+  the variable table, so the code and the XML cannot disagree.
+-->
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="FourBarLandingGear"
+  guid="{@GUID@}"
+  description="Static load-deflection behaviour of a UAV landing gear built on a four-bar linkage with a coil spring (Son, Adipta and Bur, Int. J. Technology 10(8), 2019)"
+  author="fourbar-landing-gear developers"
+  version="0.1.0"
+  generationTool="fourbar-landing-gear packaging (build.rs)"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+
+  <CoSimulation
+    modelIdentifier="FourBarLandingGear"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="false"
+    canSerializeFMUstate="false"
+    providesDirectionalDerivative="false"/>
+
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+  </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings: a load outside the stable range (overload), clamped configurations"/>
+    <Category name="logStatusError" description="Errors: invalid parameters or inputs, illegal call sequences, bad arguments"/>
+    <Category name="logStatusFatal" description="Fatal errors: an internal failure (a caught panic); the instance is unusable"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logAll" description="Everything above"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.01"/>
+
+  <ModelVariables>
+    <!-- 1 --><ScalarVariable name="a" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Length of links DE and BF">
+      <Real unit="m" start="0.2"/></ScalarVariable>
+    <!-- 2 --><ScalarVariable name="b" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Length of links BC and AD (must exceed a/2)">
+      <Real unit="m" start="0.3"/></ScalarVariable>
+    <!-- 3 --><ScalarVariable name="L0" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Free length of the coil spring DB (between b - a/2 and b + a/2)">
+      <Real unit="m" start="0.24"/></ScalarVariable>
+    <!-- 4 --><ScalarVariable name="k_s" valueReference="4" causality="parameter" variability="tunable" initial="exact" description="Spring constant of the coil spring">
+      <Real unit="N/m" start="100000"/></ScalarVariable>
+    <!-- 5 --><ScalarVariable name="g" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration acting on the supported mass">
+      <Real unit="m/s2" start="9.81"/></ScalarVariable>
+    <!-- 6 --><ScalarVariable name="forceLaw" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Load law: 1 exact (virtual work, default), 2 the paper's eq. 8 (half the exact load for b = 1.5 a)">
+      <Integer min="1" max="2" start="1"/></ScalarVariable>
+    <!-- 7 --><ScalarVariable name="mass" valueReference="7" causality="input" variability="continuous" description="Supported mass (must not be negative)">
+      <Real unit="kg" min="0" start="40"/></ScalarVariable>
+    <!-- 8 --><ScalarVariable name="load" valueReference="8" causality="input" variability="continuous" description="Extra vertical load, positive downwards (compressing); total W = mass*g + load">
+      <Real unit="N" start="0"/></ScalarVariable>
+    <!-- 9 --><ScalarVariable name="verticalLoad" valueReference="9" causality="output" variability="continuous" initial="calculated" description="Total vertical load W = mass*g + load applied between the pins E and F">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 10 --><ScalarVariable name="deflection" valueReference="10" causality="output" variability="continuous" initial="calculated" description="Deflection from the unloaded state: height(unloaded) - height">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 11 --><ScalarVariable name="height" valueReference="11" causality="output" variability="continuous" initial="calculated" description="Mechanism height h: the pin distance |EF| (forceLaw 1) or X_m of eq. 6 (forceLaw 2)">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 12 --><ScalarVariable name="alpha" valueReference="12" causality="output" variability="continuous" initial="calculated" description="Angle of links DE and BF to the horizontal">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 13 --><ScalarVariable name="beta" valueReference="13" causality="output" variability="continuous" initial="calculated" description="Angle of links BC and AD: 180 deg - alpha">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 14 --><ScalarVariable name="theta3" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Inclination of the spring DB: alpha - theta4 (eq. 5)">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 15 --><ScalarVariable name="theta4" valueReference="15" causality="output" variability="continuous" initial="calculated" description="Angle DBC between the spring and link BC (eq. 4)">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 16 --><ScalarVariable name="springLength" valueReference="16" causality="output" variability="continuous" initial="calculated" description="Spring length L = |DB| (eq. 2)">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 17 --><ScalarVariable name="springForce" valueReference="17" causality="output" variability="continuous" initial="calculated" description="Spring tension k_s (L - L0)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 18 --><ScalarVariable name="stiffness" valueReference="18" causality="output" variability="continuous" initial="calculated" description="Tangent stiffness dW/dx of the gear at the current load">
+      <Real unit="N/m"/></ScalarVariable>
+    <!-- 19 --><ScalarVariable name="capacity" valueReference="19" causality="calculatedParameter" variability="tunable" initial="calculated" description="Load capacity: the snap-through peak load, past which there is no static equilibrium">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 20 --><ScalarVariable name="overloaded" valueReference="20" causality="output" variability="discrete" initial="calculated" description="True when W is outside the stable range (above capacity, or a pull beyond full extension); outputs then hold the limiting configuration">
+      <Boolean/></ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="9" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="10" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="11" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="12" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="13" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="14" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="15" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="16" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="17" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="18" dependencies="7 8" dependenciesKind="dependent dependent"/>
+      <Unknown index="20"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

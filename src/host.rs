@@ -1,0 +1,356 @@
+//! A minimal FMI 2.0 Co-Simulation importer: unzips a `.fmu`, loads its
+//! shared object with `dlopen` and calls it through the C API, the way
+//! fmpy or a co-simulation master does. Used by the main job, the tests of
+//! the packaged binary and the benchmarks.
+#![allow(non_snake_case, non_camel_case_types)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+pub type Status = c_uint;
+pub const OK: Status = 0;
+pub const WARNING: Status = 1;
+pub const DISCARD: Status = 2;
+pub const ERROR: Status = 3;
+pub const FATAL: Status = 4;
+
+pub fn status_name(s: Status) -> &'static str {
+    match s {
+        OK => "fmi2OK",
+        WARNING => "fmi2Warning",
+        DISCARD => "fmi2Discard",
+        ERROR => "fmi2Error",
+        FATAL => "fmi2Fatal",
+        _ => "fmi2Pending",
+    }
+}
+
+type Component = *mut c_void;
+/// The logger as we define it: without the variadic tail. The FMU passes
+/// no variadic arguments (its messages have no conversions), and on the
+/// C ABIs we target a variadic call to a non-variadic function is sound.
+type Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, Status, *const c_char, *const c_char);
+
+#[repr(C)]
+pub struct CallbackFunctions {
+    logger: Option<Logger>,
+    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: Option<unsafe extern "C" fn(*mut c_void, Status)>,
+    component_environment: *mut c_void,
+}
+
+/// One message the FMU sent to the logger, as the host prints it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogMessage {
+    pub instance: String,
+    pub status: Status,
+    pub category: String,
+    /// The format string as received (a literal '%' arrives as "%%").
+    pub raw: String,
+}
+
+impl LogMessage {
+    /// The message as printf would print it: the FMU sends no arguments, so
+    /// only "%%" needs resolving.
+    pub fn text(&self) -> String {
+        self.raw.replace("%%", "%")
+    }
+}
+
+unsafe extern "C" fn record_message(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    // SAFETY: env is the Mutex that Slave owns for as long as the instance lives.
+    let log = unsafe { &*(env as *const Mutex<Vec<LogMessage>>) };
+    let entry = LogMessage {
+        instance: text(instance),
+        status,
+        category: text(category),
+        raw: text(message),
+    };
+    if std::env::var_os("FMU_HOST_ECHO").is_some() {
+        eprintln!(
+            "[{}] {} {}: {}",
+            entry.category,
+            status_name(status),
+            entry.instance,
+            entry.text()
+        );
+    }
+    if let Ok(mut log) = log.lock() {
+        log.push(entry);
+    }
+}
+
+macro_rules! functions {
+    ($($name:ident : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        /// Entry points of the shared object.
+        #[allow(dead_code)]
+        pub struct Functions { $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)* }
+        impl Functions {
+            unsafe fn load(handle: *mut c_void) -> Result<Functions, String> {
+                Ok(Functions { $($name: {
+                    let symbol = CString::new(stringify!($name)).expect("no NUL in a symbol name");
+                    let p = unsafe { libc::dlsym(handle, symbol.as_ptr()) };
+                    if p.is_null() { return Err(format!("the FMU does not export {}", stringify!($name))); }
+                    unsafe { std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($arg),*) $(-> $ret)?>(p) }
+                },)* })
+            }
+        }
+    };
+}
+
+functions! {
+    fmi2GetTypesPlatform: fn() -> *const c_char;
+    fmi2GetVersion: fn() -> *const c_char;
+    fmi2SetDebugLogging: fn(Component, c_int, usize, *const *const c_char) -> Status;
+    fmi2Instantiate: fn(*const c_char, c_uint, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
+    fmi2FreeInstance: fn(Component);
+    fmi2SetupExperiment: fn(Component, c_int, f64, f64, c_int, f64) -> Status;
+    fmi2EnterInitializationMode: fn(Component) -> Status;
+    fmi2ExitInitializationMode: fn(Component) -> Status;
+    fmi2Terminate: fn(Component) -> Status;
+    fmi2Reset: fn(Component) -> Status;
+    fmi2GetReal: fn(Component, *const c_uint, usize, *mut f64) -> Status;
+    fmi2GetInteger: fn(Component, *const c_uint, usize, *mut c_int) -> Status;
+    fmi2GetBoolean: fn(Component, *const c_uint, usize, *mut c_int) -> Status;
+    fmi2SetReal: fn(Component, *const c_uint, usize, *const f64) -> Status;
+    fmi2SetInteger: fn(Component, *const c_uint, usize, *const c_int) -> Status;
+    fmi2DoStep: fn(Component, f64, f64, c_int) -> Status;
+}
+
+/// A loaded FMU: its unpacked folder, modelDescription and entry points.
+pub struct Fmu {
+    dir: PathBuf,
+    handle: *mut c_void,
+    pub functions: Functions,
+    pub model_description: String,
+    pub guid: String,
+}
+
+// SAFETY: the library handle and function pointers may be used from any
+// thread; instances are not shared (Slave is not Sync).
+unsafe impl Send for Fmu {}
+unsafe impl Sync for Fmu {}
+
+impl Fmu {
+    /// Unpacks `path` into a fresh temporary folder and loads its binary.
+    pub fn load(path: &Path) -> Result<Fmu, String> {
+        let file = std::fs::File::open(path)
+            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+        let mut archive = zip::ZipArchive::new(file)
+            .map_err(|e| format!("{} is not a zip archive: {e}", path.display()))?;
+        static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("fourbar-fmu-{}-{n}", std::process::id()));
+        archive
+            .extract(&dir)
+            .map_err(|e| format!("cannot unpack {}: {e}", path.display()))?;
+        let mut model_description = String::new();
+        std::fs::File::open(dir.join("modelDescription.xml"))
+            .and_then(|mut f| f.read_to_string(&mut model_description))
+            .map_err(|e| format!("the FMU has no readable modelDescription.xml: {e}"))?;
+        let guid =
+            attribute(&model_description, "guid").ok_or("modelDescription.xml has no guid")?;
+        let id = attribute(&model_description, "modelIdentifier")
+            .ok_or("modelDescription.xml has no modelIdentifier")?;
+        let so = dir.join("binaries/linux64").join(format!("{id}.so"));
+        let c_path = CString::new(so.to_string_lossy().as_bytes()).map_err(|_| "path with NUL")?;
+        // RTLD_LOCAL: two FMUs with the same symbol names can live side by side.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            let reason = unsafe { CStr::from_ptr(libc::dlerror()) }
+                .to_string_lossy()
+                .into_owned();
+            return Err(format!("cannot load {}: {reason}", so.display()));
+        }
+        let functions = unsafe { Functions::load(handle) }?;
+        Ok(Fmu {
+            dir,
+            handle,
+            functions,
+            model_description,
+            guid,
+        })
+    }
+
+    /// The value reference of the variable `name` in the modelDescription.
+    pub fn value_reference(&self, name: &str) -> Option<u32> {
+        let start = self.model_description.find(&format!("name=\"{name}\""))?;
+        let rest = &self.model_description[start..];
+        let end = rest.find('>')?;
+        attribute(&rest[..end], "valueReference")?.parse().ok()
+    }
+
+    pub fn vr(&self, name: &str) -> u32 {
+        self.value_reference(name)
+            .unwrap_or_else(|| panic!("the FMU has no variable {name}"))
+    }
+
+    pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Slave<'_>, Vec<LogMessage>> {
+        self.instantiate_with(name, &self.guid.clone(), 1, logging_on)
+    }
+
+    /// fmi2Instantiate with any GUID and fmuType, for tests of its checks.
+    pub fn instantiate_with(
+        &self,
+        name: &str,
+        guid: &str,
+        fmu_type: c_uint,
+        logging_on: bool,
+    ) -> Result<Slave<'_>, Vec<LogMessage>> {
+        let log: Box<Mutex<Vec<LogMessage>>> = Box::default();
+        let callbacks = Box::new(CallbackFunctions {
+            logger: Some(record_message),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*log as *const Mutex<Vec<LogMessage>> as *mut c_void,
+        });
+        let name = CString::new(name).map_err(|_| Vec::new())?;
+        let guid = CString::new(guid).map_err(|_| Vec::new())?;
+        let resources = CString::new(format!("file://{}/resources", self.dir.display()))
+            .map_err(|_| Vec::new())?;
+        let c = unsafe {
+            (self.functions.fmi2Instantiate)(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                resources.as_ptr(),
+                &*callbacks,
+                0,
+                c_int::from(logging_on),
+            )
+        };
+        if c.is_null() {
+            return Err(log.lock().map(|l| l.clone()).unwrap_or_default());
+        }
+        Ok(Slave {
+            fmu: self,
+            c,
+            log,
+            _callbacks: callbacks,
+        })
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { libc::dlclose(self.handle) };
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn attribute(xml: &str, name: &str) -> Option<String> {
+    let key = format!(" {name}=\"");
+    let start = xml.find(&key)? + key.len();
+    let end = xml[start..].find('"')?;
+    Some(xml[start..start + end].to_string())
+}
+
+/// One instance of the FMU.
+pub struct Slave<'a> {
+    pub fmu: &'a Fmu,
+    pub c: Component,
+    log: Box<Mutex<Vec<LogMessage>>>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl Slave<'_> {
+    pub fn f(&self) -> &Functions {
+        &self.fmu.functions
+    }
+
+    /// Messages logged so far, and forgets them.
+    pub fn take_log(&self) -> Vec<LogMessage> {
+        self.log
+            .lock()
+            .map(|mut l| std::mem::take(&mut *l))
+            .unwrap_or_default()
+    }
+
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> Status {
+        unsafe {
+            (self.f().fmi2SetupExperiment)(
+                self.c,
+                0,
+                0.0,
+                start,
+                c_int::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    pub fn enter_init(&self) -> Status {
+        unsafe { (self.f().fmi2EnterInitializationMode)(self.c) }
+    }
+
+    pub fn exit_init(&self) -> Status {
+        unsafe { (self.f().fmi2ExitInitializationMode)(self.c) }
+    }
+
+    /// SetupExperiment, Enter and Exit initialization: the worst status.
+    pub fn initialize(&self) -> Status {
+        self.setup(0.0, None)
+            .max(self.enter_init())
+            .max(self.exit_init())
+    }
+
+    pub fn set_real(&self, vr: &[u32], values: &[f64]) -> Status {
+        assert_eq!(vr.len(), values.len());
+        unsafe { (self.f().fmi2SetReal)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
+    }
+
+    pub fn get_real(&self, vr: &[u32], values: &mut [f64]) -> Status {
+        assert_eq!(vr.len(), values.len());
+        unsafe { (self.f().fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
+    }
+
+    pub fn set_integer(&self, vr: &[u32], values: &[i32]) -> Status {
+        unsafe { (self.f().fmi2SetInteger)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
+    }
+
+    pub fn get_boolean(&self, vr: &[u32], values: &mut [c_int]) -> Status {
+        unsafe { (self.f().fmi2GetBoolean)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
+    }
+
+    pub fn real(&self, name: &str) -> (Status, f64) {
+        let mut v = [f64::NAN];
+        let s = self.get_real(&[self.fmu.vr(name)], &mut v);
+        (s, v[0])
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> Status {
+        unsafe { (self.f().fmi2DoStep)(self.c, t, h, 1) }
+    }
+
+    pub fn reset(&self) -> Status {
+        unsafe { (self.f().fmi2Reset)(self.c) }
+    }
+
+    pub fn terminate(&self) -> Status {
+        unsafe { (self.f().fmi2Terminate)(self.c) }
+    }
+}
+
+impl Drop for Slave<'_> {
+    fn drop(&mut self) {
+        unsafe { (self.f().fmi2FreeInstance)(self.c) };
+    }
+}
