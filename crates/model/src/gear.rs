@@ -396,3 +396,9 @@ fn find_peak(geo: &Geometry, alpha0: f64) -> f64 {
     }
     hi
 }
+#[cfg(test)]
+impl Gear {
+    pub(crate) fn predictor_for_tests(&self) -> &Predictor {
+        &self.predictor
+    }
+}

@@ -4,10 +4,14 @@
 //! stable branch, including the peak, where `W(u)` has a maximum and `u(W)` a square-root
 //! branch point. A piecewise cubic Hermite fit of `u(s)` lands close enough that one Newton step
 //! reaches the solver tolerance. The table is in `W / k_s`, so it does not depend on k_s.
+//!
+//! Nodes are uniform in the spring length L, not in u: W carries a `1/L` term, which is very
+//! curved near full extension when b is close to a/2 (L -> b - a/2 small); `du = L dL / (ab)`
+//! packs the nodes there.
 
 use crate::geometry::{Eval, Geometry};
 
-/// Intervals of the table, uniform in u from alpha = 90 deg to the peak.
+/// Intervals of the table, uniform in L from alpha = 90 deg to the peak.
 const INTERVALS: usize = 32;
 const NODES: usize = INTERVALS + 1;
 
@@ -76,10 +80,18 @@ impl Predictor {
         table
     }
 
-    /// Evaluation at `u = frac * u_peak`, with sin^2 formed without cancellation near alpha = 0.
+    /// Evaluation at `L = bm + frac (L_peak - bm)`, with sin^2 formed without cancellation
+    /// near alpha = 0.
     fn eval_at(&self, geo: &Geometry, frac: f64) -> Eval {
-        let c2 = self.c2_peak * frac;
-        let s2 = self.s2_peak + self.c2_peak * (1.0 - frac);
+        let bm = geo.bm;
+        let l_peak = geo.spring_length(self.c2_peak, self.s2_peak);
+        let l = bm + frac * (l_peak - bm);
+        let c2 = if frac >= 1.0 {
+            self.c2_peak
+        } else {
+            ((l - bm) * (l + bm) / (2.0 * geo.ab)).clamp(0.0, self.c2_peak)
+        };
+        let s2 = self.s2_peak + (self.c2_peak - c2);
         geo.eval_trig(c2, s2, s2.sqrt())
     }
 
@@ -125,5 +137,46 @@ impl Predictor {
     pub fn guess_trig(&self, w: f64) -> (f64, f64) {
         let u = self.guess_u(w);
         (u, self.s2_peak + (self.c2_peak - u))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::params::{ForceLaw, Params};
+    use crate::Gear;
+
+    #[test]
+    fn guesses_are_within_the_measured_tolerance() {
+        for (a, b, l0) in [
+            (0.2, 0.3, 0.24),
+            (0.2, 0.106, 0.1),
+            (0.1, 0.29, 0.3),
+            (1.0, 0.6, 0.2),
+        ] {
+            for law in [ForceLaw::Exact, ForceLaw::Paper] {
+                let p = Params {
+                    a,
+                    b,
+                    l0,
+                    k_s: 1.0,
+                    law,
+                };
+                let g = Gear::new(p).unwrap();
+                let t = g.predictor_for_tests();
+                // One Newton step from the guess must reach ~1e-13: tight for usual shapes.
+                let limit = if b > 0.75 * a { 2e-6 } else { 1e-4 };
+                assert!(t.tolerance < limit, "{p:?} {}", t.tolerance);
+                if p.a == 0.2 && p.b == 0.3 {
+                    assert!(t.tolerance < 1e-7);
+                }
+                for i in 0..=997 {
+                    let alpha = g.alpha_peak()
+                        + (std::f64::consts::FRAC_PI_2 - g.alpha_peak()) * f64::from(i) / 997.0;
+                    let c = alpha.cos();
+                    let guess = t.guess_u(g.load_at(alpha));
+                    assert!((guess - c * c).abs() <= t.tolerance, "{p:?} {alpha}");
+                }
+            }
+        }
     }
 }
