@@ -45,22 +45,39 @@ fn main() -> ExitCode {
 fn main_job(path: &Path) -> Result<(), String> {
     let fmu = Fmu::load(path)?;
     println!("FMU: {}  (GUID {})", path.display(), fmu.guid);
-    let slave = fmu.instantiate("gear", false).map_err(|log| format!("fmi2Instantiate failed: {log:?}"))?;
+    let slave = fmu
+        .instantiate("gear", false)
+        .map_err(|log| format!("fmi2Instantiate failed: {log:?}"))?;
     let status = slave.initialize();
     if status > host::WARNING {
-        return Err(format!("initialization returned {}: {:?}", host::status_name(status), slave.take_log()));
+        return Err(format!(
+            "initialization returned {}: {:?}",
+            host::status_name(status),
+            slave.take_log()
+        ));
     }
     let vr: Vec<u32> = OUTPUTS.iter().map(|n| fmu.vr(n)).collect();
     let (_, capacity) = slave.real("capacity");
     let (_, mass) = slave.real("mass");
     let (_, g) = slave.real("g");
     let weight = mass * g;
-    println!("Nominal gear (Table 1): a = 0.2 m, b = 0.3 m, L0 = 0.24 m, k_s = 1e5 N/m, exact load law");
+    println!(
+        "Nominal gear (Table 1): a = 0.2 m, b = 0.3 m, L0 = 0.24 m, k_s = 1e5 N/m, exact load law"
+    );
     println!("Supported mass {mass} kg: W = {weight:.3} N; capacity (snap-through peak) {capacity:.3} N\n");
 
     println!(
         "{:>8} {:>11} {:>11} {:>10} {:>9} {:>9} {:>9} {:>10} {:>11} {:>12}  overloaded",
-        "t [s]", "W [N]", "x [mm]", "h [mm]", "beta[deg]", "th3[deg]", "th4[deg]", "L [mm]", "F_s [N]", "k_t [N/m]"
+        "t [s]",
+        "W [N]",
+        "x [mm]",
+        "h [mm]",
+        "beta[deg]",
+        "th3[deg]",
+        "th4[deg]",
+        "L [mm]",
+        "F_s [N]",
+        "k_t [N/m]"
     );
     let load_vr = [fmu.vr("load")];
     let overloaded_vr = [fmu.vr("overloaded")];
@@ -70,7 +87,9 @@ fn main_job(path: &Path) -> Result<(), String> {
     let row = |slave: &host::Slave, t: f64, status: u32| -> Result<(), String> {
         let mut y = [0.0; OUTPUTS.len()];
         let mut flag = [0];
-        let s = slave.get_real(&vr, &mut y).max(slave.get_boolean(&overloaded_vr, &mut flag));
+        let s = slave
+            .get_real(&vr, &mut y)
+            .max(slave.get_boolean(&overloaded_vr, &mut flag));
         if s > host::WARNING {
             return Err(format!("fmi2GetReal returned {}", host::status_name(s)));
         }
@@ -93,17 +112,27 @@ fn main_job(path: &Path) -> Result<(), String> {
     row(&slave, t, status)?;
     // Extra load from 0 to capacity - m g, then one step beyond the peak.
     for i in 1..=steps + 1 {
-        let extra = (capacity - weight) * (i as f64 / steps as f64).min(1.0) + if i > steps { 0.05 * capacity } else { 0.0 };
+        let extra = (capacity - weight) * (i as f64 / steps as f64).min(1.0)
+            + if i > steps { 0.05 * capacity } else { 0.0 };
         slave.set_real(&load_vr, &[extra]);
         let s = slave.do_step(t, h);
         t += h;
         if s > host::WARNING {
-            return Err(format!("fmi2DoStep returned {}: {:?}", host::status_name(s), slave.take_log()));
+            return Err(format!(
+                "fmi2DoStep returned {}: {:?}",
+                host::status_name(s),
+                slave.take_log()
+            ));
         }
         row(&slave, t, s)?;
     }
     for m in slave.take_log() {
-        println!("\nFMU log [{}] {}: {}", m.category, host::status_name(m.status), m.text());
+        println!(
+            "\nFMU log [{}] {}: {}",
+            m.category,
+            host::status_name(m.status),
+            m.text()
+        );
     }
     slave.terminate();
     Ok(())
@@ -114,13 +143,17 @@ fn reference(args: &[String]) -> Result<(), String> {
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
-        let x: f64 = value.parse().map_err(|_| format!("{flag} {value}: not a number"))?;
+        let x: f64 = value
+            .parse()
+            .map_err(|_| format!("{flag} {value}: not a number"))?;
         match flag.as_str() {
             "--a" => params.a = x,
             "--b" => params.b = x,
             "--L0" => params.l0 = x,
             "--k_s" => params.k_s = x,
-            "--forceLaw" => params.law = ForceLaw::from_code(x as i32).ok_or("--forceLaw must be 1 or 2")?,
+            "--forceLaw" => {
+                params.law = ForceLaw::from_code(x as i32).ok_or("--forceLaw must be 1 or 2")?
+            }
             _ => return Err(format!("unknown option {flag}")),
         }
     }
@@ -135,7 +168,18 @@ fn reference(args: &[String]) -> Result<(), String> {
         let w: f64 = line.parse().map_err(|_| format!("not a load: {line}"))?;
         let sol = gear.solve(w, None).map_err(|e| e.to_string())?;
         let s = &sol.state;
-        let values = [w, s.deflection, s.height, s.alpha, s.beta, s.theta3, s.theta4, s.spring_length, s.spring_force, s.stiffness];
+        let values = [
+            w,
+            s.deflection,
+            s.height,
+            s.alpha,
+            s.beta,
+            s.theta3,
+            s.theta4,
+            s.spring_length,
+            s.spring_force,
+            s.stiffness,
+        ];
         let mut out: Vec<String> = values.iter().map(|v| format!("{v:.17e}")).collect();
         out.push(u8::from(sol.overloaded.is_some()).to_string());
         out.push(format!("{:.17e}", gear.capacity()));

@@ -780,3 +780,77 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
 ) -> fmi2Status {
     model_exchange(c, "fmi2GetNominalsOfContinuousStates")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    unsafe extern "C" fn record(
+        env: *mut std::ffi::c_void,
+        _: fmi2String,
+        status: fmi2Status,
+        _: fmi2String,
+        message: fmi2String,
+    ) {
+        let log = unsafe { &*(env as *const Mutex<Vec<(fmi2Status, String)>>) };
+        let text = unsafe { CStr::from_ptr(message) }
+            .to_string_lossy()
+            .into_owned();
+        log.lock().unwrap().push((status, text));
+    }
+
+    #[test]
+    fn a_panic_is_caught_reported_as_fatal_and_the_instance_refuses_further_work() {
+        type Plain = unsafe extern "C" fn(
+            *mut std::ffi::c_void,
+            fmi2String,
+            fmi2Status,
+            fmi2String,
+            fmi2String,
+        );
+        type Variadic = unsafe extern "C" fn(
+            *mut std::ffi::c_void,
+            fmi2String,
+            fmi2Status,
+            fmi2String,
+            fmi2String,
+            ...
+        );
+        let log: Mutex<Vec<(fmi2Status, String)>> = Mutex::default();
+        let cb = fmi2CallbackFunctions {
+            logger: Some(unsafe { std::mem::transmute::<Plain, Variadic>(record) }),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &log as *const _ as *mut std::ffi::c_void,
+        };
+        let guid = std::ffi::CString::new(GUID).unwrap();
+        let c = unsafe {
+            fmi2Instantiate(
+                c"p".as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                ptr::null(),
+                &cb,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null());
+        let status = run(c, Call::SetupExperiment, |_| panic!("boom at 100%"));
+        assert_eq!(status, fmi2Fatal);
+        let (s, m) = log.lock().unwrap().pop().unwrap();
+        assert_eq!(s, fmi2Fatal);
+        assert!(
+            m.contains("internal error") && m.contains("boom at 100%%"),
+            "{m}"
+        );
+        assert_eq!(
+            unsafe { fmi2Reset(c) },
+            fmi2Error,
+            "nothing but fmi2FreeInstance after fmi2Fatal"
+        );
+        unsafe { fmi2FreeInstance(c) };
+    }
+}

@@ -381,7 +381,7 @@ impl Instance {
                     info.name
                 )),
             },
-            _ => error(format!("{} is a {} and cannot be set", info.name, causality_name(info.causality))),
+            _ => error(format!("{} is {} and cannot be set", info.name, causality_name(info.causality))),
         }
     }
 
@@ -507,11 +507,11 @@ fn kind_name(kind: fmi2StatusKind) -> String {
 
 fn causality_name(c: Causality) -> &'static str {
     match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculated parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local variable",
-        Causality::Independent => "independent variable",
+        Causality::Parameter => "a parameter",
+        Causality::CalculatedParameter => "a calculated parameter",
+        Causality::Input => "an input",
+        Causality::Output => "an output",
+        Causality::Local => "a local variable",
+        Causality::Independent => "the independent variable",
     }
 }

@@ -2,8 +2,8 @@
 //! functions are those of the standard header, as bound by `fmi-sys`: a
 //! mismatch in any argument or return type fails to compile.
 use fmi_sys::fmi2 as sys;
-use FourBarLandingGear::{export, types as ours};
 use std::mem::{align_of, offset_of, size_of};
+use FourBarLandingGear::{export, types as ours};
 
 /// Type equality, checked by the compiler.
 fn same<T>(_: &T, _: &T) {}
@@ -55,7 +55,8 @@ fn every_exported_function_has_the_header_signature() {
     let _: sys::fmi2GetDerivativesTYPE = Some(export::fmi2GetDerivatives);
     let _: sys::fmi2GetEventIndicatorsTYPE = Some(export::fmi2GetEventIndicators);
     let _: sys::fmi2GetContinuousStatesTYPE = Some(export::fmi2GetContinuousStates);
-    let _: sys::fmi2GetNominalsOfContinuousStatesTYPE = Some(export::fmi2GetNominalsOfContinuousStates);
+    let _: sys::fmi2GetNominalsOfContinuousStatesTYPE =
+        Some(export::fmi2GetNominalsOfContinuousStates);
     let _: sys::fmi2SetRealInputDerivativesTYPE = Some(export::fmi2SetRealInputDerivatives);
     let _: sys::fmi2GetRealOutputDerivativesTYPE = Some(export::fmi2GetRealOutputDerivatives);
     let _: sys::fmi2DoStepTYPE = Some(export::fmi2DoStep);
@@ -68,11 +69,59 @@ fn every_exported_function_has_the_header_signature() {
 }
 
 /// The names above are exactly the functions the header declares.
-pub const EXPORTED: [&str; 44] = ["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative", "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus"];
+pub const EXPORTED: [&str; 44] = [
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
 
 #[test]
 fn the_list_is_the_header_and_has_44_functions() {
-    let header = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fmi2Functions.symbols"));
+    let header = include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fmi2Functions.symbols"
+    ));
     let mut declared: Vec<&str> = header.split_whitespace().collect();
     let mut ours: Vec<&str> = EXPORTED.to_vec();
     declared.sort();
@@ -83,12 +132,30 @@ fn the_list_is_the_header_and_has_44_functions() {
 
 #[test]
 fn callback_struct_and_event_info_have_the_header_layout() {
-    assert_eq!(size_of::<ours::fmi2CallbackFunctions>(), size_of::<sys::fmi2CallbackFunctions>());
-    assert_eq!(align_of::<ours::fmi2CallbackFunctions>(), align_of::<sys::fmi2CallbackFunctions>());
-    assert_eq!(offset_of!(ours::fmi2CallbackFunctions, logger), offset_of!(sys::fmi2CallbackFunctions, logger));
-    assert_eq!(offset_of!(ours::fmi2CallbackFunctions, allocateMemory), offset_of!(sys::fmi2CallbackFunctions, allocateMemory));
-    assert_eq!(offset_of!(ours::fmi2CallbackFunctions, freeMemory), offset_of!(sys::fmi2CallbackFunctions, freeMemory));
-    assert_eq!(offset_of!(ours::fmi2CallbackFunctions, stepFinished), offset_of!(sys::fmi2CallbackFunctions, stepFinished));
+    assert_eq!(
+        size_of::<ours::fmi2CallbackFunctions>(),
+        size_of::<sys::fmi2CallbackFunctions>()
+    );
+    assert_eq!(
+        align_of::<ours::fmi2CallbackFunctions>(),
+        align_of::<sys::fmi2CallbackFunctions>()
+    );
+    assert_eq!(
+        offset_of!(ours::fmi2CallbackFunctions, logger),
+        offset_of!(sys::fmi2CallbackFunctions, logger)
+    );
+    assert_eq!(
+        offset_of!(ours::fmi2CallbackFunctions, allocateMemory),
+        offset_of!(sys::fmi2CallbackFunctions, allocateMemory)
+    );
+    assert_eq!(
+        offset_of!(ours::fmi2CallbackFunctions, freeMemory),
+        offset_of!(sys::fmi2CallbackFunctions, freeMemory)
+    );
+    assert_eq!(
+        offset_of!(ours::fmi2CallbackFunctions, stepFinished),
+        offset_of!(sys::fmi2CallbackFunctions, stepFinished)
+    );
     assert_eq!(
         offset_of!(ours::fmi2CallbackFunctions, componentEnvironment),
         offset_of!(sys::fmi2CallbackFunctions, componentEnvironment)
@@ -101,8 +168,14 @@ fn callback_struct_and_event_info_have_the_header_layout() {
     same(&a.stepFinished, &b.stepFinished);
     same(&a.componentEnvironment, &b.componentEnvironment);
 
-    assert_eq!(size_of::<ours::fmi2EventInfo>(), size_of::<sys::fmi2EventInfo>());
-    assert_eq!(offset_of!(ours::fmi2EventInfo, nextEventTime), offset_of!(sys::fmi2EventInfo, nextEventTime));
+    assert_eq!(
+        size_of::<ours::fmi2EventInfo>(),
+        size_of::<sys::fmi2EventInfo>()
+    );
+    assert_eq!(
+        offset_of!(ours::fmi2EventInfo, nextEventTime),
+        offset_of!(sys::fmi2EventInfo, nextEventTime)
+    );
 }
 
 #[test]
@@ -116,8 +189,14 @@ fn constants_are_the_header_values() {
     assert_eq!(ours::fmi2CoSimulation, sys::fmi2Type_fmi2CoSimulation);
     assert_eq!(ours::fmi2ModelExchange, sys::fmi2Type_fmi2ModelExchange);
     assert_eq!(ours::fmi2DoStepStatus, sys::fmi2StatusKind_fmi2DoStepStatus);
-    assert_eq!(ours::fmi2PendingStatus, sys::fmi2StatusKind_fmi2PendingStatus);
-    assert_eq!(ours::fmi2LastSuccessfulTime, sys::fmi2StatusKind_fmi2LastSuccessfulTime);
+    assert_eq!(
+        ours::fmi2PendingStatus,
+        sys::fmi2StatusKind_fmi2PendingStatus
+    );
+    assert_eq!(
+        ours::fmi2LastSuccessfulTime,
+        sys::fmi2StatusKind_fmi2LastSuccessfulTime
+    );
     assert_eq!(ours::fmi2Terminated, sys::fmi2StatusKind_fmi2Terminated);
     assert_eq!(ours::fmi2True as u32, sys::fmi2True);
     assert_eq!(ours::fmi2False as u32, sys::fmi2False);

@@ -1,0 +1,598 @@
+//! The exported C functions called in-process, as a host calls them: the
+//! state machine, every class of bad input, logging, and the model's
+//! answers checked against the model core.
+mod common;
+
+use common::{vr, Fmu};
+use landing_gear_model::{Gear, Params};
+use std::ptr;
+use FourBarLandingGear::export::*;
+use FourBarLandingGear::types::*;
+use FourBarLandingGear::vars::{Var, GUID, VARIABLES};
+
+const G: f64 = 9.81;
+
+fn nominal() -> Gear {
+    Gear::new(Params::NOMINAL).unwrap()
+}
+
+fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= rel * b.abs().max(1e-12),
+        "{what}: {a} vs {b}"
+    );
+}
+
+#[test]
+fn instantiate_refuses_what_it_cannot_run_and_says_why() {
+    let (f, log) = Fmu::try_new(
+        "x",
+        "{00000000-0000-0000-0000-000000000000}",
+        fmi2CoSimulation,
+    );
+    assert!(f.is_none());
+    assert!(
+        log[0].raw.contains("does not match") && log[0].status == fmi2Error,
+        "{log:?}"
+    );
+    let (f, log) = Fmu::try_new("x", GUID, fmi2ModelExchange);
+    assert!(f.is_none());
+    assert!(log[0].raw.contains("Co-Simulation"), "{log:?}");
+    let (f, log) = Fmu::try_new("", GUID, fmi2CoSimulation);
+    assert!(f.is_none());
+    assert!(log[0].raw.contains("instanceName"), "{log:?}");
+    // No callbacks, or no logger: nobody to tell, so NULL and no crash.
+    let name = c"x".as_ptr();
+    let guid = std::ffi::CString::new(GUID).unwrap();
+    assert!(unsafe {
+        fmi2Instantiate(
+            name,
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            0,
+        )
+    }
+    .is_null());
+    let no_logger = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::null_mut(),
+    };
+    assert!(unsafe {
+        fmi2Instantiate(
+            name,
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &no_logger,
+            0,
+            0,
+        )
+    }
+    .is_null());
+    let log = Box::default();
+    let cb = common::callbacks(&log);
+    assert!(unsafe {
+        fmi2Instantiate(name, fmi2CoSimulation, ptr::null(), ptr::null(), &cb, 0, 0)
+    }
+    .is_null());
+    assert!(log.lock().unwrap()[0].raw.contains("fmuGUID"));
+}
+
+#[test]
+fn outputs_are_consistent_right_after_initialization() {
+    let f = Fmu::initialized();
+    let gear = nominal();
+    let sol = gear.solve(40.0 * G, None).unwrap();
+    assert_close(f.get(Var::VerticalLoad), 40.0 * G, 1e-15, "verticalLoad");
+    assert_close(
+        f.get(Var::Deflection),
+        sol.state.deflection,
+        1e-12,
+        "deflection",
+    );
+    assert_close(f.get(Var::Beta), sol.state.beta, 1e-12, "beta");
+    assert_close(f.get(Var::Theta3), sol.state.theta3, 1e-12, "theta3");
+    assert_close(f.get(Var::Theta4), sol.state.theta4, 1e-12, "theta4");
+    assert_close(
+        f.get(Var::SpringForce),
+        sol.state.spring_force,
+        1e-12,
+        "springForce",
+    );
+    assert_close(
+        f.get(Var::Stiffness),
+        sol.state.stiffness,
+        1e-12,
+        "stiffness",
+    );
+    assert_close(f.get(Var::Capacity), gear.capacity(), 1e-15, "capacity");
+    assert!(!f.overloaded());
+    // Parameters read back as their start values.
+    for v in VARIABLES {
+        if let FourBarLandingGear::vars::Start::Real(x) = v.start {
+            assert_eq!(f.get(v.var), x, "{}", v.name);
+        }
+    }
+}
+
+#[test]
+fn steps_follow_the_load_and_the_clock() {
+    let f = Fmu::initialized();
+    let gear = nominal();
+    let mut t = 0.0;
+    for i in 0..50 {
+        let load = 40.0 * i as f64;
+        assert_eq!(f.set(Var::Load, load), fmi2OK);
+        assert_eq!(f.step(t, 0.01), fmi2OK);
+        t += 0.01;
+        let sol = gear.solve(40.0 * G + load, None).unwrap();
+        assert_close(
+            f.get(Var::Deflection),
+            sol.state.deflection,
+            1e-12,
+            "deflection",
+        );
+        assert_close(f.get(Var::Height), sol.state.height, 1e-12, "height");
+    }
+    let mut time = 0.0;
+    assert_eq!(
+        unsafe { fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut time) },
+        fmi2OK
+    );
+    assert_close(time, t, 1e-12, "time");
+}
+
+#[test]
+fn do_step_checks_its_arguments() {
+    let f = Fmu::initialized();
+    assert_eq!(f.step(0.5, 0.01), fmi2Error);
+    assert!(f.last().raw.contains("is not the instance's time"));
+    let f = Fmu::initialized();
+    assert_eq!(f.step(0.0, 0.0), fmi2Error);
+    assert!(f.last().raw.contains("must be positive"));
+    let f = Fmu::initialized();
+    assert_eq!(f.step(0.0, -1.0), fmi2Error);
+    let f = Fmu::initialized();
+    assert_eq!(f.step(f64::NAN, 0.1), fmi2Error);
+    let f = Fmu::new();
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 1, 0.05), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK);
+    }
+    assert_eq!(f.step(0.0, 0.05), fmi2OK);
+    assert_eq!(f.step(0.05, 0.05), fmi2Error);
+    assert!(f.last().raw.contains("stopTime"));
+}
+
+#[test]
+fn calls_in_the_wrong_state_are_refused_by_name_and_state() {
+    let f = Fmu::new();
+    assert_eq!(f.step(0.0, 0.1), fmi2Error);
+    let m = f.last();
+    assert_eq!(
+        m.raw,
+        "fmi2DoStep: illegal call sequence in state Instantiated"
+    );
+    assert_eq!(m.category, "logStatusError");
+    // After an error only reading, reset and free are allowed.
+    assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, fmi2Error);
+    assert_eq!(
+        f.last().raw,
+        "fmi2EnterInitializationMode: illegal call sequence in state Error"
+    );
+    assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
+    assert_eq!(f.init(), fmi2OK);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2Error);
+    assert!(f
+        .last()
+        .raw
+        .contains("fmi2ExitInitializationMode: illegal call sequence in state StepComplete"));
+
+    let f = Fmu::initialized();
+    assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
+    assert_eq!(f.step(0.0, 0.1), fmi2Error);
+    assert!(f.last().raw.contains("state Terminated"));
+    assert_eq!(unsafe { fmi2CancelStep(f.c) }, fmi2Error);
+
+    let f = Fmu::new();
+    let mut v = 0.0;
+    assert_eq!(
+        unsafe { fmi2GetReal(f.c, &vr(Var::Deflection), 1, &mut v) },
+        fmi2Error
+    );
+    assert!(f
+        .last()
+        .raw
+        .contains("fmi2GetReal: illegal call sequence in state Instantiated"));
+}
+
+#[test]
+fn a_null_or_foreign_instance_is_refused_without_a_crash() {
+    let mut v = 0.0;
+    let mut garbage = [0u64; 64];
+    for c in [ptr::null_mut(), garbage.as_mut_ptr().cast()] {
+        unsafe {
+            assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), fmi2Error);
+            assert_eq!(fmi2GetReal(c, &1, 1, &mut v), fmi2Error);
+            assert_eq!(fmi2Reset(c), fmi2Error);
+            fmi2FreeInstance(c);
+        }
+    }
+}
+
+#[test]
+fn non_finite_or_negative_inputs_are_errors_and_outputs_keep_their_values() {
+    for (var, value, words) in [
+        (Var::Mass, f64::NAN, "mass = NaN"),
+        (Var::Load, f64::INFINITY, "load = inf"),
+        (Var::Mass, -1.0, "mass = -1 kg must not be negative"),
+        (Var::KS, 0.0, "k_s = 0 N/m must be positive"),
+    ] {
+        let f = Fmu::initialized();
+        let before = f.get(Var::Deflection);
+        assert_eq!(f.set(var, value), fmi2Error, "{words}");
+        let m = f.last();
+        assert!(m.raw.contains(words), "{} does not say {words}", m.raw);
+        assert_eq!(f.get(Var::Deflection), before);
+        assert_eq!(f.get(Var::Mass), 40.0);
+    }
+}
+
+#[test]
+fn a_vector_set_is_all_or_nothing() {
+    let f = Fmu::initialized();
+    let refs = [vr(Var::Load), vr(Var::Mass)];
+    assert_eq!(
+        unsafe { fmi2SetReal(f.c, refs.as_ptr(), 2, [100.0, f64::NAN].as_ptr()) },
+        fmi2Error
+    );
+    assert_eq!(f.get(Var::Load), 0.0);
+}
+
+#[test]
+fn overload_holds_the_peak_warns_and_recovers() {
+    let f = Fmu::initialized();
+    let gear = nominal();
+    let peak = gear.at_capacity();
+    assert_eq!(f.set(Var::Load, 2.0 * gear.capacity()), fmi2OK);
+    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
+    let m = f.last();
+    assert_eq!(
+        (m.status, m.category.as_str()),
+        (fmi2Warning, "logStatusWarning")
+    );
+    assert!(m.raw.contains("exceeds the capacity"), "{}", m.raw);
+    assert!(
+        m.raw.contains(&format!("{:.6}", gear.capacity())),
+        "{}",
+        m.raw
+    );
+    assert!(f.overloaded());
+    assert_close(f.get(Var::Alpha), peak.alpha, 1e-12, "alpha at the peak");
+    assert_close(
+        f.get(Var::SpringLength),
+        peak.spring_length,
+        1e-12,
+        "L at the peak",
+    );
+    assert!(f.get(Var::VerticalLoad) > gear.capacity());
+    // Still overloaded at the next step: warned again.
+    assert_eq!(f.step(0.1, 0.1), fmi2Warning);
+    assert_eq!(f.set(Var::Load, 0.0), fmi2OK);
+    assert_eq!(f.step(0.2, 0.1), fmi2OK);
+    assert!(!f.overloaded());
+    assert_close(
+        f.get(Var::Deflection),
+        gear.solve(40.0 * G, None).unwrap().state.deflection,
+        1e-12,
+        "recovered",
+    );
+}
+
+#[test]
+fn a_pull_beyond_full_extension_holds_alpha_90_degrees() {
+    let f = Fmu::initialized();
+    let gear = nominal();
+    assert_eq!(
+        f.set(
+            Var::Load,
+            -40.0 * G + 2.0 * gear.full_extension_load() - 1.0
+        ),
+        fmi2OK
+    );
+    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
+    assert!(f.last().raw.contains("full extension"));
+    assert!(f.overloaded());
+    assert_close(
+        f.get(Var::Alpha),
+        std::f64::consts::FRAC_PI_2,
+        1e-15,
+        "alpha",
+    );
+}
+
+#[test]
+fn parameters_are_checked_at_initialization_with_the_bound_named() {
+    let f = Fmu::new();
+    assert_eq!(f.set(Var::L0, 0.5), fmi2OK);
+    assert_eq!(f.init(), fmi2Error);
+    let m = f.last();
+    assert!(
+        m.raw.starts_with("fmi2ExitInitializationMode: L0 = 0.5"),
+        "{}",
+        m.raw
+    );
+    assert!(m.raw.contains("b + a/2"), "{}", m.raw);
+    let f = Fmu::new();
+    assert_eq!(f.set_int(Var::ForceLaw, 3), fmi2Error);
+    assert!(f.last().raw.contains("forceLaw = 3"));
+}
+
+#[test]
+fn fixed_parameters_and_outputs_cannot_be_set_after_initialization() {
+    let f = Fmu::initialized();
+    assert_eq!(f.set(Var::A, 0.25), fmi2Error);
+    assert!(f.last().raw.contains("a is a fixed parameter"));
+    let f = Fmu::initialized();
+    assert_eq!(f.set(Var::Deflection, 0.0), fmi2Error);
+    assert!(f
+        .last()
+        .raw
+        .contains("deflection is an output and cannot be set"));
+    let f = Fmu::initialized();
+    assert_eq!(f.set(Var::Capacity, 1.0), fmi2Error);
+    assert!(f.last().raw.contains("capacity is a calculated parameter"));
+    let f = Fmu::initialized();
+    assert_eq!(f.set_int(Var::ForceLaw, 2), fmi2Error);
+    let f = Fmu::initialized();
+    let t = fmi2True;
+    assert_eq!(
+        unsafe { fmi2SetBoolean(f.c, &vr(Var::Overloaded), 1, &t) },
+        fmi2Error
+    );
+}
+
+#[test]
+fn tunable_k_s_rescales_the_gear_during_the_run() {
+    let f = Fmu::initialized();
+    let c0 = f.get(Var::Capacity);
+    assert_eq!(f.set(Var::KS, 2e5), fmi2OK);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
+    assert_close(f.get(Var::Capacity), 2.0 * c0, 1e-12, "capacity ∝ k_s");
+    let gear = Gear::new(Params {
+        k_s: 2e5,
+        ..Params::NOMINAL
+    })
+    .unwrap();
+    assert_close(
+        f.get(Var::Deflection),
+        gear.solve(40.0 * G, None).unwrap().state.deflection,
+        1e-12,
+        "deflection",
+    );
+}
+
+#[test]
+fn unknown_value_references_and_null_arrays_are_errors() {
+    let f = Fmu::initialized();
+    let mut v = 0.0;
+    assert_eq!(unsafe { fmi2GetReal(f.c, &999, 1, &mut v) }, fmi2Error);
+    assert!(f
+        .last()
+        .raw
+        .contains("no Real variable has value reference 999"));
+    let f = Fmu::initialized();
+    assert_eq!(
+        unsafe { fmi2GetReal(f.c, ptr::null(), 3, &mut v) },
+        fmi2Error
+    );
+    assert!(f.last().raw.contains("argument vr is NULL"));
+    let f = Fmu::initialized();
+    assert_eq!(
+        unsafe { fmi2SetReal(f.c, &vr(Var::Load), 1, ptr::null()) },
+        fmi2Error
+    );
+    assert!(f.last().raw.contains("argument value is NULL"));
+    let f = Fmu::initialized();
+    // nvr = 0 with NULL arrays is a valid empty request.
+    assert_eq!(
+        unsafe { fmi2GetReal(f.c, ptr::null(), 0, ptr::null_mut()) },
+        fmi2OK
+    );
+    let mut s: fmi2String = ptr::null();
+    assert_eq!(unsafe { fmi2GetString(f.c, &1, 1, &mut s) }, fmi2Error);
+    assert!(f.last().raw.contains("no String variable"));
+    let f = Fmu::initialized();
+    let mut i = 0;
+    assert_eq!(
+        unsafe { fmi2GetInteger(f.c, &vr(Var::ForceLaw), 1, &mut i) },
+        fmi2OK
+    );
+    assert_eq!(i, 1);
+    assert_eq!(
+        unsafe { fmi2GetInteger(f.c, &vr(Var::A), 1, &mut i) },
+        fmi2Error,
+        "a is a Real, not an Integer"
+    );
+}
+
+#[test]
+fn unsupported_capabilities_name_their_flag() {
+    let f = Fmu::initialized();
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut state) }, fmi2Error);
+    assert!(f.last().raw.contains("canGetAndSetFMUstate is false"));
+    let f = Fmu::initialized();
+    assert_eq!(
+        unsafe {
+            fmi2GetDirectionalDerivative(
+                f.c,
+                ptr::null(),
+                0,
+                ptr::null(),
+                0,
+                ptr::null(),
+                ptr::null_mut(),
+            )
+        },
+        fmi2Error
+    );
+    assert!(f
+        .last()
+        .raw
+        .contains("providesDirectionalDerivative is false"));
+    let f = Fmu::initialized();
+    assert_eq!(unsafe { fmi2SetTime(f.c, 0.0) }, fmi2Error);
+    assert!(f
+        .last()
+        .raw
+        .contains("fmi2SetTime: this FMU implements Co-Simulation only"));
+}
+
+#[test]
+fn status_queries_answer_or_discard() {
+    let f = Fmu::initialized();
+    assert_eq!(f.step(0.0, 0.25), fmi2OK);
+    let mut status = 99;
+    assert_eq!(
+        unsafe { fmi2GetStatus(f.c, fmi2DoStepStatus, &mut status) },
+        fmi2OK
+    );
+    assert_eq!(status, fmi2OK);
+    let mut b = 7;
+    assert_eq!(
+        unsafe { fmi2GetBooleanStatus(f.c, fmi2Terminated, &mut b) },
+        fmi2OK
+    );
+    assert_eq!(b, fmi2False);
+    let mut i = 0;
+    assert_eq!(
+        unsafe { fmi2GetIntegerStatus(f.c, fmi2DoStepStatus, &mut i) },
+        fmi2Discard
+    );
+    // Discard leaves the instance usable.
+    assert_eq!(f.step(0.25, 0.25), fmi2OK);
+}
+
+#[test]
+fn debug_logging_categories_are_honoured_and_percent_is_escaped() {
+    let f = Fmu::initialized();
+    let cats = [c"logStatusWarning".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, fmi2False, 1, cats.as_ptr()) },
+        fmi2OK
+    );
+    f.set(Var::Load, 1e6);
+    assert_eq!(
+        f.step(0.0, 0.1),
+        fmi2Warning,
+        "the status is still a warning"
+    );
+    assert!(f.take_log().is_empty(), "but the warning category is off");
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, fmi2True, 0, ptr::null()) },
+        fmi2OK
+    );
+    assert_eq!(f.step(0.1, 0.1), fmi2Warning);
+    let log = f.take_log();
+    assert!(
+        log.iter()
+            .any(|m| m.category == "logCalls" && m.raw.starts_with("fmi2DoStep(")),
+        "{log:?}"
+    );
+    assert!(
+        log.iter().any(|m| m.category == "logStatusWarning"),
+        "{log:?}"
+    );
+    let odd = [c"100%".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, fmi2True, 1, odd.as_ptr()) },
+        fmi2Warning
+    );
+    let m = f.last();
+    assert!(
+        m.raw.contains("\"100%%\""),
+        "a literal % is sent as %%: {}",
+        m.raw
+    );
+    assert!(!m.raw.replace("%%", "").contains('%'));
+}
+
+#[test]
+fn reset_returns_to_the_instantiated_defaults() {
+    let f = Fmu::initialized();
+    let d0 = f.get(Var::Deflection);
+    f.set(Var::Load, 500.0);
+    f.set(Var::KS, 3e5);
+    f.step(0.0, 0.1);
+    assert_ne!(f.get(Var::Deflection), d0);
+    assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
+    assert_eq!(f.init(), fmi2OK);
+    assert_eq!(f.get(Var::Deflection), d0);
+    assert_eq!(f.get(Var::KS), 1e5);
+    assert_eq!(f.get(Var::Load), 0.0);
+}
+
+#[test]
+fn outputs_follow_inputs_set_before_reading_direct_feedthrough() {
+    let f = Fmu::initialized();
+    f.set(Var::Mass, 80.0);
+    assert_close(f.get(Var::VerticalLoad), 80.0 * G, 1e-15, "verticalLoad");
+    let gear = nominal();
+    assert_close(
+        f.get(Var::Deflection),
+        gear.solve(80.0 * G, None).unwrap().state.deflection,
+        1e-12,
+        "deflection",
+    );
+}
+
+#[test]
+fn paper_law_is_selectable_and_halves_the_load() {
+    let f = Fmu::new();
+    assert_eq!(f.set_int(Var::ForceLaw, 2), fmi2OK);
+    assert_eq!(f.init(), fmi2OK);
+    let exact = Fmu::initialized();
+    assert_close(
+        f.get(Var::Capacity),
+        0.5 * exact.get(Var::Capacity),
+        1e-12,
+        "capacity",
+    );
+}
+
+#[test]
+fn instances_are_independent_across_threads() {
+    let handles: Vec<_> = (0..4)
+        .map(|k| {
+            std::thread::spawn(move || {
+                let f = Fmu::new();
+                let k_s = 1e5 * (1.0 + k as f64);
+                f.set(Var::KS, k_s);
+                assert_eq!(f.init(), fmi2OK);
+                let gear = Gear::new(Params {
+                    k_s,
+                    ..Params::NOMINAL
+                })
+                .unwrap();
+                for i in 0..200 {
+                    let load = (i % 50) as f64 * 20.0;
+                    f.set(Var::Load, load);
+                    assert_eq!(f.step(i as f64 * 0.01, 0.01), fmi2OK);
+                    let want = gear.solve(40.0 * G + load, None).unwrap().state.deflection;
+                    assert_close(f.get(Var::Deflection), want, 1e-12, "deflection");
+                }
+            })
+        })
+        .collect();
+    for h in handles {
+        h.join().unwrap();
+    }
+}
