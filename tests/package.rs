@@ -1,0 +1,107 @@
+//! The packaged FMU as users get it: its contents, its exported symbols,
+//! its modelDescription against the binary, and the main job.
+use fourbar_landing_gear::host::{self, Fmu};
+use landing_gear_md::ModelDescription;
+use std::io::Read;
+use std::path::Path;
+use std::process::Command;
+
+fn fmu_path() -> &'static Path {
+    Path::new(fourbar_landing_gear::FMU_PATH)
+}
+
+fn entry(name: &str) -> Vec<u8> {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu_path()).unwrap()).unwrap();
+    let mut file = archive.by_name(name).unwrap_or_else(|_| panic!("the FMU has no {name}"));
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).unwrap();
+    bytes
+}
+
+#[test]
+fn the_archive_holds_the_binary_the_description_and_the_documentation() {
+    let archive = zip::ZipArchive::new(std::fs::File::open(fmu_path()).unwrap()).unwrap();
+    let mut names: Vec<&str> = archive.file_names().collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["binaries/linux64/FourBarLandingGear.so", "documentation/index.html", "modelDescription.xml"]
+    );
+}
+
+#[test]
+fn the_shared_object_exports_exactly_the_44_fmi2_functions() {
+    let dir = std::env::temp_dir().join(format!("fourbar-nm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let so = dir.join("FourBarLandingGear.so");
+    std::fs::write(&so, entry("binaries/linux64/FourBarLandingGear.so")).unwrap();
+    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&so).output().expect("nm (binutils) is installed");
+    assert!(out.status.success());
+    let mut exported: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().last().map(str::to_string))
+        .collect();
+    exported.sort();
+    let header = include_str!("../crates/fmi/tests/fmi2Functions.symbols");
+    let mut declared: Vec<String> = header.split_whitespace().map(str::to_string).collect();
+    declared.sort();
+    assert_eq!(exported, declared);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_packaged_description_is_the_source_with_the_derived_guid() {
+    let packaged = String::from_utf8(entry("modelDescription.xml")).unwrap();
+    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
+    let packaged = ModelDescription::parse(&packaged).unwrap();
+    let source = ModelDescription::parse(&source).unwrap();
+    assert_eq!(packaged.variables, source.variables);
+    assert_eq!(packaged.guid, source.derived_guid());
+    assert_eq!(packaged.co_simulation, source.co_simulation);
+}
+
+#[test]
+fn the_binary_accepts_the_packaged_guid_and_refuses_another() {
+    let fmu = Fmu::load(fmu_path()).unwrap();
+    let slave = fmu.instantiate("a", false).expect("the packaged GUID is the binary's");
+    assert_eq!(slave.initialize(), host::OK);
+    drop(slave);
+    let log = fmu.instantiate_with("b", "{not-the-guid}", 1, false).err().expect("a foreign GUID is refused");
+    assert!(log.iter().any(|m| m.text().contains("does not match")), "{log:?}");
+}
+
+#[test]
+fn the_documentation_lists_every_variable() {
+    let html = String::from_utf8(entry("documentation/index.html")).unwrap();
+    let md = ModelDescription::parse(&String::from_utf8(entry("modelDescription.xml")).unwrap()).unwrap();
+    for v in &md.variables {
+        assert!(html.contains(&format!("<code>{}</code>", v.name)), "{} is not documented", v.name);
+    }
+    assert!(html.contains(&md.guid));
+}
+
+#[test]
+fn two_loaded_instances_with_different_parameters_run_side_by_side() {
+    let fmu = Fmu::load(fmu_path()).unwrap();
+    let soft = fmu.instantiate("soft", false).unwrap();
+    let stiff = fmu.instantiate("stiff", false).unwrap();
+    assert_eq!(soft.set_real(&[fmu.vr("k_s")], &[5e4]), host::OK);
+    assert_eq!(soft.initialize().max(stiff.initialize()), host::OK);
+    let (_, x_soft) = soft.real("deflection");
+    let (_, x_stiff) = stiff.real("deflection");
+    assert!(x_soft > x_stiff && x_stiff > 0.0, "{x_soft} {x_stiff}");
+    let (_, c_soft) = soft.real("capacity");
+    let (_, c_stiff) = stiff.real("capacity");
+    assert!((c_stiff - 2.0 * c_soft).abs() < 1e-9 * c_stiff);
+}
+
+#[test]
+fn the_main_job_prints_the_ramp_to_capacity_and_the_overload() {
+    let out = Command::new(env!("CARGO_BIN_EXE_fourbar-landing-gear")).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("Supported mass 40 kg: W = 392.400 N"), "{text}");
+    let rows = text.lines().filter(|l| l.trim_end().ends_with("false") || l.contains("true")).count();
+    assert_eq!(rows, 22, "{text}");
+    assert!(text.contains("exceeds the capacity"), "{text}");
+}
