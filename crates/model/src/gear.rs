@@ -103,6 +103,8 @@ struct End {
     alpha: f64,
     c2: f64,
     s2: f64,
+    /// The initial ends are known without evaluating the law.
+    evaluated: bool,
 }
 
 impl Gear {
@@ -311,69 +313,119 @@ impl Gear {
                 alpha = w;
             }
         }
+        let (alpha, ev, evaluations) = self.iterate(target, alpha);
+        Ok(Solution {
+            state: self.state_from(alpha, &ev),
+            overloaded: None,
+            evaluations,
+        })
+    }
+
+    /// Midpoint of the bracket in spring length, where W is far more even than in u when
+    /// b - a/2 is small (W has a 1/L term).
+    fn bisect(&self, lo: &End, hi: &End) -> f64 {
+        let g = &self.geo;
+        let l = (g.spring_length(lo.c2, lo.s2) + g.spring_length(hi.c2, hi.s2)) / 2.0;
+        let c2_mid = (l - g.bm) * (l + g.bm) / (2.0 * g.ab);
+        let s2_mid = (g.bp - l) * (g.bp + l) / (2.0 * g.ab);
+        alpha_from(c2_mid, s2_mid)
+    }
+
+    /// Safeguarded Newton for `W/k_s = target` from `alpha` on the branch; see [`Gear::solve`].
+    fn iterate(&self, target: f64, mut alpha: f64) -> (f64, Eval, u32) {
         let mut lo = End {
             alpha: self.alpha_peak,
             c2: self.c2_peak,
             s2: self.s2_peak,
+            evaluated: false,
         };
         let mut hi = End {
             alpha: FRAC_PI_2,
             c2: 0.0,
             s2: 1.0,
+            evaluated: false,
         };
         let mut best: Option<(f64, f64, Eval)> = None;
-        let mut last_step = f64::INFINITY;
+        // Residual before the last model step, if the last step was one; see the progress test.
+        let mut model_from: Option<f64> = None;
         let mut evaluations = 0;
         while evaluations < MAX_EVALUATIONS {
             let ev = self.geo.eval(alpha);
             evaluations += 1;
             let r = ev.w - target;
+            if r.abs() <= ev.w_err + 4.0 * f64::EPSILON * target.abs() {
+                return (alpha, ev, evaluations);
+            }
             if best.as_ref().map_or(true, |(b, _, _)| r.abs() < *b) {
                 best = Some((r.abs(), alpha, ev));
-            }
-            if r.abs() <= ev.w_err + 4.0 * f64::EPSILON * target.abs() {
-                break;
             }
             // W falls with alpha: carrying more than the load means the root lies at larger alpha.
             let here = End {
                 alpha,
                 c2: ev.c2,
                 s2: ev.s2,
+                evaluated: true,
             };
             if r > 0.0 {
                 lo = here;
             } else {
                 hi = here;
             }
-            let du = -r / ev.w_u;
-            let newton = alpha_from(ev.c2 + du, ev.s2 - du);
-            if du.is_finite() && (newton - alpha).abs() <= ALPHA_TOLERANCE * alpha {
-                break;
+            let du = taylor_step(r, ev.w_u, ev.w_uu);
+            let candidate = alpha_from(ev.c2 + du, ev.s2 - du);
+            if du.is_finite() && (candidate - alpha).abs() <= ALPHA_TOLERANCE * alpha {
+                return (alpha, ev, evaluations);
             }
-            let inside = newton > lo.alpha && newton < hi.alpha;
-            let (next, step) = if du.is_finite() && inside && du.abs() <= 0.5 * last_step {
-                (newton, du.abs())
+            // Trust the model unless its last step failed to halve |r|; then bisect once, so
+            // the bracket at least halves every two evaluations.
+            let trusted = du.is_finite() && model_from.map_or(true, |r0| r.abs() <= 0.5 * r0);
+            let next = if !trusted {
+                None
+            } else if candidate > lo.alpha && candidate < hi.alpha {
+                Some(candidate)
+            } else if candidate >= hi.alpha && !hi.evaluated {
+                // The root may sit at the end itself (load at full extension): try the end.
+                Some(hi.alpha)
+            } else if candidate <= lo.alpha && !lo.evaluated {
+                Some(lo.alpha)
             } else {
-                let mid = (lo.c2 + hi.c2) / 2.0;
-                let next = alpha_from(mid, (lo.s2 + hi.s2) / 2.0);
-                (next, (mid - ev.c2).abs())
+                None
             };
-            if !(next > lo.alpha && next < hi.alpha) {
+            model_from = next.map(|_| r.abs());
+            let next = next.unwrap_or_else(|| self.bisect(&lo, &hi));
+            let fresh_end =
+                (next == lo.alpha && !lo.evaluated) || (next == hi.alpha && !hi.evaluated);
+            if !(fresh_end || (next > lo.alpha && next < hi.alpha)) {
                 // The bracket is down to adjacent floating-point numbers.
                 break;
             }
-            last_step = step;
             alpha = next;
         }
-        let (alpha, ev) = match best {
-            Some((_, alpha, ev)) => (alpha, ev),
-            None => (alpha, self.geo.eval(alpha)),
-        };
-        Ok(Solution {
-            state: self.state_from(alpha, &ev),
-            overloaded: None,
-            evaluations,
-        })
+        match best {
+            Some((_, alpha, ev)) => (alpha, ev, evaluations),
+            None => (alpha, self.geo.eval(alpha), evaluations),
+        }
+    }
+}
+
+/// Step in u to the root of the second-order Taylor model `r + w_u du + w_uu du^2 / 2`.
+/// Unlike Newton it stays well scaled at the peak, where `w_u -> 0`; the branch has `w_u >= 0`,
+/// which picks the root on the branch side. If the model peaks below the target (a load just
+/// under the capacity), it steps to the model's vertex; elsewhere without a root, Newton.
+fn taylor_step(r: f64, w_u: f64, w_uu: f64) -> f64 {
+    let slope = w_u.max(0.0);
+    let disc = slope * slope - 2.0 * r * w_uu;
+    let du = if disc >= 0.0 {
+        -2.0 * r / (slope + disc.sqrt())
+    } else if w_uu < 0.0 {
+        -slope / w_uu
+    } else {
+        f64::NAN
+    };
+    if du.is_finite() {
+        du
+    } else {
+        -r / w_u
     }
 }
 
@@ -400,5 +452,55 @@ fn find_peak(geo: &Geometry, alpha0: f64) -> f64 {
 impl Gear {
     pub(crate) fn predictor_for_tests(&self) -> &Predictor {
         &self.predictor
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::ForceLaw;
+
+    /// The safeguard, without the predictor's help: starts anywhere on the branch, including
+    /// the peak (dW/du = 0) and 90 deg.
+    #[test]
+    fn iteration_converges_from_any_start() {
+        let shapes = [
+            (0.2, 0.3, 0.24),
+            (0.2, 0.106, 0.1),
+            (0.1, 0.3, 0.3297),
+            (1.0, 0.6, 0.2),
+        ];
+        let mut worst = 0;
+        for (a, b, l0) in shapes {
+            for law in [ForceLaw::Exact, ForceLaw::Paper] {
+                let p = Params {
+                    a,
+                    b,
+                    l0,
+                    k_s: 1e4,
+                    law,
+                };
+                let g = Gear::new(p).unwrap();
+                let span = FRAC_PI_2 - g.alpha_peak;
+                let starts = [0.0, 1e-9, 0.01, 0.3, 0.5, 0.7, 0.99, 1.0 - 1e-9, 1.0]
+                    .map(|f| g.alpha_peak + f * span);
+                for i in 0..=40 {
+                    let f = f64::from(i) / 40.0;
+                    let load = g.full_extension_load + f * (g.capacity - g.full_extension_load);
+                    let load = load.min(g.capacity * (1.0 - 1e-12));
+                    for start in starts {
+                        let (alpha, ev, n) = g.iterate(load / p.k_s, start.min(FRAC_PI_2));
+                        let residual = (p.k_s * ev.w - load).abs();
+                        let scale = load.abs().max(g.capacity);
+                        assert!(residual <= 1e-9 * scale, "{p:?} {load} {start}: {residual}");
+                        assert!(alpha >= g.alpha_peak && alpha <= FRAC_PI_2);
+                        assert_eq!(ev, g.geo.eval(alpha));
+                        worst = worst.max(n);
+                    }
+                }
+            }
+        }
+        // 11 when written; the property tests show the predictor keeps real solves at <= 4.
+        assert!(worst <= 14, "{worst}");
     }
 }
