@@ -116,7 +116,7 @@ fn build_library(root: &Path, target_dir: &Path, prefix: &str, ext: &str) -> Pat
     }
     target_dir
         .join("release")
-        .join(format!("{prefix}FourBarLandingGear.{ext}"))
+        .join(format!("{prefix}landing_gear_fmi.{ext}"))
 }
 
 /// documentation/index.html: the hand-written page with the variable table

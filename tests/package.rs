@@ -12,7 +12,9 @@ fn fmu_path() -> &'static Path {
 
 fn entry(name: &str) -> Vec<u8> {
     let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu_path()).unwrap()).unwrap();
-    let mut file = archive.by_name(name).unwrap_or_else(|_| panic!("the FMU has no {name}"));
+    let mut file = archive
+        .by_name(name)
+        .unwrap_or_else(|_| panic!("the FMU has no {name}"));
     let mut bytes = Vec::new();
     file.read_to_end(&mut bytes).unwrap();
     bytes
@@ -25,7 +27,11 @@ fn the_archive_holds_the_binary_the_description_and_the_documentation() {
     names.sort();
     assert_eq!(
         names,
-        ["binaries/linux64/FourBarLandingGear.so", "documentation/index.html", "modelDescription.xml"]
+        [
+            "binaries/linux64/FourBarLandingGear.so",
+            "documentation/index.html",
+            "modelDescription.xml"
+        ]
     );
 }
 
@@ -35,7 +41,11 @@ fn the_shared_object_exports_exactly_the_44_fmi2_functions() {
     std::fs::create_dir_all(&dir).unwrap();
     let so = dir.join("FourBarLandingGear.so");
     std::fs::write(&so, entry("binaries/linux64/FourBarLandingGear.so")).unwrap();
-    let out = Command::new("nm").args(["-D", "--defined-only"]).arg(&so).output().expect("nm (binutils) is installed");
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(&so)
+        .output()
+        .expect("nm (binutils) is installed");
     assert!(out.status.success());
     let mut exported: Vec<String> = String::from_utf8_lossy(&out.stdout)
         .lines()
@@ -52,7 +62,11 @@ fn the_shared_object_exports_exactly_the_44_fmi2_functions() {
 #[test]
 fn the_packaged_description_is_the_source_with_the_derived_guid() {
     let packaged = String::from_utf8(entry("modelDescription.xml")).unwrap();
-    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml")).unwrap();
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/modelDescription/modelDescription.xml"
+    ))
+    .unwrap();
     let packaged = ModelDescription::parse(&packaged).unwrap();
     let source = ModelDescription::parse(&source).unwrap();
     assert_eq!(packaged.variables, source.variables);
@@ -63,19 +77,32 @@ fn the_packaged_description_is_the_source_with_the_derived_guid() {
 #[test]
 fn the_binary_accepts_the_packaged_guid_and_refuses_another() {
     let fmu = Fmu::load(fmu_path()).unwrap();
-    let slave = fmu.instantiate("a", false).expect("the packaged GUID is the binary's");
+    let slave = fmu
+        .instantiate("a", false)
+        .expect("the packaged GUID is the binary's");
     assert_eq!(slave.initialize(), host::OK);
     drop(slave);
-    let log = fmu.instantiate_with("b", "{not-the-guid}", 1, false).err().expect("a foreign GUID is refused");
-    assert!(log.iter().any(|m| m.text().contains("does not match")), "{log:?}");
+    let log = fmu
+        .instantiate_with("b", "{not-the-guid}", 1, false)
+        .err()
+        .expect("a foreign GUID is refused");
+    assert!(
+        log.iter().any(|m| m.text().contains("does not match")),
+        "{log:?}"
+    );
 }
 
 #[test]
 fn the_documentation_lists_every_variable() {
     let html = String::from_utf8(entry("documentation/index.html")).unwrap();
-    let md = ModelDescription::parse(&String::from_utf8(entry("modelDescription.xml")).unwrap()).unwrap();
+    let md = ModelDescription::parse(&String::from_utf8(entry("modelDescription.xml")).unwrap())
+        .unwrap();
     for v in &md.variables {
-        assert!(html.contains(&format!("<code>{}</code>", v.name)), "{} is not documented", v.name);
+        assert!(
+            html.contains(&format!("<code>{}</code>", v.name)),
+            "{} is not documented",
+            v.name
+        );
     }
     assert!(html.contains(&md.guid));
 }
@@ -97,11 +124,23 @@ fn two_loaded_instances_with_different_parameters_run_side_by_side() {
 
 #[test]
 fn the_main_job_prints_the_ramp_to_capacity_and_the_overload() {
-    let out = Command::new(env!("CARGO_BIN_EXE_fourbar-landing-gear")).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_fourbar-landing-gear"))
+        .output()
+        .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(text.contains("Supported mass 40 kg: W = 392.400 N"), "{text}");
-    let rows = text.lines().filter(|l| l.trim_end().ends_with("false") || l.contains("true")).count();
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("Supported mass 40 kg: W = 392.400 N"),
+        "{text}"
+    );
+    let rows = text
+        .lines()
+        .filter(|l| l.trim_end().ends_with("false") || l.contains("true"))
+        .count();
     assert_eq!(rows, 22, "{text}");
     assert!(text.contains("exceeds the capacity"), "{text}");
 }

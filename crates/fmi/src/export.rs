@@ -4,11 +4,12 @@
 //! message. This is the only module with `unsafe` code.
 #![allow(non_snake_case)]
 
+use crate::fmustate::{Snapshot, SERIALIZED_SIZE, SNAPSHOT_MAGIC};
 use crate::instance::{Call, Failure, Instance, Result, State, MAGIC};
 use crate::logging::Logger;
 use crate::model::Outcome;
 use crate::types::*;
-use crate::vars::GUID;
+use crate::vars::{CAN_GET_AND_SET_FMUSTATE, CAN_SERIALIZE_FMUSTATE, GUID};
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -438,77 +439,151 @@ pub unsafe extern "C" fn fmi2SetString(
 // ---------------------------------------------------------------------------
 // FMU state, directional derivatives
 
+/// The snapshot behind an `fmi2FMUstate`, if it is one of ours and alive.
+///
 /// # Safety
-/// `c` must be null or a live instance.
+/// `p` must be null or a pointer this FMU returned as an FMU state.
+unsafe fn snapshot<'a>(p: fmi2FMUstate) -> Result<&'a mut Snapshot> {
+    match unsafe { p.cast::<Snapshot>().as_mut() } {
+        None => Err(Failure::Error("argument FMUstate is NULL".into())),
+        Some(s) if s.magic == SNAPSHOT_MAGIC => Ok(s),
+        Some(_) => Err(Failure::Error(
+            "FMUstate is not a live state of this FMU (freed, or from another FMU)".into(),
+        )),
+    }
+}
+
+/// Stores `s` at `*slot`: over the state already there, or as a new one.
+///
+/// # Safety
+/// `*slot` must be null or a live FMU state of this FMU.
+unsafe fn store(slot: &mut fmi2FMUstate, s: Snapshot) -> Result {
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(s)).cast();
+    } else {
+        *unsafe { snapshot(*slot)? } = s;
+    }
+    Ok(Outcome::Ok)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
-    _FMUstate: *mut fmi2FMUstate,
+    FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    run(c, Call::GetFMUstate, |_| {
-        not_enabled("canGetAndSetFMUstate")
+    run(c, Call::GetFMUstate, |inst| {
+        if !CAN_GET_AND_SET_FMUSTATE {
+            return not_enabled("canGetAndSetFMUstate");
+        }
+        let slot = unsafe { out(FMUstate, "FMUstate")? };
+        unsafe { store(slot, inst.snapshot()) }
     })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, _FMUstate: fmi2FMUstate) -> fmi2Status {
-    run(c, Call::SetFMUstate, |_| {
-        not_enabled("canGetAndSetFMUstate")
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    run(c, Call::SetFMUstate, |inst| {
+        if !CAN_GET_AND_SET_FMUSTATE {
+            return not_enabled("canGetAndSetFMUstate");
+        }
+        let s = unsafe { snapshot(FMUstate)? };
+        inst.restore(s)
     })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
-    _FMUstate: *mut fmi2FMUstate,
+    FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     run(c, Call::FreeFMUstate, |_| {
-        not_enabled("canGetAndSetFMUstate")
+        if !CAN_GET_AND_SET_FMUSTATE {
+            return not_enabled("canGetAndSetFMUstate");
+        }
+        let slot = unsafe { out(FMUstate, "FMUstate")? };
+        if slot.is_null() {
+            return Ok(Outcome::Ok);
+        }
+        unsafe { snapshot(*slot)? }.magic = 0;
+        // SAFETY: a live snapshot was created by Box::into_raw in `store`.
+        drop(unsafe { Box::from_raw(slot.cast::<Snapshot>()) });
+        *slot = ptr::null_mut();
+        Ok(Outcome::Ok)
     })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: fmi2Component,
-    _FMUstate: fmi2FMUstate,
-    _size: *mut usize,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
 ) -> fmi2Status {
     run(c, Call::SerializedFMUstateSize, |_| {
-        not_enabled("canSerializeFMUstate")
+        if !CAN_SERIALIZE_FMUSTATE {
+            return not_enabled("canSerializeFMUstate");
+        }
+        unsafe { snapshot(FMUstate)? };
+        *unsafe { out(size, "size")? } = SERIALIZED_SIZE;
+        Ok(Outcome::Ok)
     })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: fmi2Component,
-    _FMUstate: fmi2FMUstate,
-    _serializedState: *mut fmi2Byte,
-    _size: usize,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
 ) -> fmi2Status {
     run(c, Call::SerializeFMUstate, |_| {
-        not_enabled("canSerializeFMUstate")
+        if !CAN_SERIALIZE_FMUSTATE {
+            return not_enabled("canSerializeFMUstate");
+        }
+        let s = unsafe { snapshot(FMUstate)? };
+        if size < SERIALIZED_SIZE {
+            return Err(Failure::Error(format!(
+                "size = {size} is too small: the state needs {SERIALIZED_SIZE} bytes (fmi2SerializedFMUstateSize)"
+            )));
+        }
+        let buffer = unsafe {
+            slice_mut(
+                serializedState.cast::<u8>(),
+                SERIALIZED_SIZE,
+                "serializedState",
+            )?
+        };
+        buffer.copy_from_slice(&s.serialize());
+        Ok(Outcome::Ok)
     })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
-    _serializedState: *const fmi2Byte,
-    _size: usize,
-    _FMUstate: *mut fmi2FMUstate,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     run(c, Call::DeSerializeFMUstate, |_| {
-        not_enabled("canSerializeFMUstate")
+        if !CAN_SERIALIZE_FMUSTATE {
+            return not_enabled("canSerializeFMUstate");
+        }
+        let slot = unsafe { out(FMUstate, "FMUstate")? };
+        let bytes = unsafe { slice(serializedState.cast::<u8>(), size, "serializedState")? };
+        let s = Snapshot::deserialize(bytes)?;
+        unsafe { store(slot, s) }
     })
 }
 

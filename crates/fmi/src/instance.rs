@@ -2,6 +2,10 @@
 //! ([`Instance::check_state`]), and the operations behind each FMI function,
 //! written in safe code on slices that `export.rs` has already checked.
 
+// Matches on the header's constants, which keep the header's names.
+#![allow(non_upper_case_globals)]
+
+use crate::fmustate::{Snapshot, SNAPSHOT_MAGIC};
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
@@ -459,6 +463,28 @@ impl Instance {
             .model
             .overload_warning()
             .map_or(Outcome::Ok, Outcome::Warning))
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            model: self.model.clone(),
+            time: self.time,
+            stop_time: self.stop_time,
+            state: self.state,
+            last_step_status: self.last_step_status,
+        }
+    }
+
+    /// Restores everything a snapshot holds, the state machine's state too
+    /// (so a master can roll back out of an error, as the standard allows).
+    pub fn restore(&mut self, s: &Snapshot) -> Result {
+        self.model = s.model.clone();
+        self.time = s.time;
+        self.stop_time = s.stop_time;
+        self.state = s.state;
+        self.last_step_status = s.last_step_status;
+        Ok(Outcome::Ok)
     }
 
     pub fn get_status(&self, kind: fmi2StatusKind) -> Result<fmi2Status> {

@@ -2,6 +2,9 @@
 //! modelDescription. Errors and fatal errors always reach the host: an
 //! importer that turned logging off still needs to learn why a call failed.
 
+// Matches on the header's constants, which keep the header's names.
+#![allow(non_upper_case_globals)]
+
 use crate::types::*;
 use std::ffi::CString;
 

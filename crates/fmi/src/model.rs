@@ -79,12 +79,12 @@ pub struct Model {
     pub force_law: i32,
     pub mass: f64,
     pub load: f64,
-    gear: Option<Gear>,
-    outputs: Outputs,
+    pub(crate) gear: Option<Gear>,
+    pub(crate) outputs: Outputs,
     /// Last equilibrium angle: the warm start of the next solve.
-    last_alpha: Option<f64>,
+    pub(crate) last_alpha: Option<f64>,
     /// Inputs or k_s changed since the outputs were computed.
-    dirty: bool,
+    pub(crate) dirty: bool,
     /// Load-law evaluations of the last update (for benchmarks).
     pub last_evaluations: u32,
 }

@@ -4,7 +4,7 @@
 //! integers: a Rust enum holding a value the host made up would be undefined
 //! behaviour. `tests/abi.rs` proves at compile time that these equal the
 //! bindings of the standard header in `fmi-sys`.
-#![allow(non_camel_case_types, non_upper_case_globals)]
+#![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
 use std::os::raw::{c_char, c_int, c_uint, c_void};
 

@@ -2,8 +2,8 @@
 //! functions are those of the standard header, as bound by `fmi-sys`: a
 //! mismatch in any argument or return type fails to compile.
 use fmi_sys::fmi2 as sys;
+use landing_gear_fmi::{export, types as ours};
 use std::mem::{align_of, offset_of, size_of};
-use FourBarLandingGear::{export, types as ours};
 
 /// Type equality, checked by the compiler.
 fn same<T>(_: &T, _: &T) {}

@@ -4,11 +4,11 @@
 mod common;
 
 use common::{vr, Fmu};
+use landing_gear_fmi::export::*;
+use landing_gear_fmi::types::*;
+use landing_gear_fmi::vars::{Var, GUID, VARIABLES};
 use landing_gear_model::{Gear, Params};
 use std::ptr;
-use FourBarLandingGear::export::*;
-use FourBarLandingGear::types::*;
-use FourBarLandingGear::vars::{Var, GUID, VARIABLES};
 
 const G: f64 = 9.81;
 
@@ -115,7 +115,7 @@ fn outputs_are_consistent_right_after_initialization() {
     assert!(!f.overloaded());
     // Parameters read back as their start values.
     for v in VARIABLES {
-        if let FourBarLandingGear::vars::Start::Real(x) = v.start {
+        if let landing_gear_fmi::vars::Start::Real(x) = v.start {
             assert_eq!(f.get(v.var), x, "{}", v.name);
         }
     }
@@ -425,10 +425,6 @@ fn unknown_value_references_and_null_arrays_are_errors() {
 
 #[test]
 fn unsupported_capabilities_name_their_flag() {
-    let f = Fmu::initialized();
-    let mut state: fmi2FMUstate = ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut state) }, fmi2Error);
-    assert!(f.last().raw.contains("canGetAndSetFMUstate is false"));
     let f = Fmu::initialized();
     assert_eq!(
         unsafe {

@@ -2,11 +2,11 @@
 //! messages, and helpers that keep the tests about behaviour.
 #![allow(dead_code)]
 
+use landing_gear_fmi::export::*;
+use landing_gear_fmi::types::*;
+use landing_gear_fmi::vars::{Var, GUID};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
-use FourBarLandingGear::export::*;
-use FourBarLandingGear::types::*;
-use FourBarLandingGear::vars::{Var, GUID};
 
 #[derive(Debug, Clone)]
 pub struct Message {

@@ -1,0 +1,150 @@
+//! FMU states through the C API: roll back, serialize, and refuse bytes
+//! that are not a state of this FMU.
+mod common;
+
+use common::Fmu;
+use landing_gear_fmi::export::*;
+use landing_gear_fmi::types::*;
+use landing_gear_fmi::vars::Var;
+use std::ptr;
+
+fn get_state(f: &Fmu) -> fmi2FMUstate {
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    assert!(!s.is_null());
+    s
+}
+
+fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
+    let mut size = 0;
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
+        fmi2OK
+    );
+    let mut bytes = vec![0u8; size];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
+        fmi2OK
+    );
+    bytes
+}
+
+#[test]
+fn a_rolled_back_step_is_repeated_exactly() {
+    let f = Fmu::initialized();
+    f.set(Var::Load, 800.0);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
+    let saved = get_state(&f);
+    let x1 = f.get(Var::Deflection);
+    f.set(Var::Load, 2500.0);
+    assert_eq!(f.step(0.1, 0.1), fmi2OK);
+    assert_ne!(f.get(Var::Deflection), x1);
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, saved) }, fmi2OK);
+    assert_eq!(f.get(Var::Deflection), x1);
+    assert_eq!(f.get(Var::Load), 800.0);
+    assert_eq!(f.step(0.1, 0.1), fmi2OK, "the clock is rolled back too");
+    // Overwriting a state in place, then freeing it.
+    let mut slot = saved;
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut slot) }, fmi2OK);
+    assert_eq!(slot, saved);
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut slot) }, fmi2OK);
+    assert!(slot.is_null());
+}
+
+#[test]
+fn a_state_saved_before_an_error_brings_the_instance_back() {
+    let f = Fmu::initialized();
+    let saved = get_state(&f);
+    assert_eq!(f.set(Var::Mass, f64::NAN), fmi2Error);
+    assert_eq!(f.step(0.0, 0.1), fmi2Error, "in the Error state");
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, saved) }, fmi2OK);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
+    let mut slot = saved;
+    unsafe { fmi2FreeFMUstate(f.c, &mut slot) };
+}
+
+#[test]
+fn serialized_states_restore_in_another_instance() {
+    let a = Fmu::initialized();
+    a.set(Var::Load, 1234.0);
+    a.set(Var::KS, 1.5e5);
+    assert_eq!(a.step(0.0, 0.5), fmi2OK);
+    let s = get_state(&a);
+    let bytes = serialize(&a, s);
+    let b = Fmu::new();
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(b.c, bytes.as_ptr().cast(), bytes.len(), &mut restored) },
+        fmi2OK
+    );
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+    for var in [
+        Var::Deflection,
+        Var::Stiffness,
+        Var::Capacity,
+        Var::KS,
+        Var::Load,
+    ] {
+        assert_eq!(b.get(var), a.get(var), "{var:?}");
+    }
+    assert_eq!(b.step(0.5, 0.5), fmi2OK);
+    let (mut s1, mut s2) = (s, restored);
+    unsafe {
+        fmi2FreeFMUstate(a.c, &mut s1);
+        fmi2FreeFMUstate(b.c, &mut s2);
+    }
+}
+
+#[test]
+fn corrupt_truncated_foreign_or_empty_bytes_are_refused_with_a_reason() {
+    let f = Fmu::initialized();
+    let s = get_state(&f);
+    let bytes = serialize(&f, s);
+    let mut flipped = bytes.clone();
+    flipped[60] ^= 0x10;
+    let cases: [(&[u8], &str); 4] = [
+        (&bytes[..bytes.len() - 1], "truncated"),
+        (&flipped, "checksum"),
+        (b"PK\x03\x04not a state at all", "wrong magic"),
+        (&[], "empty"),
+    ];
+    for (input, words) in cases {
+        let g = Fmu::initialized();
+        let mut out: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            unsafe { fmi2DeSerializeFMUstate(g.c, input.as_ptr().cast(), input.len(), &mut out) },
+            fmi2Error
+        );
+        assert!(out.is_null());
+        let m = g.last();
+        assert!(m.raw.contains(words), "{words}: {}", m.raw);
+    }
+    let g = Fmu::initialized();
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(
+        unsafe { fmi2DeSerializeFMUstate(g.c, ptr::null(), 10, &mut out) },
+        fmi2Error
+    );
+    let mut small = [0u8; 8];
+    let g = Fmu::initialized();
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(g.c, s, small.as_mut_ptr().cast(), small.len()) },
+        fmi2Error
+    );
+    assert!(g.last().raw.contains("too small"));
+    let mut slot = s;
+    unsafe { fmi2FreeFMUstate(f.c, &mut slot) };
+}
+
+#[test]
+fn a_freed_or_foreign_state_pointer_is_refused() {
+    let f = Fmu::initialized();
+    let mut s = get_state(&f);
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut s) }, fmi2OK);
+    let mut junk = [0u64; 64];
+    for p in [junk.as_mut_ptr().cast(), ptr::null_mut()] {
+        let g = Fmu::initialized();
+        assert_eq!(unsafe { fmi2SetFMUstate(g.c, p) }, fmi2Error);
+        assert!(g.last().raw.contains("FMUstate"));
+    }
+}
