@@ -69,20 +69,23 @@ impl Var {
     }
 }
 
-/// The variable of type `ty` with value reference `vr`, if there is one.
-pub fn lookup(ty: VarType, vr: u32) -> Option<&'static VarInfo> {
-    VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lookup_misses_unknown_references_and_types() {
+        assert!(lookup(VarType::Real, 9999).is_none());
+        assert!(lookup(VarType::String, Var::A.info().vr).is_none());
+        assert!(lookup(VarType::Integer, Var::A.info().vr).is_none());
+    }
 
     #[test]
     fn discriminants_index_the_table() {
         for (i, v) in VARIABLES.iter().enumerate() {
             assert_eq!(v.var as usize, i, "{}", v.name);
             assert_eq!(v.var.info().name, v.name);
+            assert_eq!(lookup(v.ty, v.vr).map(|found| found.name), Some(v.name));
         }
     }
 }

@@ -493,7 +493,19 @@ pub fn generate_rust(md: &ModelDescription) -> String {
             start
         ));
     }
-    s.push_str("];\n");
+    s.push_str("];\n\n");
+    // A match per type compiles to a jump table: value-reference lookup is
+    // on the path of every fmi2GetReal/fmi2SetReal.
+    s.push_str("/// The variable of type `ty` with value reference `vr`, if there is one.\n");
+    s.push_str("pub fn lookup(ty: VarType, vr: u32) -> Option<&'static VarInfo> {\n    let index = match (ty, vr) {\n");
+    for (i, v) in md.variables.iter().enumerate() {
+        s.push_str(&format!(
+            "        (VarType::{}, {}) => {i},\n",
+            v.var_type.name(),
+            v.value_reference
+        ));
+    }
+    s.push_str("        _ => return None,\n    };\n    Some(&VARIABLES[index])\n}\n");
     s
 }
 
