@@ -11,6 +11,10 @@ use crate::predictor::Predictor;
 /// returned point is at most this times alpha.
 pub const ALPHA_TOLERANCE: f64 = 2.5e-13;
 
+/// Relative residual, of `max(|load|, capacity)`, that must also be met to stop on
+/// [`ALPHA_TOLERANCE`]; the rounding level of the law always suffices.
+const RESIDUAL_TOLERANCE: f64 = 1e-10;
+
 /// Most load-law evaluations one solve may use; only reached if rounding stalls the bracket.
 const MAX_EVALUATIONS: u32 = 100;
 
@@ -262,7 +266,7 @@ impl Gear {
             theta3: kin.theta3,
             theta4: kin.theta4,
             spring_length: ev.length,
-            spring_force: k_s * (ev.length - self.params.l0),
+            spring_force: k_s * ev.extension,
             height: ev.height,
             deflection: self.height0 - ev.height,
             load: k_s * ev.w,
@@ -272,21 +276,28 @@ impl Gear {
 
     /// Equilibrium on the stable branch `[alpha_peak, pi/2]` under the vertical load `load` (N).
     ///
-    /// `warm` is a previous alpha; it is ignored if not finite or off the branch, and used
-    /// instead of the tabulated cold guess only when it agrees with that guess to within the
-    /// table's accuracy (then it is the better start, e.g. for a repeated or slowly varying load).
+    /// The start is a tabulated inverse of the load law (see `predictor.rs`), typically within
+    /// 1e-7 in `cos^2 alpha`. `warm` (a previous alpha) replaces it only when it agrees with that
+    /// guess to within the table's local accuracy, e.g. for a repeated or slowly varying load; it
+    /// is ignored if not finite or off the branch.
     ///
-    /// Safeguarded Newton in `u = cos^2 alpha` (where `W` stays steep at 90 deg), inside a
-    /// bracket that every evaluation shrinks, bisecting in u when a step leaves the bracket or
-    /// does not halve. It stops at an evaluated point whose Newton correction is at most
-    /// [`ALPHA_TOLERANCE`]` * alpha` (so alpha is within about that of the root), or whose
-    /// residual is at the rounding level of the law, which is what limits alpha where
-    /// `dW/dalpha -> 0` (at the peak and at 90 deg). The residual `|W(alpha) - load|` is then
-    /// far below `1e-9 * max(|load|, capacity)`.
+    /// Iteration: second-order Taylor steps in `t = -1/L` (W is nearly linear in t and stays
+    /// well scaled at 90 deg, where `dW/dalpha -> 0`, and at the peak, where `dW/dt -> 0`),
+    /// inside a bracket that every evaluation shrinks; when a step leaves the bracket or failed
+    /// to halve the residual, one geometric bisection in L.
+    ///
+    /// Tolerance reached: it stops at an evaluated point whose Taylor correction is at most
+    /// [`ALPHA_TOLERANCE`]` * alpha` (2.5e-13) with a residual below 1e-10 of
+    /// `max(|load|, capacity)`; or whose residual is at the law's rounding level; or whose
+    /// correction is below two ulps of alpha. So alpha is within about 2.5e-13 relative of the
+    /// root except where the root itself is ill-conditioned (at the peak and where W is flat or
+    /// extremely steep in alpha), and `|W(alpha) - load| <= 1e-10 * max(|load|, capacity)` (tests:
+    /// <= 3e-12 over 2000 random gears; alpha agrees with an independent bisection to 1e-12).
+    /// Typically 2 evaluations, at most 3 in the tests for random loads on random gears.
     ///
     /// A load above the capacity gives the peak state with `Some(Limit::Capacity)`, below the
     /// full-extension load the 90 deg state with `Some(Limit::FullExtension)`; loads equal to
-    /// either limit are in range.
+    /// either limit are in range. Only a non-finite load is an error.
     pub fn solve(&self, load: f64, warm: Option<f64>) -> Result<Solution, SolveError> {
         if !load.is_finite() {
             return Err(SolveError::NonFiniteLoad);
@@ -305,11 +316,11 @@ impl Gear {
             return Ok(at_end(FRAC_PI_2, limit));
         }
         let target = load / self.params.k_s;
-        let (c2, s2) = self.predictor.guess_trig(target);
+        let ((c2, s2), tolerance) = self.predictor.guess(target);
         let mut alpha = alpha_from(c2, s2);
         if let Some(w) = warm.filter(|w| (self.alpha_peak..=FRAC_PI_2).contains(w)) {
             let (_, cw) = trig(w);
-            if (cw * cw - c2).abs() <= self.predictor.tolerance {
+            if (cw * cw - c2).abs() <= tolerance {
                 alpha = w;
             }
         }
@@ -324,11 +335,36 @@ impl Gear {
     /// Midpoint of the bracket in spring length, where W is far more even than in u when
     /// b - a/2 is small (W has a 1/L term).
     fn bisect(&self, lo: &End, hi: &End) -> f64 {
+        // Geometric mean of the lengths: L_m^2 - L_lo^2 = L_lo (L_hi - L_lo), and
+        // L_hi - L_lo = 2ab (u_hi - u_lo) / (L_hi + L_lo); offsets keep c2 and s2 precise.
         let g = &self.geo;
-        let l = (g.spring_length(lo.c2, lo.s2) + g.spring_length(hi.c2, hi.s2)) / 2.0;
-        let c2_mid = (l - g.bm) * (l + g.bm) / (2.0 * g.ab);
-        let s2_mid = (g.bp - l) * (g.bp + l) / (2.0 * g.ab);
-        alpha_from(c2_mid, s2_mid)
+        let (l_lo, l_hi) = (g.spring_length(lo.c2, lo.s2), g.spring_length(hi.c2, hi.s2));
+        let du = (hi.c2 - lo.c2) * l_lo / (l_lo + l_hi);
+        alpha_from(lo.c2 + du, lo.s2 - du)
+    }
+
+    /// Second-order Taylor step for the residual `r` in `t = -1/L`, where
+    /// `W = k_s g (1 - L0/L)` is nearly linear (g varies slowly), even when L spans decades
+    /// near full extension; t is as smooth as u at 90 deg and at the peak. Returns the step and
+    /// the alpha it leads to (clamped to [0, pi/2]).
+    fn model_step(&self, ev: &Eval, r: f64) -> (f64, f64) {
+        let (l, ab) = (ev.length, self.geo.ab);
+        let du_dt = l * l * l / ab;
+        let d2u_dt2 = 3.0 * l * du_dt;
+        let w_t = ev.w_u * du_dt;
+        let w_tt = ev.w_uu * du_dt * du_dt + ev.w_u * d2u_dt2;
+        let dt = taylor_step(r, w_t, w_tt);
+        // L' = -1/(t + dt) = L / (1 - L dt); a non-positive denominator overshoots past the peak.
+        // du = (L'^2 - L^2) / (2ab), applied as an offset so c2 and s2 keep their precision.
+        let x = l * dt;
+        let denominator = 1.0 - x;
+        let candidate = if denominator > 0.0 {
+            let du = l * l * x * (2.0 - x) / (denominator * denominator * 2.0 * ab);
+            alpha_from(ev.c2 + du, ev.s2 - du)
+        } else {
+            0.0
+        };
+        (dt, candidate)
     }
 
     /// Safeguarded Newton for `W/k_s = target` from `alpha` on the branch; see [`Gear::solve`].
@@ -371,14 +407,20 @@ impl Gear {
             } else {
                 hi = here;
             }
-            let du = taylor_step(r, ev.w_u, ev.w_uu);
-            let candidate = alpha_from(ev.c2 + du, ev.s2 - du);
-            if du.is_finite() && (candidate - alpha).abs() <= ALPHA_TOLERANCE * alpha {
+            let (dt, candidate) = self.model_step(&ev, r);
+            // Where W is extremely steep in alpha (b just above a/2, near 90 deg) the alpha test
+            // alone would leave a visible residual, so it must be small too.
+            let small = r.abs() <= RESIDUAL_TOLERANCE * target.abs().max(self.cap_n);
+            let correction = (candidate - alpha).abs();
+            // A correction below two ulps of alpha: no representable alpha is closer.
+            let unresolvable = correction <= 2.0 * f64::EPSILON * alpha;
+            if dt.is_finite() && (unresolvable || (small && correction <= ALPHA_TOLERANCE * alpha))
+            {
                 return (alpha, ev, evaluations);
             }
             // Trust the model unless its last step failed to halve |r|; then bisect once, so
             // the bracket at least halves every two evaluations.
-            let trusted = du.is_finite() && model_from.map_or(true, |r0| r.abs() <= 0.5 * r0);
+            let trusted = dt.is_finite() && model_from.map_or(true, |r0| r.abs() <= 0.5 * r0);
             let next = if !trusted {
                 None
             } else if candidate > lo.alpha && candidate < hi.alpha {
@@ -408,24 +450,24 @@ impl Gear {
     }
 }
 
-/// Step in u to the root of the second-order Taylor model `r + w_u du + w_uu du^2 / 2`.
-/// Unlike Newton it stays well scaled at the peak, where `w_u -> 0`; the branch has `w_u >= 0`,
+/// Step in x to the root of the second-order Taylor model `r + w_x dx + w_xx dx^2 / 2`.
+/// Unlike Newton it stays well scaled at the peak, where `w_x -> 0`; the branch has `w_x >= 0`,
 /// which picks the root on the branch side. If the model peaks below the target (a load just
 /// under the capacity), it steps to the model's vertex; elsewhere without a root, Newton.
-fn taylor_step(r: f64, w_u: f64, w_uu: f64) -> f64 {
-    let slope = w_u.max(0.0);
-    let disc = slope * slope - 2.0 * r * w_uu;
-    let du = if disc >= 0.0 {
+fn taylor_step(r: f64, w_x: f64, w_xx: f64) -> f64 {
+    let slope = w_x.max(0.0);
+    let disc = slope * slope - 2.0 * r * w_xx;
+    let dx = if disc >= 0.0 {
         -2.0 * r / (slope + disc.sqrt())
-    } else if w_uu < 0.0 {
-        -slope / w_uu
+    } else if w_xx < 0.0 {
+        -slope / w_xx
     } else {
         f64::NAN
     };
-    if du.is_finite() {
-        du
+    if dx.is_finite() {
+        dx
     } else {
-        -r / w_u
+        -r / w_x
     }
 }
 
@@ -500,7 +542,7 @@ mod tests {
                 }
             }
         }
-        // 11 when written; the property tests show the predictor keeps real solves at <= 4.
+        // 9 when written; with the predictor, real solves take <= 3 (see tests/solver.rs).
         assert!(worst <= 14, "{worst}");
     }
 }

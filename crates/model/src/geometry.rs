@@ -74,6 +74,8 @@ pub(crate) struct Eval {
     pub c2: f64,
     pub s2: f64,
     pub length: f64,
+    /// `L - L0`, m.
+    pub extension: f64,
     /// W / k_s, m.
     pub w: f64,
     /// d(W/k_s)/du with u = cos^2 alpha.
@@ -131,6 +133,19 @@ impl Geometry {
         (self.q * self.q * c2 + self.p * self.p * s2).sqrt()
     }
 
+    /// `L^2 - L0^2` without cancellation (the small factor is formed exactly, Sterbenz), and the
+    /// size of the terms it came from, for its rounding error. `L^2 = bp^2 - 2ab s2 = bm^2 + 2ab c2`.
+    pub fn stretch(&self, c2: f64, s2: f64) -> (f64, f64) {
+        let two_ab = 2.0 * self.ab;
+        if s2 <= c2 {
+            let rest = (self.bp - self.l0) * (self.bp + self.l0);
+            (rest - two_ab * s2, rest.abs() + two_ab * s2)
+        } else {
+            let rest = (self.bm - self.l0) * (self.bm + self.l0);
+            (rest + two_ab * c2, rest.abs() + two_ab * c2)
+        }
+    }
+
     /// cos^2 and sin^2 of the unloaded angle (L = L0), in factored form to avoid cancellation.
     pub fn unloaded_trig(&self) -> (f64, f64) {
         let c2 = (self.l0 - self.bm) * (self.l0 + self.bm) / (2.0 * self.ab);
@@ -148,7 +163,9 @@ impl Geometry {
         let ab = self.ab;
         let l = self.spring_length(c2, s2);
         let l0 = self.l0;
-        let m = 1.0 - l0 / l;
+        // m = 1 - L0/L, which cancels near the unloaded state and for L0 close to b + a/2.
+        let (stretch, terms) = self.stretch(c2, s2);
+        let m = stretch / (l * (l + l0));
         let l_u = ab / l;
         let l_uu = -ab * ab / (l * l * l);
         let m_u = l0 * l_u / (l * l);
@@ -175,12 +192,13 @@ impl Geometry {
             c2,
             s2,
             length: l,
+            extension: stretch / (l + l0),
             w: g * m,
             w_u: g_u * m + g * m_u,
             w_uu: g_uu * m + 2.0 * g_u * m_u + g * m_uu,
             kt,
             height,
-            w_err: 8.0 * f64::EPSILON * g.abs() * (1.0 + l0 / l),
+            w_err: 8.0 * f64::EPSILON * g.abs() * (terms / (l * (l + l0)) + m.abs()),
         }
     }
 

@@ -1,13 +1,12 @@
 //! Cold-start guess for the equilibrium: a table of the inverse load law.
 //!
-//! In `s = sqrt(1 - W/capacity)` the inverse `u(s)` (u = cos^2 alpha) is smooth over the whole
-//! stable branch, including the peak, where `W(u)` has a maximum and `u(W)` a square-root
-//! branch point. A piecewise cubic Hermite fit of `u(s)` lands close enough that one Newton step
-//! reaches the solver tolerance. The table is in `W / k_s`, so it does not depend on k_s.
-//!
-//! Nodes are uniform in the spring length L, not in u: W carries a `1/L` term, which is very
-//! curved near full extension when b is close to a/2 (L -> b - a/2 small); `du = L dL / (ab)`
-//! packs the nodes there.
+//! In `s = sqrt(1 - W/capacity)` the inverse of the load law is smooth over the whole stable
+//! branch, including the peak, where `W` has a maximum and the plain inverse a square-root
+//! branch point. The table holds `v = 1/L` against s: `W = k_s g (1 - L0 v)` with g nearly
+//! constant where L is small, so `v` is close to quadratic in s even when b - a/2 is tiny and W
+//! spans decades near full extension. A piecewise cubic Hermite fit lands close enough that
+//! one Newton step reaches the solver tolerance. Nodes are uniform in L. The table is in
+//! `W / k_s`, so it does not depend on k_s.
 
 use crate::geometry::{Eval, Geometry};
 
@@ -19,15 +18,19 @@ const NODES: usize = INTERVALS + 1;
 pub(crate) struct Predictor {
     /// Node abscissae, decreasing from full extension (index 0) to the peak (0).
     s: [f64; NODES],
-    /// cos^2 alpha at the nodes.
-    u: [f64; NODES],
-    /// du/ds at the nodes.
-    du_ds: [f64; NODES],
-    /// Bound on |u_guess - u_true|, measured at interval midpoints.
-    pub tolerance: f64,
+    /// 1/L at the nodes.
+    v: [f64; NODES],
+    /// dv/ds at the nodes.
+    dv_ds: [f64; NODES],
+    /// Bound on |u_guess - u_true| in each interval, from the midpoints of it and its
+    /// neighbours; local, because u spans decades near full extension when b - a/2 is small.
+    tolerance: [f64; INTERVALS],
     c2_peak: f64,
     s2_peak: f64,
     cap: f64,
+    bm: f64,
+    bp: f64,
+    ab: f64,
 }
 
 impl Predictor {
@@ -35,48 +38,56 @@ impl Predictor {
     pub fn build(geo: &Geometry, c2_peak: f64, s2_peak: f64, cap: f64) -> Predictor {
         let mut table = Predictor {
             s: [0.0; NODES],
-            u: [0.0; NODES],
-            du_ds: [0.0; NODES],
-            tolerance: 0.0,
+            v: [0.0; NODES],
+            dv_ds: [0.0; NODES],
+            bm: geo.bm,
+            bp: geo.bp,
+            ab: geo.ab,
+            tolerance: [f64::INFINITY; INTERVALS],
             c2_peak,
             s2_peak,
             cap,
         };
         for j in 0..NODES {
             let ev = table.eval_at(geo, j as f64 / INTERVALS as f64);
-            table.u[j] = ev.c2;
-            if j == INTERVALS {
+            let l = ev.length;
+            table.v[j] = 1.0 / l;
+            // dv/du = -(dL/du) / L^2 = -ab / L^3
+            let dv_du = -geo.ab / (l * l * l);
+            let du_ds = if j == INTERVALS {
                 // Near the peak s ~ sqrt(-w_uu / (2 cap)) (u_peak - u).
                 table.s[j] = 0.0;
-                table.du_ds[j] = -(2.0 * cap / -ev.w_uu).sqrt();
+                -(2.0 * cap / -ev.w_uu).sqrt()
             } else {
                 let s = table.s_of(ev.w);
                 table.s[j] = s;
-                table.du_ds[j] = -2.0 * cap * s / ev.w_u;
-            }
+                -2.0 * cap * s / ev.w_u
+            };
+            table.dv_ds[j] = dv_du * du_ds;
         }
         // Degenerate slopes (should not occur on a valid branch) fall back to secants.
         for j in 0..NODES {
-            if !table.du_ds[j].is_finite() {
+            if !table.dv_ds[j].is_finite() {
                 let (i, k) = if j == INTERVALS {
                     (j - 1, j)
                 } else {
                     (j, j + 1)
                 };
-                table.du_ds[j] = (table.u[k] - table.u[i]) / (table.s[k] - table.s[i]);
+                table.dv_ds[j] = (table.v[k] - table.v[i]) / (table.s[k] - table.s[i]);
             }
         }
-        let mut worst: f64 = 0.0;
-        for j in 0..INTERVALS {
+        let mut error = [0.0; INTERVALS];
+        for (j, e) in error.iter_mut().enumerate() {
             let ev = table.eval_at(geo, (j as f64 + 0.5) / INTERVALS as f64);
-            let guess = table.guess_u(ev.w);
-            worst = worst.max((guess - ev.c2).abs());
+            let (guess, _) = table.guess(ev.w);
+            *e = (guess.0 - ev.c2).abs();
         }
-        table.tolerance = if worst.is_finite() {
-            2.0 * worst + 4.0 * f64::EPSILON * c2_peak
-        } else {
-            f64::INFINITY
-        };
+        for j in 0..INTERVALS {
+            let near = &error[j.saturating_sub(1)..(j + 2).min(INTERVALS)];
+            let worst = near.iter().fold(0.0_f64, |m, &e| m.max(e));
+            let tol = 2.0 * worst + 4.0 * f64::EPSILON * table.u_at(j + 1);
+            table.tolerance[j] = if tol.is_finite() { tol } else { f64::INFINITY };
+        }
         table
     }
 
@@ -95,18 +106,24 @@ impl Predictor {
         geo.eval_trig(c2, s2, s2.sqrt())
     }
 
+    /// cos^2 alpha at node j.
+    fn u_at(&self, j: usize) -> f64 {
+        let l = 1.0 / self.v[j];
+        (l - self.bm) * (l + self.bm) / (2.0 * self.ab)
+    }
+
     fn s_of(&self, w: f64) -> f64 {
         (1.0 - w / self.cap).max(0.0).sqrt()
     }
 
-    /// Guessed cos^2 alpha for the normalised load `w` (W / k_s).
-    pub fn guess_u(&self, w: f64) -> f64 {
+    /// Guessed `1/L` for the normalised load `w` (W / k_s), and the interval used.
+    fn guess_v(&self, w: f64) -> (f64, usize) {
         let s = self.s_of(w);
         if s.is_nan() {
-            return self.u[INTERVALS];
+            return (self.v[INTERVALS], INTERVALS - 1);
         }
         if s >= self.s[0] {
-            return 0.0;
+            return (self.v[0], 0);
         }
         // s is decreasing in the index: find j with s[j] >= s > s[j + 1].
         let (mut lo, mut hi) = (0, INTERVALS);
@@ -122,21 +139,31 @@ impl Predictor {
         let width = x1 - x0;
         let t = ((s - x0) / width).clamp(0.0, 1.0);
         let (t2, t3) = (t * t, t * t * t);
-        let u = (2.0 * t3 - 3.0 * t2 + 1.0) * self.u[hi]
-            + (t3 - 2.0 * t2 + t) * width * self.du_ds[hi]
-            + (3.0 * t2 - 2.0 * t3) * self.u[lo]
-            + (t3 - t2) * width * self.du_ds[lo];
-        if u.is_finite() {
-            u.clamp(0.0, self.c2_peak)
+        let v = (2.0 * t3 - 3.0 * t2 + 1.0) * self.v[hi]
+            + (t3 - 2.0 * t2 + t) * width * self.dv_ds[hi]
+            + (3.0 * t2 - 2.0 * t3) * self.v[lo]
+            + (t3 - t2) * width * self.dv_ds[lo];
+        let v = if v.is_finite() {
+            v.clamp(self.v[INTERVALS], self.v[0])
         } else {
-            self.u[hi] + t * (self.u[lo] - self.u[hi])
-        }
+            self.v[hi] + t * (self.v[lo] - self.v[hi])
+        };
+        (v, lo)
     }
 
-    /// (cos^2, sin^2) of the guess, sin^2 measured from the peak to keep precision at small alpha.
-    pub fn guess_trig(&self, w: f64) -> (f64, f64) {
-        let u = self.guess_u(w);
-        (u, self.s2_peak + (self.c2_peak - u))
+    /// Guessed (cos^2, sin^2) for the normalised load `w`, each from L without cancellation,
+    /// and a bound on the error of the guessed cos^2.
+    pub fn guess(&self, w: f64) -> ((f64, f64), f64) {
+        let (v, interval) = self.guess_v(w);
+        let l = 1.0 / v;
+        let c2 = ((l - self.bm) * (l + self.bm) / (2.0 * self.ab)).clamp(0.0, self.c2_peak);
+        let s2 = ((self.bp - l) * (self.bp + l) / (2.0 * self.ab)).clamp(self.s2_peak, 1.0);
+        let tol = self
+            .tolerance
+            .get(interval)
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        ((c2, s2), tol)
     }
 }
 
@@ -165,16 +192,17 @@ mod tests {
                 let t = g.predictor_for_tests();
                 // One Newton step from the guess must reach ~1e-13: tight for usual shapes.
                 let limit = if b > 0.75 * a { 2e-6 } else { 1e-4 };
-                assert!(t.tolerance < limit, "{p:?} {}", t.tolerance);
+                let worst = t.tolerance.iter().fold(0.0_f64, |m, &e| m.max(e));
+                assert!(worst < limit, "{p:?} {worst}");
                 if p.a == 0.2 && p.b == 0.3 {
-                    assert!(t.tolerance < 1e-7);
+                    assert!(worst < 1e-7, "{worst}");
                 }
                 for i in 0..=997 {
                     let alpha = g.alpha_peak()
                         + (std::f64::consts::FRAC_PI_2 - g.alpha_peak()) * f64::from(i) / 997.0;
                     let c = alpha.cos();
-                    let guess = t.guess_u(g.load_at(alpha));
-                    assert!((guess - c * c).abs() <= t.tolerance, "{p:?} {alpha}");
+                    let ((guess, _), tol) = t.guess(g.load_at(alpha));
+                    assert!((guess - c * c).abs() <= tol, "{p:?} {alpha}");
                 }
             }
         }

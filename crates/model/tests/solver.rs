@@ -325,3 +325,63 @@ fn few_evaluations_per_step() {
         assert!(max_warm <= 8 && max_cold <= 8);
     }
 }
+
+#[test]
+fn extreme_shapes_still_solve() {
+    let mut cases = Vec::new();
+    for law in [ForceLaw::Exact, ForceLaw::Paper] {
+        let p = |a, b, l0, k_s| Params { a, b, l0, k_s, law };
+        // b barely above a/2: the spring is nearly zero length at full extension.
+        cases.push(p(0.2, 0.1 * (1.0 + 1e-6), 0.05, 1e5));
+        cases.push(p(0.2, 0.1 * (1.0 + 1e-6), 2e-7, 1e5));
+        cases.push(p(0.2, 0.1 * (1.0 + 1e-3), 0.1, 1e5));
+        // Long links; for the exact law only a narrow band of L0 is valid.
+        cases.push(p(0.1, 0.6, 0.5604, 1e5));
+        cases.push(p(0.1, 0.6, 0.55 + 1e-9, 1e5));
+        // Nearly flat unloaded state: tiny alpha0 and alpha_peak.
+        cases.push(p(0.2, 0.3, 0.4 * (1.0 - 1e-9), 1e5));
+        cases.push(p(0.2, 0.3, 0.4 * (1.0 - 1e-4), 1e5));
+        // Scales and springs far from the nominal.
+        cases.push(p(2e-6, 3e-6, 2.4e-6, 1e5));
+        cases.push(p(2e5, 3e5, 2.4e5, 1e5));
+        cases.push(p(0.2, 0.3, 0.24, 1e-3));
+        cases.push(p(0.2, 0.3, 0.24, 1e12));
+    }
+    let mut rng = Rng(0x5EED_0003);
+    let mut report = Vec::new();
+    for params in cases {
+        let Ok(g) = Gear::new(params) else {
+            // Only the exact law's no-peak rule may reject these.
+            let err = params.validate().unwrap_err();
+            assert!(err.message.contains("no snap-through peak"), "{err}");
+            continue;
+        };
+        assert!(g.alpha_peak() > 0.0 && g.alpha_peak() < g.alpha_unloaded());
+        let (mut worst, mut total) = (0, 0);
+        let (cap, fe) = (g.capacity(), g.full_extension_load());
+        let mut warm = None;
+        for _ in 0..300 {
+            // Half the loads uniform, half packed towards either end of the branch.
+            let u = rng.unit();
+            let load = match rng.next_u64() % 3 {
+                0 => fe + u * (cap - fe),
+                1 => cap * (1.0 - u.powi(8)),
+                _ => fe + (cap - fe) * u.powi(8),
+            };
+            let s = g.solve(load, warm).unwrap();
+            assert_on_branch(&g, load, s.state.alpha, s.state.load);
+            let r = reference_alpha(&g, load);
+            let allowed = 1e-12 * r + rounding_allowance(&g, r, load);
+            assert!((s.state.alpha - r).abs() <= allowed, "{params:?} {load}");
+            worst = worst.max(s.evaluations);
+            total += s.evaluations;
+            warm = Some(s.state.alpha);
+        }
+        report.push(format!(
+            "{params:?}: mean {:.2} max {worst}",
+            f64::from(total) / 300.0
+        ));
+        assert!(worst <= 8, "{params:?}: {worst}");
+    }
+    println!("{}", report.join("\n"));
+}
