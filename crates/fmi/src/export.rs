@@ -38,6 +38,10 @@ fn run(c: fmi2Component, call: Call, op: impl FnOnce(&mut Instance) -> Result) -
     let Some(inst) = (unsafe { instance(c) }) else {
         return fmi2Error;
     };
+    // DoStep and SetupExperiment trace themselves with their arguments.
+    if !matches!(call, Call::DoStep | Call::SetupExperiment) {
+        inst.logger.log_call(|| call.name().to_string());
+    }
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.check_state(call)?;
         op(inst)
@@ -219,7 +223,15 @@ pub unsafe extern "C" fn fmi2Instantiate(
         Ok(Box::new(Instance::new(logger)))
     };
     match catch_unwind(AssertUnwindSafe(instantiate)) {
-        Ok(Ok(instance)) => Box::into_raw(instance).cast(),
+        Ok(Ok(instance)) => {
+            instance.logger.log_call(|| {
+                format!(
+                    "fmi2Instantiate: instance {} created (Co-Simulation)",
+                    instance.logger.instance_name()
+                )
+            });
+            Box::into_raw(instance).cast()
+        }
         Ok(Err((logger, message))) => {
             logger.log_status(fmi2Error, &format!("fmi2Instantiate: {message}"));
             ptr::null_mut()

@@ -92,27 +92,37 @@ impl Logger {
         self.enabled[category as usize]
     }
 
-    /// fmi2SetDebugLogging: no categories means all of them. Returns the
-    /// names it did not know.
+    /// fmi2SetDebugLogging: no categories means all of them; logging on for
+    /// a list means exactly those; logging off for a list switches those
+    /// off. Returns the names it did not know.
     pub fn set_debug_logging<'a>(
         &mut self,
         logging_on: bool,
         categories: impl IntoIterator<Item = &'a str>,
     ) -> Vec<String> {
         let mut unknown = Vec::new();
+        let mut listed = [false; Category::ALL.len()];
         let mut any = false;
         for name in categories {
             any = true;
             if name == Category::LOG_ALL {
-                self.enabled = [logging_on; Category::ALL.len()];
+                listed = [true; Category::ALL.len()];
             } else if let Some(c) = Category::from_name(name) {
-                self.enabled[c as usize] = logging_on;
+                listed[c as usize] = true;
             } else {
                 unknown.push(name.to_string());
             }
         }
-        if !any {
-            self.enabled = [logging_on; Category::ALL.len()];
+        // A list of nothing but unknown names changes nothing.
+        if any && !listed.contains(&true) {
+            return unknown;
+        }
+        for (enabled, listed) in self.enabled.iter_mut().zip(listed) {
+            *enabled = match (any, logging_on) {
+                (false, on) => on,
+                (true, true) => listed,
+                (true, false) => *enabled && !listed,
+            };
         }
         unknown
     }
@@ -177,8 +187,22 @@ mod tests {
     fn set_debug_logging_switches_categories() {
         let mut l = Logger::new(None, std::ptr::null_mut(), "x", false);
         assert!(l.is_enabled(Category::StatusWarning) && !l.is_enabled(Category::Calls));
-        assert!(l.set_debug_logging(true, ["logCalls"]).is_empty());
-        assert!(l.is_enabled(Category::Calls));
+        assert!(l
+            .set_debug_logging(true, ["logCalls", "logStatusWarning"])
+            .is_empty());
+        assert!(l.is_enabled(Category::Calls) && l.is_enabled(Category::StatusWarning));
+        assert!(
+            !l.is_enabled(Category::StatusError),
+            "on for a list means only those"
+        );
+        assert_eq!(
+            l.set_debug_logging(true, ["nope"]),
+            vec!["nope".to_string()]
+        );
+        assert!(
+            l.is_enabled(Category::Calls),
+            "unknown names alone change nothing"
+        );
         assert_eq!(
             l.set_debug_logging(false, ["logStatusWarning", "nope"]),
             vec!["nope".to_string()]

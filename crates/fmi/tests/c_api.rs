@@ -492,6 +492,7 @@ fn debug_logging_categories_are_honoured_and_percent_is_escaped() {
         "the status is still a warning"
     );
     assert!(f.take_log().is_empty(), "but the warning category is off");
+
     assert_eq!(
         unsafe { fmi2SetDebugLogging(f.c, fmi2True, 0, ptr::null()) },
         fmi2OK
@@ -507,12 +508,42 @@ fn debug_logging_categories_are_honoured_and_percent_is_escaped() {
         log.iter().any(|m| m.category == "logStatusWarning"),
         "{log:?}"
     );
+    assert!(f.get(Var::Deflection) > 0.0);
+    let log = f.take_log();
+    assert!(
+        log.iter()
+            .any(|m| m.category == "logCalls" && m.raw == "fmi2GetReal"),
+        "every call is traced: {log:?}"
+    );
+
+    // On for a list: exactly the listed categories.
+    let only_calls = [c"logCalls".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, fmi2True, 1, only_calls.as_ptr()) },
+        fmi2OK
+    );
+    assert_eq!(f.step(0.2, 0.1), fmi2Warning);
+    let log = f.take_log();
+    assert!(
+        !log.is_empty() && log.iter().all(|m| m.category == "logCalls"),
+        "{log:?}"
+    );
+
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, fmi2True, 0, ptr::null()) },
+        fmi2OK
+    );
+    f.take_log();
     let odd = [c"100%".as_ptr()];
     assert_eq!(
         unsafe { fmi2SetDebugLogging(f.c, fmi2True, 1, odd.as_ptr()) },
         fmi2Warning
     );
-    let m = f.last();
+    let m = f
+        .take_log()
+        .into_iter()
+        .find(|m| m.status == fmi2Warning)
+        .expect("the warning is logged");
     assert!(
         m.raw.contains("\"100%%\""),
         "a literal % is sent as %%: {}",
