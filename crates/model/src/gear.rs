@@ -4,11 +4,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;
 
 use crate::geometry::{alpha_from, trig, Eval, Geometry, Kinematics};
-use crate::params::{num, positive_finite, ParamError, Params};
+use crate::params::{num, ParamError, Params};
 use crate::predictor::Predictor;
 
-/// Relative tolerance on alpha at which [`Gear::solve`] stops: the Newton correction at the
-/// returned point is at most this times alpha.
+/// Relative tolerance on alpha at which [`Gear::solve`] stops: the Taylor correction at the
+/// returned point is at most this times alpha (see [`Gear::solve`] for the other stops).
 pub const ALPHA_TOLERANCE: f64 = 2.5e-13;
 
 /// Relative residual, of `max(|load|, capacity)`, that must also be met to stop on
@@ -179,7 +179,8 @@ impl Gear {
     /// linear in it, so nothing is re-solved; the result equals `Gear::new` with that k_s.
     pub fn with_spring_constant(&self, k_s: f64) -> Result<Gear, ParamError> {
         let params = Params { k_s, ..self.params };
-        positive_finite("k_s", k_s, "N/m")?;
+        // The same rules, in the same order, as `Gear::new`.
+        params.validate()?;
         let (capacity, full_extension_load) = (k_s * self.cap_n, k_s * self.full_n);
         if !(capacity.is_finite() && full_extension_load.is_finite()) {
             return Err(ParamError::new(
@@ -190,8 +191,6 @@ impl Gear {
                 ),
             ));
         }
-        // Keep the order of checks of `validate`, so both paths give the same answer.
-        params.validate()?;
         Ok(Gear {
             params,
             capacity,
@@ -332,8 +331,8 @@ impl Gear {
         })
     }
 
-    /// Midpoint of the bracket in spring length, where W is far more even than in u when
-    /// b - a/2 is small (W has a 1/L term).
+    /// Geometric midpoint of the bracket in spring length: balanced even when the bracket spans
+    /// decades of L (b - a/2 small, where W has a steep 1/L term).
     fn bisect(&self, lo: &End, hi: &End) -> f64 {
         // Geometric mean of the lengths: L_m^2 - L_lo^2 = L_lo (L_hi - L_lo), and
         // L_hi - L_lo = 2ab (u_hi - u_lo) / (L_hi + L_lo); offsets keep c2 and s2 precise.
@@ -367,7 +366,8 @@ impl Gear {
         (dt, candidate)
     }
 
-    /// Safeguarded Newton for `W/k_s = target` from `alpha` on the branch; see [`Gear::solve`].
+    /// Safeguarded second-order iteration for `W/k_s = target` from `alpha` on the branch;
+    /// see [`Gear::solve`]. Returns the point, its evaluation and the evaluations used.
     fn iterate(&self, target: f64, mut alpha: f64) -> (f64, Eval, u32) {
         let mut lo = End {
             alpha: self.alpha_peak,
@@ -418,8 +418,8 @@ impl Gear {
             {
                 return (alpha, ev, evaluations);
             }
-            // Trust the model unless its last step failed to halve |r|; then bisect once, so
-            // the bracket at least halves every two evaluations.
+            // Trust the model unless its last step failed to halve |r|; then bisect once, so at
+            // least every second step is a bisection while the model does badly.
             let trusted = dt.is_finite() && model_from.map_or(true, |r0| r.abs() <= 0.5 * r0);
             let next = if !trusted {
                 None

@@ -125,6 +125,14 @@ fn spring_must_fit_the_linkage() {
         "L0 = 0.05 m must be at least b - a/2 = 0.2 m: the spring would be stretched even at full extension (alpha = 90 deg)"
     );
     assert_mentions(&err, "L0", &[]);
+    // Right at the bounds: b - a/2 itself is fine, just below is not.
+    assert!(Gear::new(with(0.2, 0.3, 0.3 - 0.1, 1e5)).is_ok());
+    let err = rejected(with(0.2, 0.3, 0.199_999_9, 1e5));
+    assert_mentions(
+        &err,
+        "L0",
+        &["L0 = 0.1999999 m", "at least b - a/2 = 0.2 m"],
+    );
     let err = rejected(with(0.2, 0.1 + 1e-9, 0.24, 1e5));
     assert_mentions(
         &err,
