@@ -14,7 +14,19 @@
   version="0.1.0"
   generationTool="fourbar-landing-gear packaging (build.rs)"
   variableNamingConvention="flat"
-  numberOfEventIndicators="0">
+  numberOfEventIndicators="2">
+
+  <!-- No continuous states: the outputs are algebraic in the inputs. The two
+       event indicators are capacity - W and W - W(full extension). -->
+  <ModelExchange
+    modelIdentifier="FourBarLandingGear"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
 
   <CoSimulation
     modelIdentifier="FourBarLandingGear"

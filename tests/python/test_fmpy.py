@@ -74,7 +74,8 @@ def test_model_description(model_description):
     assert md.fmiVersion == "2.0"
     assert md.modelName == "FourBarLandingGear"
     assert md.coSimulation is not None and md.coSimulation.modelIdentifier == "FourBarLandingGear"
-    assert md.modelExchange is None
+    assert md.modelExchange is not None and md.modelExchange.modelIdentifier == "FourBarLandingGear"
+    assert md.numberOfEventIndicators == 2
     assert md.guid.startswith("{") and "@" not in md.guid, f"GUID placeholder not replaced: {md.guid}"
     assert md.coSimulation.canHandleVariableCommunicationStepSize
     assert not md.coSimulation.canBeInstantiatedOnlyOncePerProcess

@@ -5,11 +5,13 @@
 #![allow(non_snake_case)]
 
 use crate::fmustate::{Snapshot, SERIALIZED_SIZE, SNAPSHOT_MAGIC};
-use crate::instance::{Call, Failure, Instance, Result, State, MAGIC};
+use crate::instance::{Call, Failure, Instance, Kind, Result, State, MAGIC};
 use crate::logging::Logger;
 use crate::model::Outcome;
 use crate::types::*;
-use crate::vars::{CAN_GET_AND_SET_FMUSTATE, CAN_SERIALIZE_FMUSTATE, GUID};
+use crate::vars::{
+    CAN_GET_AND_SET_FMUSTATE, CAN_SERIALIZE_FMUSTATE, GUID, PROVIDES_MODEL_EXCHANGE,
+};
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -206,11 +208,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if name.is_empty() {
             return Err((logger, "instanceName must be a non-empty string".into()));
         }
-        if fmuType != fmi2CoSimulation {
-            return Err((logger, format!(
-                "fmuType {fmuType} is not supported: this FMU implements Co-Simulation (fmi2CoSimulation = 1) only"
-            )));
-        }
+        let kind = match fmuType {
+            fmi2CoSimulation => Kind::CoSimulation,
+            fmi2ModelExchange if PROVIDES_MODEL_EXCHANGE => Kind::ModelExchange,
+            _ => {
+                return Err((logger, format!(
+                    "fmuType {fmuType} is not supported: this FMU implements fmi2CoSimulation (1){}",
+                    if PROVIDES_MODEL_EXCHANGE { " and fmi2ModelExchange (0)" } else { " only" }
+                )))
+            }
+        };
         let guid = match unsafe { string(fmuGUID, "fmuGUID") } {
             Ok(g) => g,
             Err(_) => return Err((logger, "fmuGUID is NULL or not valid UTF-8".into())),
@@ -220,14 +227,15 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 "fmuGUID {guid} does not match this binary's {GUID}: the modelDescription.xml and the binary come from different builds"
             )));
         }
-        Ok(Box::new(Instance::new(logger)))
+        Ok(Box::new(Instance::new(logger, kind)))
     };
     match catch_unwind(AssertUnwindSafe(instantiate)) {
         Ok(Ok(instance)) => {
             instance.logger.log_call(|| {
                 format!(
-                    "fmi2Instantiate: instance {} created (Co-Simulation)",
-                    instance.logger.instance_name()
+                    "fmi2Instantiate: instance {} created for {:?}",
+                    instance.logger.instance_name(),
+                    instance.kind
                 )
             });
             Box::into_raw(instance).cast()
@@ -760,112 +768,143 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 }
 
 // ---------------------------------------------------------------------------
-// Model Exchange: not declared, so each call is refused with a message.
+// Model Exchange
 
-fn model_exchange(c: fmi2Component, name: &'static str) -> fmi2Status {
-    run(c, Call::ModelExchange(name), |_| {
-        Err(Failure::Error(
-            "this FMU implements Co-Simulation only".into(),
-        ))
+/// # Safety
+/// `c` must be null or a live instance.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    run(c, Call::EnterEventMode, Instance::enter_event_mode)
+}
+
+/// # Safety
+/// Pointers as the FMI 2.0 standard defines them.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    run(c, Call::NewDiscreteStates, |inst| {
+        let info = unsafe { out(eventInfo, "eventInfo")? };
+        let outcome = inst.new_discrete_states()?;
+        // No discrete states to iterate, no time events, never a stop.
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: fmi2False,
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: fmi2False,
+            nextEventTimeDefined: fmi2False,
+            nextEventTime: 0.0,
+        };
+        Ok(outcome)
     })
 }
 
 /// # Safety
 /// `c` must be null or a live instance.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    model_exchange(c, "fmi2EnterEventMode")
-}
-
-/// # Safety
-/// `c` must be null or a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2NewDiscreteStates(
-    c: fmi2Component,
-    _eventInfo: *mut fmi2EventInfo,
-) -> fmi2Status {
-    model_exchange(c, "fmi2NewDiscreteStates")
-}
-
-/// # Safety
-/// `c` must be null or a live instance.
-#[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    model_exchange(c, "fmi2EnterContinuousTimeMode")
+    run(
+        c,
+        Call::EnterContinuousTimeMode,
+        Instance::enter_continuous_time_mode,
+    )
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-    _enterEventMode: *mut fmi2Boolean,
-    _terminateSimulation: *mut fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2CompletedIntegratorStep")
+    run(c, Call::CompletedIntegratorStep, |_| {
+        let enter = unsafe { out(enterEventMode, "enterEventMode")? };
+        let terminate = unsafe { out(terminateSimulation, "terminateSimulation")? };
+        // Overload events are state events, found through the event indicators.
+        *enter = fmi2False;
+        *terminate = fmi2False;
+        Ok(Outcome::Ok)
+    })
 }
 
 /// # Safety
 /// `c` must be null or a live instance.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
-    model_exchange(c, "fmi2SetTime")
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    run(c, Call::SetTime, |inst| inst.set_time(time))
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(
     c: fmi2Component,
-    _x: *const fmi2Real,
-    _nx: usize,
+    x: *const fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2SetContinuousStates")
+    run(c, Call::SetContinuousStates, |inst| {
+        unsafe { slice(x, nx, "x")? };
+        inst.check_no_states(nx)
+    })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(
     c: fmi2Component,
-    _derivatives: *mut fmi2Real,
-    _nx: usize,
+    derivatives: *mut fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2GetDerivatives")
+    run(c, Call::GetDerivatives, |inst| {
+        unsafe { slice_mut(derivatives, nx, "derivatives")? };
+        inst.check_no_states(nx)
+    })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: fmi2Component,
-    _eventIndicators: *mut fmi2Real,
-    _ni: usize,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2GetEventIndicators")
+    run(c, Call::GetEventIndicators, |inst| {
+        let z = unsafe { slice_mut(eventIndicators, ni, "eventIndicators")? };
+        inst.event_indicators(z)
+    })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetContinuousStates(
     c: fmi2Component,
-    _x: *mut fmi2Real,
-    _nx: usize,
+    x: *mut fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2GetContinuousStates")
+    run(c, Call::GetContinuousStates, |inst| {
+        unsafe { slice_mut(x, nx, "x")? };
+        inst.check_no_states(nx)
+    })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     c: fmi2Component,
-    _x_nominal: *mut fmi2Real,
-    _nx: usize,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2GetNominalsOfContinuousStates")
+    run(c, Call::GetNominalsOfContinuousStates, |inst| {
+        unsafe { slice_mut(x_nominal, nx, "x_nominal")? };
+        inst.check_no_states(nx)
+    })
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@ use crate::fmustate::{Snapshot, SNAPSHOT_MAGIC};
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
-use crate::vars::{lookup, Causality, Var, VarType, Variability};
+use crate::vars::{lookup, Causality, Var, VarType, Variability, NUMBER_OF_EVENT_INDICATORS};
 
 /// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
 /// function can name the set of states it is allowed in.
@@ -24,6 +24,8 @@ pub enum State {
     Terminated = 1 << 6,
     Error = 1 << 7,
     Fatal = 1 << 8,
+    EventMode = 1 << 9,
+    ContinuousTimeMode = 1 << 10,
 }
 
 impl State {
@@ -38,6 +40,8 @@ impl State {
             State::Terminated => "Terminated",
             State::Error => "Error",
             State::Fatal => "Fatal",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
         }
     }
 }
@@ -50,6 +54,8 @@ const STEP_FAILED: u32 = State::StepFailed as u32;
 const STEP_CANCELED: u32 = State::StepCanceled as u32;
 const TERMINATED: u32 = State::Terminated as u32;
 const ERROR: u32 = State::Error as u32;
+const EVENT: u32 = State::EventMode as u32;
+const CONTINUOUS: u32 = State::ContinuousTimeMode as u32;
 
 /// The FMI functions that take an instance, with the states the standard
 /// allows each in.
@@ -85,8 +91,16 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
-    /// A Model Exchange function: this FMU declares Co-Simulation only.
-    ModelExchange(&'static str),
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
@@ -122,31 +136,49 @@ impl Call {
             Call::GetIntegerStatus => "fmi2GetIntegerStatus",
             Call::GetBooleanStatus => "fmi2GetBooleanStatus",
             Call::GetStringStatus => "fmi2GetStringStatus",
-            Call::ModelExchange(name) => name,
+            Call::EnterEventMode => "fmi2EnterEventMode",
+            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Call::SetTime => "fmi2SetTime",
+            Call::SetContinuousStates => "fmi2SetContinuousStates",
+            Call::GetDerivatives => "fmi2GetDerivatives",
+            Call::GetEventIndicators => "fmi2GetEventIndicators",
+            Call::GetContinuousStates => "fmi2GetContinuousStates",
+            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
-    /// The states the call is allowed in (FMI 2.0, section 4.2.4).
+    /// The states the call is allowed in (FMI 2.0, sections 3.2.3 and 4.2.4).
     fn allowed(self) -> u32 {
         const ANY_BUT_FATAL: u32 = INSTANTIATED
             | INIT
+            | EVENT
+            | CONTINUOUS
             | STEP_COMPLETE
             | STEP_IN_PROGRESS
             | STEP_FAILED
             | STEP_CANCELED
             | TERMINATED
             | ERROR;
-        const AFTER_INIT: u32 =
-            INIT | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+        const AFTER_INIT: u32 = INIT
+            | EVENT
+            | CONTINUOUS
+            | STEP_COMPLETE
+            | STEP_FAILED
+            | STEP_CANCELED
+            | TERMINATED
+            | ERROR;
+        const ME_READ: u32 = INIT | EVENT | CONTINUOUS | TERMINATED | ERROR;
         match self {
             Call::SetDebugLogging => ANY_BUT_FATAL,
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
             Call::ExitInitializationMode => INIT,
-            Call::Terminate => STEP_COMPLETE | STEP_FAILED | STEP_CANCELED,
+            Call::Terminate => EVENT | CONTINUOUS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED,
             Call::Reset => ANY_BUT_FATAL & !STEP_IN_PROGRESS,
             Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => AFTER_INIT,
             Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-                INSTANTIATED | INIT | STEP_COMPLETE
+                INSTANTIATED | INIT | EVENT | CONTINUOUS | STEP_COMPLETE
             }
             Call::GetFMUstate
             | Call::SetFMUstate
@@ -168,10 +200,54 @@ impl Call {
             | Call::GetStringStatus => {
                 STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | STEP_CANCELED | TERMINATED
             }
-            // Allowed nowhere: the modelDescription declares no Model Exchange.
-            Call::ModelExchange(_) => 0,
+            Call::EnterEventMode => EVENT | CONTINUOUS,
+            Call::NewDiscreteStates | Call::EnterContinuousTimeMode => EVENT,
+            Call::CompletedIntegratorStep | Call::SetContinuousStates => CONTINUOUS,
+            Call::SetTime => EVENT | CONTINUOUS,
+            Call::GetDerivatives
+            | Call::GetEventIndicators
+            | Call::GetContinuousStates
+            | Call::GetNominalsOfContinuousStates => ME_READ,
         }
     }
+
+    fn is_model_exchange_only(self) -> bool {
+        matches!(
+            self,
+            Call::EnterEventMode
+                | Call::NewDiscreteStates
+                | Call::EnterContinuousTimeMode
+                | Call::CompletedIntegratorStep
+                | Call::SetTime
+                | Call::SetContinuousStates
+                | Call::GetDerivatives
+                | Call::GetEventIndicators
+                | Call::GetContinuousStates
+                | Call::GetNominalsOfContinuousStates
+        )
+    }
+
+    fn is_co_simulation_only(self) -> bool {
+        matches!(
+            self,
+            Call::DoStep
+                | Call::CancelStep
+                | Call::SetRealInputDerivatives
+                | Call::GetRealOutputDerivatives
+                | Call::GetStatus
+                | Call::GetRealStatus
+                | Call::GetIntegerStatus
+                | Call::GetBooleanStatus
+                | Call::GetStringStatus
+        )
+    }
+}
+
+/// The interface an instance was created for (fmuType of fmi2Instantiate).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    ModelExchange,
+    CoSimulation,
 }
 
 /// What an operation returns to the glue: the status it earned and, when
@@ -202,36 +278,48 @@ pub const MAGIC: u64 = 0x4c47_464d_5532_0001;
 
 pub struct Instance {
     pub magic: u64,
+    pub kind: Kind,
     pub logger: Logger,
     pub state: State,
     pub model: Model,
     pub time: f64,
     pub stop_time: Option<f64>,
     pub last_step_status: fmi2Status,
+    /// `overloaded` as of the last event (Model Exchange, continuous-time mode).
+    pub overloaded_at_event: bool,
 }
 
 impl Instance {
-    pub fn new(logger: Logger) -> Instance {
+    pub fn new(logger: Logger, kind: Kind) -> Instance {
         Instance {
             magic: MAGIC,
+            kind,
             logger,
             state: State::Instantiated,
             model: Model::new(),
             time: 0.0,
             stop_time: None,
             last_step_status: fmi2OK,
+            overloaded_at_event: false,
         }
     }
 
     /// The one place the state machine is checked.
     pub fn check_state(&self, call: Call) -> Result<()> {
+        let wrong_interface = match self.kind {
+            Kind::CoSimulation => call.is_model_exchange_only(),
+            Kind::ModelExchange => call.is_co_simulation_only(),
+        };
+        if wrong_interface {
+            return error(format!(
+                "illegal call sequence in state {}: {} belongs to the other interface than this instance's ({:?})",
+                self.state.name(),
+                call.name(),
+                self.kind
+            ));
+        }
         if call.allowed() & self.state as u32 != 0 {
             return Ok(());
-        }
-        if let Call::ModelExchange(_) = call {
-            return error(
-                "this FMU implements Co-Simulation only: modelDescription.xml declares no ModelExchange interface",
-            );
         }
         error(format!(
             "illegal call sequence in state {}",
@@ -275,7 +363,11 @@ impl Instance {
     /// consistent from now on, before any step.
     pub fn exit_initialization_mode(&mut self) -> Result {
         let outcome = self.model.initialize()?;
-        self.state = State::StepComplete;
+        self.state = match self.kind {
+            Kind::CoSimulation => State::StepComplete,
+            Kind::ModelExchange => State::EventMode,
+        };
+        self.overloaded_at_event = self.model.outputs().overloaded;
         Ok(outcome)
     }
 
@@ -297,15 +389,26 @@ impl Instance {
     /// Outputs must reflect the current inputs and parameters before they
     /// are read (direct feedthrough), from initialization mode on.
     fn refresh(&mut self) -> Result {
-        if !self.model.is_dirty()
-            || !matches!(self.state, State::InitializationMode | State::StepComplete)
-        {
+        let computing = matches!(
+            self.state,
+            State::InitializationMode
+                | State::StepComplete
+                | State::EventMode
+                | State::ContinuousTimeMode
+        );
+        if !self.model.is_dirty() || !computing {
             return Ok(Outcome::Ok);
         }
-        if self.model.gear().is_none() {
-            return Ok(self.model.initialize()?);
+        let outcome = if self.model.gear().is_none() {
+            self.model.initialize()?
+        } else {
+            self.model.update()?
+        };
+        // Model Exchange: a discrete output changes only at events.
+        if self.state != State::ContinuousTimeMode {
+            self.overloaded_at_event = self.model.outputs().overloaded;
         }
-        Ok(self.model.update()?)
+        Ok(outcome)
     }
 
     fn variable(ty: VarType, vr: u32) -> Result<Var> {
@@ -365,9 +468,14 @@ impl Instance {
         let outcome = self.prepare_get(VarType::Boolean, vr)?;
         for (value, &r) in values.iter_mut().zip(vr) {
             let var = Self::variable(VarType::Boolean, r)?;
-            *value = self.model.get_boolean(var).ok_or_else(|| {
-                Failure::Error(format!("{} has no Boolean value", var.info().name))
-            })?;
+            *value = match var {
+                Var::Overloaded if self.state == State::ContinuousTimeMode => {
+                    self.overloaded_at_event
+                }
+                _ => self.model.get_boolean(var).ok_or_else(|| {
+                    Failure::Error(format!("{} has no Boolean value", var.info().name))
+                })?,
+            };
         }
         Ok(outcome)
     }
@@ -484,7 +592,69 @@ impl Instance {
         self.stop_time = s.stop_time;
         self.state = s.state;
         self.last_step_status = s.last_step_status;
+        self.overloaded_at_event = s.model.outputs().overloaded;
         Ok(Outcome::Ok)
+    }
+
+    // Model Exchange. The gear has no continuous states: its outputs are
+    // algebraic in the inputs, and its only events are the load crossing
+    // the capacity or the full-extension load (two event indicators).
+
+    pub fn set_time(&mut self, t: f64) -> Result {
+        if !t.is_finite() {
+            return error(format!("time = {t} s is not a finite number"));
+        }
+        self.time = t;
+        Ok(Outcome::Ok)
+    }
+
+    pub fn enter_event_mode(&mut self) -> Result {
+        self.state = State::EventMode;
+        Ok(Outcome::Ok)
+    }
+
+    pub fn new_discrete_states(&mut self) -> Result {
+        let outcome = self.refresh()?;
+        self.overloaded_at_event = self.model.outputs().overloaded;
+        Ok(outcome)
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Result {
+        self.state = State::ContinuousTimeMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// nx must be 0: there are no continuous states to set or read.
+    pub fn check_no_states(&self, nx: usize) -> Result {
+        if nx == 0 {
+            Ok(Outcome::Ok)
+        } else {
+            error(format!(
+                "nx = {nx}, but this model has no continuous states (numberOfContinuousStates = 0)"
+            ))
+        }
+    }
+
+    /// z0 = capacity - W and z1 = W - W(full extension): both positive on
+    /// the stable range, so a sign change is an overload event.
+    pub fn event_indicators(&mut self, z: &mut [f64]) -> Result {
+        if z.len() != NUMBER_OF_EVENT_INDICATORS {
+            return error(format!(
+                "ni = {}, but this model has {NUMBER_OF_EVENT_INDICATORS} event indicators",
+                z.len()
+            ));
+        }
+        let outcome = self.refresh()?;
+        let gear = self
+            .model
+            .gear()
+            .ok_or_else(|| Failure::Error("the gear is not built".into()))?;
+        let w = self.model.total_load();
+        if let [z0, z1] = z {
+            *z0 = gear.capacity() - w;
+            *z1 = w - gear.full_extension_load();
+        }
+        Ok(outcome)
     }
 
     pub fn get_status(&self, kind: fmi2StatusKind) -> Result<fmi2Status> {

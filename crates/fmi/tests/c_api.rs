@@ -35,9 +35,9 @@ fn instantiate_refuses_what_it_cannot_run_and_says_why() {
         log[0].raw.contains("does not match") && log[0].status == fmi2Error,
         "{log:?}"
     );
-    let (f, log) = Fmu::try_new("x", GUID, fmi2ModelExchange);
+    let (f, log) = Fmu::try_new("x", GUID, 7);
     assert!(f.is_none());
-    assert!(log[0].raw.contains("Co-Simulation"), "{log:?}");
+    assert!(log[0].raw.contains("fmuType 7 is not supported"), "{log:?}");
     let (f, log) = Fmu::try_new("", GUID, fmi2CoSimulation);
     assert!(f.is_none());
     assert!(log[0].raw.contains("instanceName"), "{log:?}");
@@ -446,10 +446,14 @@ fn unsupported_capabilities_name_their_flag() {
         .contains("providesDirectionalDerivative is false"));
     let f = Fmu::initialized();
     assert_eq!(unsafe { fmi2SetTime(f.c, 0.0) }, fmi2Error);
-    assert!(f
-        .last()
-        .raw
-        .contains("fmi2SetTime: this FMU implements Co-Simulation only"));
+    let m = f.last();
+    assert!(
+        m.raw
+            .starts_with("fmi2SetTime: illegal call sequence in state StepComplete"),
+        "{}",
+        m.raw
+    );
+    assert!(m.raw.contains("other interface"), "{}", m.raw);
 }
 
 #[test]
@@ -622,4 +626,107 @@ fn instances_are_independent_across_threads() {
     for h in handles {
         h.join().unwrap();
     }
+}
+
+fn me_instance() -> Fmu {
+    let f = Fmu::try_new("me", GUID, fmi2ModelExchange)
+        .0
+        .expect("Model Exchange is declared");
+    assert_eq!(f.init(), fmi2OK);
+    f
+}
+
+fn new_discrete_states(f: &Fmu) -> fmi2Status {
+    let mut info: fmi2EventInfo = unsafe { std::mem::zeroed() };
+    info.newDiscreteStatesNeeded = fmi2True;
+    let s = unsafe { fmi2NewDiscreteStates(f.c, &mut info) };
+    assert_eq!(info.newDiscreteStatesNeeded, fmi2False);
+    assert_eq!(info.nextEventTimeDefined, fmi2False);
+    s
+}
+
+fn event_indicators(f: &Fmu) -> [f64; 2] {
+    let mut z = [f64::NAN; 2];
+    assert!(unsafe { fmi2GetEventIndicators(f.c, z.as_mut_ptr(), 2) } <= fmi2Warning);
+    z
+}
+
+#[test]
+fn model_exchange_runs_the_same_gear_with_overload_as_a_state_event() {
+    let f = me_instance();
+    let gear = nominal();
+    assert_eq!(new_discrete_states(&f), fmi2OK);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
+    let mut enter = 7;
+    let mut terminate = 7;
+    for (i, load) in [0.0, 500.0, 1500.0].into_iter().enumerate() {
+        assert_eq!(unsafe { fmi2SetTime(f.c, i as f64 * 0.1) }, fmi2OK);
+        assert_eq!(f.set(Var::Load, load), fmi2OK);
+        let want = gear.solve(40.0 * G + load, None).unwrap().state;
+        assert_close(f.get(Var::Deflection), want.deflection, 1e-12, "deflection");
+        let z = event_indicators(&f);
+        assert_close(z[0], gear.capacity() - 40.0 * G - load, 1e-12, "z0");
+        assert!(z[1] > 0.0);
+        assert_eq!(
+            unsafe { fmi2CompletedIntegratorStep(f.c, 1, &mut enter, &mut terminate) },
+            fmi2OK
+        );
+        assert_eq!((enter, terminate), (fmi2False, fmi2False));
+    }
+    // No states: nx = 0 works, anything else is refused.
+    assert_eq!(
+        unsafe { fmi2GetDerivatives(f.c, ptr::null_mut(), 0) },
+        fmi2OK
+    );
+    assert_eq!(
+        unsafe { fmi2GetContinuousStates(f.c, ptr::null_mut(), 0) },
+        fmi2OK
+    );
+    // Past the capacity: the indicator changes sign, the discrete output waits for the event.
+    f.set(Var::Load, 2.0 * gear.capacity());
+    assert!(event_indicators(&f)[0] < 0.0);
+    assert!(
+        !f.overloaded(),
+        "a discrete output changes only at an event"
+    );
+    assert_eq!(unsafe { fmi2EnterEventMode(f.c) }, fmi2OK);
+    new_discrete_states(&f);
+    assert!(f.overloaded());
+    assert_eq!(
+        f.step(0.0, 0.1),
+        fmi2Error,
+        "fmi2DoStep is Co-Simulation only"
+    );
+    assert!(f.last().raw.contains("other interface"));
+}
+
+#[test]
+fn model_exchange_refuses_states_and_wrong_indicator_counts() {
+    let f = me_instance();
+    let mut x = [0.0; 1];
+    assert_eq!(
+        unsafe { fmi2GetDerivatives(f.c, x.as_mut_ptr(), 1) },
+        fmi2Error
+    );
+    assert!(f.last().raw.contains("no continuous states"));
+    let f = me_instance();
+    assert_eq!(
+        unsafe { fmi2GetEventIndicators(f.c, x.as_mut_ptr(), 1) },
+        fmi2Error
+    );
+    assert!(f.last().raw.contains("2 event indicators"));
+    let f = me_instance();
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2NewDiscreteStates(f.c, ptr::null_mut()) },
+        fmi2Error
+    );
+    assert!(f
+        .last()
+        .raw
+        .contains("illegal call sequence in state ContinuousTimeMode"));
+    let f = me_instance();
+    assert_eq!(unsafe { fmi2SetTime(f.c, f64::NAN) }, fmi2Error);
+    let f = me_instance();
+    assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
 }

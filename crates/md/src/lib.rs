@@ -67,6 +67,9 @@ pub struct ModelDescription {
     pub model_identifier: String,
     /// Attributes of the `<CoSimulation>` element (capability flags).
     pub co_simulation: BTreeMap<String, String>,
+    /// Attributes of the `<ModelExchange>` element, if the FMU declares one.
+    pub model_exchange: Option<BTreeMap<String, String>>,
+    pub number_of_event_indicators: usize,
     pub log_categories: Vec<(String, String)>,
     pub units: Vec<String>,
     pub display_units: Vec<String>,
@@ -144,7 +147,16 @@ impl ModelDescription {
                     md.fmi_version = get("fmiVersion").unwrap_or_default();
                     md.model_name = get("modelName").unwrap_or_default();
                     md.guid = get("guid").unwrap_or_default();
+                    md.number_of_event_indicators = get("numberOfEventIndicators")
+                        .map(|n| {
+                            n.parse().map_err(|_| {
+                                Error(format!("numberOfEventIndicators = {n:?} is not a count"))
+                            })
+                        })
+                        .transpose()?
+                        .unwrap_or(0);
                 }
+                ("fmiModelDescription", "ModelExchange") => md.model_exchange = Some(attrs.clone()),
                 ("fmiModelDescription", "CoSimulation") => {
                     md.model_identifier = get("modelIdentifier").unwrap_or_default();
                     md.co_simulation = attrs.clone();
@@ -228,6 +240,11 @@ impl ModelDescription {
         }
         if self.model_identifier.is_empty() {
             return err("CoSimulation has no modelIdentifier");
+        }
+        if let Some(me) = &self.model_exchange {
+            if me.get("modelIdentifier") != Some(&self.model_identifier) {
+                return err("ModelExchange and CoSimulation must share the modelIdentifier: one binary serves both");
+            }
         }
         let mut names = BTreeMap::new();
         let mut refs = BTreeMap::new();
@@ -450,6 +467,14 @@ pub fn generate_rust(md: &ModelDescription) -> String {
             ));
         }
     }
+    s.push_str(&format!(
+        "pub const PROVIDES_MODEL_EXCHANGE: bool = {};\n",
+        md.model_exchange.is_some()
+    ));
+    s.push_str(&format!(
+        "pub const NUMBER_OF_EVENT_INDICATORS: usize = {};\n",
+        md.number_of_event_indicators
+    ));
     s.push_str(&format!(
         "pub const MAX_OUTPUT_DERIVATIVE_ORDER: u32 = {};\n",
         md.co_simulation
