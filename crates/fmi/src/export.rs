@@ -2,7 +2,7 @@
 //! turns them into safe values, runs the operation inside `catch_unwind` so
 //! no panic reaches the host, and turns the result into a status and a log
 //! message. This is the only module with `unsafe` code.
-#![allow(non_snake_case)]
+#![allow(non_snake_case, non_upper_case_globals)]
 
 use crate::fmustate::{Snapshot, SERIALIZED_SIZE, SNAPSHOT_MAGIC};
 use crate::instance::{Call, Failure, Instance, Kind, Result, State, MAGIC};
