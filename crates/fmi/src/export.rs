@@ -10,7 +10,8 @@ use crate::logging::Logger;
 use crate::model::Outcome;
 use crate::types::*;
 use crate::vars::{
-    CAN_GET_AND_SET_FMUSTATE, CAN_SERIALIZE_FMUSTATE, GUID, PROVIDES_MODEL_EXCHANGE,
+    CAN_GET_AND_SET_FMUSTATE, CAN_INTERPOLATE_INPUTS, CAN_SERIALIZE_FMUSTATE, GUID,
+    MAX_OUTPUT_DERIVATIVE_ORDER, PROVIDES_DIRECTIONAL_DERIVATIVE, PROVIDES_MODEL_EXCHANGE,
 };
 use std::ffi::CStr;
 use std::os::raw::c_char;
@@ -608,19 +609,26 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    run(c, Call::GetDirectionalDerivative, |_| {
-        not_enabled("providesDirectionalDerivative")
+    run(c, Call::GetDirectionalDerivative, |inst| {
+        if !PROVIDES_DIRECTIONAL_DERIVATIVE {
+            return not_enabled("providesDirectionalDerivative");
+        }
+        let unknowns = unsafe { slice(vUnknown_ref, nUnknown, "vUnknown_ref")? };
+        let knowns = unsafe { slice(vKnown_ref, nKnown, "vKnown_ref")? };
+        let seed = unsafe { slice(dvKnown, nKnown, "dvKnown")? };
+        let out = unsafe { slice_mut(dvUnknown, nUnknown, "dvUnknown")? };
+        inst.directional_derivative(unknowns, knowns, seed, out)
     })
 }
 
@@ -628,32 +636,44 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 // Co-Simulation
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
-    run(c, Call::SetRealInputDerivatives, |_| {
-        not_enabled("canInterpolateInputs")
+    run(c, Call::SetRealInputDerivatives, |inst| {
+        if !CAN_INTERPOLATE_INPUTS {
+            return not_enabled("canInterpolateInputs");
+        }
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let order = unsafe { slice(order, nvr, "order")? };
+        let values = unsafe { slice(value, nvr, "value")? };
+        inst.set_input_derivatives(vr, order, values)
     })
 }
 
 /// # Safety
-/// `c` must be null or a live instance.
+/// Pointers as the FMI 2.0 standard defines them.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
-    run(c, Call::GetRealOutputDerivatives, |_| {
-        Err(Failure::Error("maxOutputDerivativeOrder is 0 in modelDescription.xml: this FMU provides no output derivatives".into()))
+    run(c, Call::GetRealOutputDerivatives, |inst| {
+        if MAX_OUTPUT_DERIVATIVE_ORDER < 1 {
+            return not_enabled("maxOutputDerivativeOrder > 0");
+        }
+        let vr = unsafe { slice(vr, nvr, "vr")? };
+        let order = unsafe { slice(order, nvr, "order")? };
+        let values = unsafe { slice_mut(value, nvr, "value")? };
+        inst.output_derivatives(vr, order, values)
     })
 }
 

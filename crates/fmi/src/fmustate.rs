@@ -7,7 +7,7 @@
 //! | 8 | magic `FBLGSTAT` |
 //! | 2 | format version |
 //! | 38 | the GUID of the interface that wrote it |
-//! | 8 x 9 | a, b, L0, k_s, g, mass, load, time, stopTime (NaN: none) |
+//! | 8 x 11 | a, b, L0, k_s, g, mass, load, time, stopTime (NaN: none), d(mass)/dt, d(load)/dt |
 //! | 4 x 4 | forceLaw, state machine state, last fmi2DoStep status, flags |
 //! | 8 | last equilibrium angle (NaN: none) |
 //! | 8 x 11 + 1 | the outputs and `overloaded` |
@@ -42,7 +42,7 @@ pub struct Snapshot {
 const FLAG_GEAR: u32 = 1;
 const FLAG_DIRTY: u32 = 2;
 
-pub const SERIALIZED_SIZE: usize = 8 + 2 + 38 + 8 * 9 + 4 * 4 + 8 + 8 * 11 + 1 + 8;
+pub const SERIALIZED_SIZE: usize = 8 + 2 + 38 + 8 * 11 + 4 * 4 + 8 + 8 * 11 + 1 + 8;
 
 fn state_code(s: State) -> u32 {
     s as u32
@@ -91,6 +91,8 @@ impl Snapshot {
             m.load,
             self.time,
             self.stop_time.unwrap_or(f64::NAN),
+            m.mass_rate,
+            m.load_rate,
         ] {
             out.extend_from_slice(&x.to_le_bytes());
         }
@@ -163,7 +165,7 @@ impl Snapshot {
             ));
         }
         let mut r = Reader { bytes: &body[48..] };
-        let mut f = [0.0; 9];
+        let mut f = [0.0; 11];
         for x in &mut f {
             *x = r.f64();
         }
@@ -181,6 +183,7 @@ impl Snapshot {
             model.a, model.b, model.l0, model.k_s, model.g, model.mass, model.load,
         ) = (f[0], f[1], f[2], f[3], f[4], f[5], f[6]);
         model.force_law = force_law as i32;
+        (model.mass_rate, model.load_rate) = (f[9], f[10]);
         model.last_alpha = last_alpha.is_finite().then_some(last_alpha);
         model.dirty = flags & FLAG_DIRTY != 0;
         model.outputs = Outputs {
@@ -204,7 +207,13 @@ impl Snapshot {
                     .map_err(|e| format!("the serialized parameters are invalid: {e}"))?,
             );
         }
-        for (name, x) in [("mass", model.mass), ("load", model.load), ("time", f[7])] {
+        for (name, x) in [
+            ("mass", model.mass),
+            ("load", model.load),
+            ("time", f[7]),
+            ("d(mass)/dt", f[9]),
+            ("d(load)/dt", f[10]),
+        ] {
             if !x.is_finite() {
                 return Err(format!("the serialized {name} = {x} is not finite"));
             }

@@ -565,6 +565,7 @@ impl Instance {
                 return error(format!("the step from {t} s by {h} s passes the stopTime {stop} s of fmi2SetupExperiment"));
             }
         }
+        self.model.advance_inputs(h)?;
         self.model.update()?;
         self.time = t + h;
         Ok(self
@@ -653,6 +654,97 @@ impl Instance {
         if let [z0, z1] = z {
             *z0 = gear.capacity() - w;
             *z1 = w - gear.full_extension_load();
+        }
+        Ok(outcome)
+    }
+
+    /// Directional derivative of outputs (and the capacity) with respect to
+    /// the inputs mass and load and the tunable k_s, at the current
+    /// equilibrium (implicit function theorem on W(x) = load).
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result {
+        let outcome = self.refresh()?;
+        let (mut d_load, mut d_ks) = (0.0, 0.0);
+        for (&r, &dv) in knowns.iter().zip(seed) {
+            let var = Self::variable(VarType::Real, r)?;
+            if !dv.is_finite() {
+                return error(format!(
+                    "the seed for {} = {dv} is not finite",
+                    var.info().name
+                ));
+            }
+            match var {
+                Var::Mass => d_load += self.model.g * dv,
+                Var::Load => d_load += dv,
+                Var::KS => d_ks += dv,
+                _ => {
+                    return error(format!(
+                        "{} cannot be a known: derivatives are with respect to mass, load and k_s",
+                        var.info().name
+                    ))
+                }
+            }
+        }
+        for (value, &r) in out.iter_mut().zip(unknowns) {
+            let var = Self::variable(VarType::Real, r)?;
+            let p = self.model.partials(var).ok_or_else(|| {
+                Failure::Error(format!(
+                    "{} is not an output or calculated parameter",
+                    var.info().name
+                ))
+            })?;
+            let d = p.load * d_load + p.k_s * d_ks;
+            if !d.is_finite() {
+                return error(format!(
+                    "the derivative of {} is unbounded here (alpha = {:.6} rad): the gear is at full extension or at the snap-through peak",
+                    var.info().name,
+                    self.model.outputs().alpha
+                ));
+            }
+            *value = d;
+        }
+        Ok(outcome)
+    }
+
+    pub fn set_input_derivatives(&mut self, vr: &[u32], order: &[i32], values: &[f64]) -> Result {
+        let mut staged = self.model.clone();
+        for ((&r, &n), &v) in vr.iter().zip(order).zip(values) {
+            staged.set_input_rate(Self::variable(VarType::Real, r)?, n, v)?;
+        }
+        self.model = staged;
+        Ok(Outcome::Ok)
+    }
+
+    /// First time derivatives of outputs at the current time: the chain rule
+    /// through dW/dt of the input derivatives.
+    pub fn output_derivatives(&mut self, vr: &[u32], order: &[i32], out: &mut [f64]) -> Result {
+        let outcome = self.refresh()?;
+        let w_rate = self.model.load_rate_total();
+        for ((value, &r), &n) in out.iter_mut().zip(vr).zip(order) {
+            let var = Self::variable(VarType::Real, r)?;
+            if n != 1 {
+                return error(format!(
+                    "order {n} for {}: maxOutputDerivativeOrder is 1",
+                    var.info().name
+                ));
+            }
+            let p = self
+                .model
+                .partials(var)
+                .ok_or_else(|| Failure::Error(format!("{} is not an output", var.info().name)))?;
+            let d = p.load * w_rate;
+            if !d.is_finite() {
+                return error(format!(
+                    "the time derivative of {} is unbounded here",
+                    var.info().name
+                ));
+            }
+            *value = d;
         }
         Ok(outcome)
     }

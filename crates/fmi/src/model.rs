@@ -3,7 +3,7 @@
 //! glue in `export.rs` turns its results into FMI statuses and log messages.
 
 use crate::vars::{Start, Var};
-use landing_gear_model::{ForceLaw, Gear, Params, State};
+use landing_gear_model::{ForceLaw, Gear, Params, Partial, State};
 
 /// What an operation tells the host besides its values.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,6 +79,10 @@ pub struct Model {
     pub force_law: i32,
     pub mass: f64,
     pub load: f64,
+    /// First time derivatives of the inputs (fmi2SetRealInputDerivatives),
+    /// kg/s and N/s; zero until set, and reset when the input is set.
+    pub mass_rate: f64,
+    pub load_rate: f64,
     pub(crate) gear: Option<Gear>,
     pub(crate) outputs: Outputs,
     /// Last equilibrium angle: the warm start of the next solve.
@@ -121,6 +125,8 @@ impl Model {
             force_law: start_integer(Var::ForceLaw),
             mass: start_real(Var::Mass),
             load: start_real(Var::Load),
+            mass_rate: 0.0,
+            load_rate: 0.0,
             gear: None,
             outputs: Outputs::default(),
             last_alpha: None,
@@ -214,8 +220,8 @@ impl Model {
             Var::B => self.b = value,
             Var::L0 => self.l0 = value,
             Var::G => self.g = value,
-            Var::Mass => self.mass = value,
-            Var::Load => self.load = value,
+            Var::Mass => (self.mass, self.mass_rate) = (value, 0.0),
+            Var::Load => (self.load, self.load_rate) = (value, 0.0),
             Var::KS => {
                 if let Some(gear) = &self.gear {
                     self.gear = Some(
@@ -354,5 +360,84 @@ impl Model {
                 gear.full_extension_load()
             ))
         }
+    }
+
+    /// Sets the first time derivative of an input.
+    pub fn set_input_rate(&mut self, var: Var, order: i32, rate: f64) -> Result<(), ModelError> {
+        let name = var.info().name;
+        if order != 1 {
+            return Err(format!("order {order} for {name}: this FMU interpolates inputs with first derivatives only"));
+        }
+        if !rate.is_finite() {
+            return Err(format!(
+                "the derivative of {name} = {rate} is not a finite number"
+            ));
+        }
+        match var {
+            Var::Mass => self.mass_rate = rate,
+            Var::Load => self.load_rate = rate,
+            _ => {
+                return Err(format!(
+                    "{name} is not an input: only mass and load have input derivatives"
+                ))
+            }
+        }
+        Ok(())
+    }
+
+    /// Inputs at the end of a step of `h` seconds, extrapolated with their
+    /// derivatives (canInterpolateInputs).
+    pub fn advance_inputs(&mut self, h: f64) -> Result<(), ModelError> {
+        if self.mass_rate == 0.0 && self.load_rate == 0.0 {
+            return Ok(());
+        }
+        let mass = self.mass + h * self.mass_rate;
+        let load = self.load + h * self.load_rate;
+        if !(mass.is_finite() && load.is_finite()) {
+            return Err(format!("the inputs extrapolated over the step are not finite (mass = {mass} kg, load = {load} N)"));
+        }
+        if mass < 0.0 {
+            return Err(format!("mass extrapolated over the step with derivative {} kg/s becomes {mass} kg, which is negative", self.mass_rate));
+        }
+        (self.mass, self.load, self.dirty) = (mass, load, true);
+        Ok(())
+    }
+
+    /// d(output)/dW and d(output)/dk_s at the current equilibrium, for a
+    /// Real output or the capacity; `None` for any other variable.
+    pub fn partials(&self, var: Var) -> Option<Partial> {
+        let gear = self.gear.as_ref()?;
+        let state = gear.state_at(self.outputs.alpha);
+        let s = gear.sensitivities(&state, self.outputs.overloaded);
+        Some(match var {
+            Var::VerticalLoad => Partial {
+                load: 1.0,
+                k_s: 0.0,
+            },
+            Var::Deflection => s.deflection,
+            Var::Height => s.height,
+            Var::Alpha => s.alpha,
+            Var::Beta => s.beta,
+            Var::Theta3 => s.theta3,
+            Var::Theta4 => s.theta4,
+            Var::SpringLength => s.spring_length,
+            Var::SpringForce => s.spring_force,
+            Var::Stiffness => s.stiffness,
+            Var::Capacity => s.capacity,
+            Var::A
+            | Var::B
+            | Var::L0
+            | Var::KS
+            | Var::G
+            | Var::ForceLaw
+            | Var::Mass
+            | Var::Load
+            | Var::Overloaded => return None,
+        })
+    }
+
+    /// dW/dt from the input derivatives, N/s.
+    pub fn load_rate_total(&self) -> f64 {
+        self.g * self.mass_rate + self.load_rate
     }
 }

@@ -426,25 +426,6 @@ fn unknown_value_references_and_null_arrays_are_errors() {
 #[test]
 fn unsupported_capabilities_name_their_flag() {
     let f = Fmu::initialized();
-    assert_eq!(
-        unsafe {
-            fmi2GetDirectionalDerivative(
-                f.c,
-                ptr::null(),
-                0,
-                ptr::null(),
-                0,
-                ptr::null(),
-                ptr::null_mut(),
-            )
-        },
-        fmi2Error
-    );
-    assert!(f
-        .last()
-        .raw
-        .contains("providesDirectionalDerivative is false"));
-    let f = Fmu::initialized();
     assert_eq!(unsafe { fmi2SetTime(f.c, 0.0) }, fmi2Error);
     let m = f.last();
     assert!(
