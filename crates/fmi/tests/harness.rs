@@ -369,8 +369,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         rng.value(0.01)
                     };
                     note = format!("t={t} h={h} (instance time {time})");
-                    determined_error = !(h.is_finite() && h > 0.0)
-                        || !t.is_finite()
+                    determined_error = !(h.is_finite() && h > 0.0 && t.is_finite())
                         || (t - time).abs() > 1e-9 * time.abs().max(1.0);
                     let s = fmi2DoStep(f.c, t, h, 0);
                     if s <= fmi2Warning {
