@@ -132,6 +132,19 @@ functions! {
     fmi2SetReal: fn(Component, *const c_uint, usize, *const f64) -> Status;
     fmi2SetInteger: fn(Component, *const c_uint, usize, *const c_int) -> Status;
     fmi2DoStep: fn(Component, f64, f64, c_int) -> Status;
+    fmi2GetFMUstate: fn(Component, *mut *mut c_void) -> Status;
+    fmi2SetFMUstate: fn(Component, *mut c_void) -> Status;
+    fmi2FreeFMUstate: fn(Component, *mut *mut c_void) -> Status;
+    fmi2SerializedFMUstateSize: fn(Component, *mut c_void, *mut usize) -> Status;
+    fmi2SerializeFMUstate: fn(Component, *mut c_void, *mut c_char, usize) -> Status;
+    fmi2DeSerializeFMUstate: fn(Component, *const c_char, usize, *mut *mut c_void) -> Status;
+    fmi2GetDirectionalDerivative: fn(Component, *const c_uint, usize, *const c_uint, usize, *const f64, *mut f64) -> Status;
+    fmi2SetRealInputDerivatives: fn(Component, *const c_uint, usize, *const c_int, *const f64) -> Status;
+    fmi2GetRealOutputDerivatives: fn(Component, *const c_uint, usize, *const c_int, *mut f64) -> Status;
+    fmi2EnterEventMode: fn(Component) -> Status;
+    fmi2EnterContinuousTimeMode: fn(Component) -> Status;
+    fmi2SetTime: fn(Component, f64) -> Status;
+    fmi2GetEventIndicators: fn(Component, *mut f64, usize) -> Status;
 }
 
 /// A loaded FMU: its unpacked folder, modelDescription and entry points.
