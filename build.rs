@@ -18,6 +18,7 @@ fn main() {
         "crates/model",
         "crates/md",
         "modelDescription",
+        "docs/figures/fmu_load_deflection.png",
         "Cargo.toml",
         "Cargo.lock",
     ] {
@@ -40,6 +41,7 @@ fn main() {
         &md,
     );
 
+    let figure = root.join("docs/figures/fmu_load_deflection.png");
     let id = &md.model_identifier;
     let fmu_dir = target_dir.join("fmu");
     std::fs::create_dir_all(&fmu_dir)
@@ -53,6 +55,12 @@ fn main() {
                 .unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", library.display()))),
         ),
         ("documentation/index.html".to_string(), docs.into_bytes()),
+        // Figure 3 of docs/validation.md (scripts/report), in its compact form.
+        (
+            "documentation/load_deflection.png".to_string(),
+            std::fs::read(&figure)
+                .unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", figure.display()))),
+        ),
     ];
     write_zip(&fmu, &entries);
     println!("cargo:rustc-env=FMU_PATH={}", fmu.display());

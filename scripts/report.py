@@ -483,6 +483,21 @@ def _save(fig, path):
     return path
 
 
+# A small copy of figure 3 goes into the FMU's documentation/ folder; the
+# packaging picks it up from docs/figures, and the .fmu must stay small.
+FMU_FIGURE = "fmu_load_deflection.png"
+
+
+def _save_compact(fig, path):
+    from PIL import Image
+
+    fig.savefig(path, dpi=60, metadata={"Software": None})
+    with Image.open(path) as im:
+        small = im.convert("RGB").quantize(colors=32)
+    small.save(path, optimize=True)
+    return path
+
+
 def _zigzag(p, q, turns=7, width=0.012):
     d = q - p
     n = np.array([-d[1], d[0]]) / np.linalg.norm(d)
@@ -611,6 +626,7 @@ def fig3_load_deflection(session, path):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, ncol=2, loc="upper left")
     fig.tight_layout()
+    _save_compact(fig, path.with_name(FMU_FIGURE))
     return _save(fig, path)
 
 

@@ -30,6 +30,7 @@ fn the_archive_holds_the_binary_the_description_and_the_documentation() {
         [
             "binaries/linux64/FourBarLandingGear.so",
             "documentation/index.html",
+            "documentation/load_deflection.png",
             "modelDescription.xml"
         ]
     );
@@ -105,6 +106,8 @@ fn the_documentation_lists_every_variable() {
         );
     }
     assert!(html.contains(&md.guid));
+    assert!(html.contains("<img src=\"load_deflection.png\""));
+    assert!(entry("documentation/load_deflection.png").starts_with(b"\x89PNG"));
 }
 
 #[test]
