@@ -1,0 +1,232 @@
+//! The fast path gives the answers of a cold solve: a warm-started co-simulation step through
+//! the exported C functions (the `landing_gear_fmi` rlib, in process) against
+//! `Gear::solve(w, None)` of the model core, over a long random run of jumps, smooth segments,
+//! repeated loads, loads creeping up to the capacity, overloads and pulls.
+use landing_gear_fmi::export::*;
+use landing_gear_fmi::instance::Instance;
+use landing_gear_fmi::types::*;
+use landing_gear_fmi::vars::{Var, GUID};
+use landing_gear_model::{Gear, State};
+use std::ffi::{c_void, CString};
+
+const STEPS: usize = 100_000;
+const H: f64 = 1e-3;
+const TOLERANCE: f64 = 1e-12;
+
+const OUTPUTS: [Var; 10] = [
+    Var::VerticalLoad,
+    Var::Deflection,
+    Var::Height,
+    Var::Alpha,
+    Var::Beta,
+    Var::Theta3,
+    Var::Theta4,
+    Var::SpringLength,
+    Var::SpringForce,
+    Var::Stiffness,
+];
+
+fn outputs_of(w: f64, s: &State) -> [f64; 10] {
+    [
+        w,
+        s.deflection,
+        s.height,
+        s.alpha,
+        s.beta,
+        s.theta3,
+        s.theta4,
+        s.spring_length,
+        s.spring_force,
+        s.stiffness,
+    ]
+}
+
+/// splitmix64 with a fixed seed: the same run every time.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// Total loads: segments of random jumps, cosine ramps between random loads, repeats, creeps
+/// towards the capacity; a few overloads and pulls beyond full extension.
+fn total_loads(gear: &Gear, n: usize) -> Vec<f64> {
+    let (cap, full) = (gear.capacity(), gear.full_extension_load());
+    let mut rng = Rng(0x0fa5_7a7e_5eed_0005);
+    let random = |rng: &mut Rng| full * 1.02 + rng.unit() * (cap * 1.02 - full * 1.02);
+    let mut w = 0.0;
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        match rng.below(5) {
+            0 => {
+                for _ in 0..1 + rng.below(200) {
+                    w = random(&mut rng);
+                    out.push(w);
+                }
+            }
+            1 => {
+                let (from, to) = (w, rng.unit() * 0.999 * cap);
+                let len = 10 + rng.below(3000);
+                for i in 1..=len {
+                    let f = 0.5 * (1.0 - (std::f64::consts::PI * i as f64 / len as f64).cos());
+                    w = from + f * (to - from);
+                    out.push(w);
+                }
+            }
+            2 => {
+                for _ in 0..1 + rng.below(20) {
+                    out.push(w);
+                }
+            }
+            3 => {
+                let from = cap * (0.99 + 0.009 * rng.unit());
+                let len = 10 + rng.below(500);
+                for i in 0..len {
+                    w = from + (cap - from) * i as f64 / len as f64;
+                    out.push(w);
+                }
+            }
+            _ => {
+                let len = 10 + rng.below(1000);
+                let (from, to) = (full * rng.unit(), 0.5 * cap * rng.unit());
+                for i in 1..=len {
+                    w = from + (to - from) * i as f64 / len as f64;
+                    out.push(w);
+                }
+            }
+        }
+    }
+    out.truncate(n);
+    out
+}
+
+unsafe extern "C" fn ignore(
+    _env: *mut c_void,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _category: fmi2String,
+    _message: fmi2String,
+) {
+}
+
+#[test]
+fn warm_started_steps_agree_with_cold_solves() {
+    type Plain = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
+    type Variadic =
+        unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+    let callbacks = fmi2CallbackFunctions {
+        // The FMU passes no variadic arguments; on the C ABIs we build for this is sound.
+        logger: Some(unsafe { std::mem::transmute::<Plain, Variadic>(ignore) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let name = CString::new("fast-path").unwrap();
+    let guid = CString::new(GUID).unwrap();
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            fmi2False,
+            fmi2False,
+        )
+    };
+    assert!(!c.is_null());
+    let status = unsafe {
+        fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0)
+            .max(fmi2EnterInitializationMode(c))
+            .max(fmi2ExitInitializationMode(c))
+    };
+    assert_eq!(status, fmi2OK);
+    let get = |var: Var| {
+        let mut v = f64::NAN;
+        assert_eq!(unsafe { fmi2GetReal(c, &var.info().vr, 1, &mut v) }, fmi2OK);
+        v
+    };
+    let (mass, g) = (get(Var::Mass), get(Var::G));
+    // SAFETY: c is a live instance of this rlib.
+    let params = unsafe { &*c.cast::<Instance>() }.model.params().unwrap();
+    let gear = Gear::new(params).unwrap();
+    assert_eq!(get(Var::Capacity), gear.capacity());
+
+    // Each output is compared relative to max(|cold|, its largest magnitude on the branch), so
+    // that values through zero (deflection unloaded, stiffness at the peak) count on their range.
+    let ends = [
+        gear.unloaded(),
+        gear.at_capacity(),
+        gear.state_at(std::f64::consts::FRAC_PI_2),
+    ];
+    let scale: [f64; 10] = std::array::from_fn(|i| {
+        ends.iter()
+            .map(|s| outputs_of(s.load, s)[i].abs())
+            .fold(0.0, f64::max)
+    });
+
+    let vr: Vec<u32> = OUTPUTS.iter().map(|v| v.info().vr).collect();
+    let load_vr = Var::Load.info().vr;
+    let overloaded_vr = Var::Overloaded.info().vr;
+    let weight = mass * g;
+    let mut t = 0.0;
+    let (mut worst, mut most_evaluations, mut overloads) = (0.0_f64, 0, 0);
+    for (step, &w) in total_loads(&gear, STEPS).iter().enumerate() {
+        let load = w - weight;
+        let mut y = [f64::NAN; 10];
+        let mut flag = -1;
+        let status = unsafe {
+            fmi2SetReal(c, &load_vr, 1, &load)
+                .max(fmi2DoStep(c, t, H, fmi2True))
+                .max(fmi2GetReal(c, vr.as_ptr(), vr.len(), y.as_mut_ptr()))
+                .max(fmi2GetBoolean(c, &overloaded_vr, 1, &mut flag))
+        };
+        t += H;
+        // The load the FMU applied, computed as it computes it.
+        let applied = mass * g + load;
+        let cold = gear.solve(applied, None).unwrap();
+        let overloaded = cold.overloaded.is_some();
+        assert_eq!(
+            status,
+            if overloaded { fmi2Warning } else { fmi2OK },
+            "step {step}"
+        );
+        assert_eq!(flag == fmi2True, overloaded, "step {step}: W = {applied}");
+        overloads += usize::from(overloaded);
+        let expected = outputs_of(applied, &cold.state);
+        for i in 0..10 {
+            let deviation = (y[i] - expected[i]).abs() / expected[i].abs().max(scale[i]);
+            assert!(
+                deviation <= TOLERANCE,
+                "step {step}, W = {applied} N: {:?} = {} but a cold solve gives {} ({deviation:.2e})",
+                OUTPUTS[i],
+                y[i],
+                expected[i]
+            );
+            worst = worst.max(deviation);
+        }
+        let evaluations = unsafe { &*c.cast::<Instance>() }.model.last_evaluations;
+        most_evaluations = most_evaluations.max(evaluations);
+    }
+    unsafe { fmi2FreeInstance(c) };
+    // The run does reach both ends of the branch, and the solver's bound holds on the way.
+    assert!(overloads > 20, "{overloads}");
+    assert!(
+        most_evaluations <= 8,
+        "{most_evaluations} evaluations in one step"
+    );
+    eprintln!("largest relative deviation {worst:.2e}, at most {most_evaluations} evaluations, {overloads} overloads");
+}
