@@ -172,9 +172,11 @@ class Gear:
     def _refresh(self):
         self.unloaded = self.solve(0.0)
         self.capacity = self.unloaded["capacity"]
-        self.peak = self.solve(self.capacity)  # W = capacity is the last stable load
-        if self.peak["overloaded"]:
-            raise RuntimeError(f"{self.name}: the FMU flags its own capacity as an overload")
+        # W = capacity is the last equilibrium; the FMU flags the limit itself
+        # as overloaded (the z <= 0 side of its event indicator capacity - W).
+        self.peak = self.solve(self.capacity)
+        if not self.peak["overloaded"]:
+            raise RuntimeError(f"{self.name}: the FMU does not flag its capacity as the limit")
 
     def param(self, name):
         return self.slave.getReal([self.vr[name]])[0]
@@ -985,9 +987,11 @@ def generate(docs_dir=REPO / "docs", fmu_path=FMU_PATH, progress=print):
         r["fmu_warnings"] = [m for m in session.log.records if m[1] == FMI2_WARNING]
     (docs_dir / "validation.md").write_text(validation_markdown(r))
     progress(f"report: {docs_dir.name}/validation.md: Tables 3 and 4, nominal states, checks")
-    # the only errors expected are the refused fixed-L0 models; no overloads
-    if any("L0" not in m[3] for m in errors) or r["fmu_warnings"]:
-        raise RuntimeError(f"unexpected FMU messages: {errors + r['fmu_warnings']}")
+    # the only errors expected are the refused fixed-L0 models, the only
+    # warnings those of the loads exactly at a capacity
+    unexpected = [m for m in r["fmu_warnings"] if "at or above the capacity" not in m[3]]
+    if any("L0" not in m[3] for m in errors) or unexpected:
+        raise RuntimeError(f"unexpected FMU messages: {errors + unexpected}")
     return r
 
 

@@ -145,5 +145,5 @@ fn the_main_job_prints_the_ramp_to_capacity_and_the_overload() {
         .filter(|l| l.trim_end().ends_with("false") || l.contains("true"))
         .count();
     assert_eq!(rows, 22, "{text}");
-    assert!(text.contains("exceeds the capacity"), "{text}");
+    assert!(text.contains("is at or above the capacity"), "{text}");
 }

@@ -107,7 +107,10 @@ def test_beyond_snap_through_is_unreachable(session, report):
         for beta in (150.0, 160.0, 110.0):
             with pytest.raises(report.Unreachable):
                 gear.at_beta(math.radians(beta))
-    assert not session.log.at_least(1), session.log.records
+    # Probing the peak loads W = capacity, which the FMU flags as the limit (a
+    # warning); nothing else may be logged.
+    others = [m for m in session.log.at_least(1) if "at or above the capacity" not in m[3]]
+    assert not others, others
 
 
 def test_load_solve_hits_prescribed_beta(session):
@@ -206,7 +209,7 @@ def test_ks_scaling_and_fixed_l0_models(run):
     refused = {i for i, (ok, _) in run["r"]["fixed_l0"].items() if not ok}
     assert refused == {1, 4, 5}
     assert all(msgs and all("L0" in m for m in msgs) for ok, msgs in run["r"]["fixed_l0"].values() if not ok)
-    assert run["r"]["fmu_warnings"] == []
+    assert all("at or above the capacity" in m[3] for m in run["r"]["fmu_warnings"])
 
 
 def test_missing_fmu_says_how_to_build(report, tmp_path):

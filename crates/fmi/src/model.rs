@@ -319,11 +319,15 @@ impl Model {
         let solution = gear
             .solve(w, self.last_alpha)
             .map_err(|e| format!("equilibrium for W = {w} N: {e}"))?;
+        // The limits themselves count as overloaded: that is the z <= 0 side
+        // of the event indicators capacity - W and W - W(full extension), so
+        // Co-Simulation and Model Exchange agree exactly at the boundary.
+        let at_limit = w >= gear.capacity() || w <= gear.full_extension_load();
         let outputs = Outputs::from_state(
             &solution.state,
             w,
             gear.capacity(),
-            solution.overloaded.is_some(),
+            solution.overloaded.is_some() || at_limit,
         );
         if !outputs.all_finite() {
             return Err(format!(
@@ -346,16 +350,16 @@ impl Model {
             return None;
         }
         let w = self.outputs.vertical_load;
-        if w > gear.capacity() {
+        if w >= gear.capacity() {
             Some(format!(
-                "overloaded: W = {w:.6} N exceeds the capacity {:.6} N (snap-through at beta = {:.4} deg); \
+                "overloaded: W = {w:.6} N is at or above the capacity {:.6} N (snap-through at beta = {:.4} deg); \
                  outputs hold the snap-through configuration",
                 gear.capacity(),
                 (std::f64::consts::PI - gear.alpha_peak()).to_degrees()
             ))
         } else {
             Some(format!(
-                "overloaded: W = {w:.6} N pulls beyond full extension ({:.6} N at alpha = 90 deg); \
+                "overloaded: W = {w:.6} N pulls to or beyond full extension ({:.6} N at alpha = 90 deg); \
                  outputs hold the fully extended configuration",
                 gear.full_extension_load()
             ))

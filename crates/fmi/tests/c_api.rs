@@ -268,7 +268,7 @@ fn overload_holds_the_peak_warns_and_recovers() {
         (m.status, m.category.as_str()),
         (fmi2Warning, "logStatusWarning")
     );
-    assert!(m.raw.contains("exceeds the capacity"), "{}", m.raw);
+    assert!(m.raw.contains("is at or above the capacity"), "{}", m.raw);
     assert!(
         m.raw.contains(&format!("{:.6}", gear.capacity())),
         "{}",
@@ -710,4 +710,25 @@ fn model_exchange_refuses_states_and_wrong_indicator_counts() {
     assert_eq!(unsafe { fmi2SetTime(f.c, f64::NAN) }, fmi2Error);
     let f = me_instance();
     assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
+}
+
+#[test]
+fn a_load_exactly_at_capacity_is_the_limit_in_both_interfaces() {
+    let gear = nominal();
+    let exactly = gear.capacity() - 40.0 * G;
+    assert_eq!(40.0 * G + exactly, gear.capacity(), "the test needs W == capacity to the bit");
+    let f = Fmu::initialized();
+    f.set(Var::Load, exactly);
+    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
+    assert!(f.overloaded());
+    assert_close(f.get(Var::Alpha), gear.alpha_peak(), 1e-12, "alpha at the peak");
+    // Model Exchange: z0 = 0 is the overloaded side of the indicator, at the event.
+    let me = me_instance();
+    new_discrete_states(&me);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(me.c) }, fmi2OK);
+    me.set(Var::Load, exactly);
+    assert_eq!(event_indicators(&me)[0], 0.0);
+    assert_eq!(unsafe { fmi2EnterEventMode(me.c) }, fmi2OK);
+    new_discrete_states(&me);
+    assert!(me.overloaded());
 }
