@@ -411,13 +411,22 @@ impl Instance {
         Ok(outcome)
     }
 
+    /// Inlined on the step path; the message is built out of line.
+    #[inline]
     fn variable(ty: VarType, vr: u32) -> Result<Var> {
-        lookup(ty, vr).map(|info| info.var).ok_or_else(|| {
-            Failure::Error(format!(
-                "no {} variable has value reference {vr}",
-                ty.name()
-            ))
-        })
+        match lookup(ty, vr) {
+            Some(info) => Ok(info.var),
+            None => Err(Self::unknown_reference(ty, vr)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn unknown_reference(ty: VarType, vr: u32) -> Failure {
+        Failure::Error(format!(
+            "no {} variable has value reference {vr}",
+            ty.name()
+        ))
     }
 
     fn needs_refresh(var: Var) -> bool {
