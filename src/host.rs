@@ -153,6 +153,7 @@ pub struct Fmu {
     handle: *mut c_void,
     pub functions: Functions,
     pub model_description: String,
+    pub md: landing_gear_md::ModelDescription,
     pub guid: String,
 }
 
@@ -178,11 +179,12 @@ impl Fmu {
         std::fs::File::open(dir.join("modelDescription.xml"))
             .and_then(|mut f| f.read_to_string(&mut model_description))
             .map_err(|e| format!("the FMU has no readable modelDescription.xml: {e}"))?;
-        let guid =
-            attribute(&model_description, "guid").ok_or("modelDescription.xml has no guid")?;
-        let id = attribute(&model_description, "modelIdentifier")
-            .ok_or("modelDescription.xml has no modelIdentifier")?;
-        let so = dir.join("binaries/linux64").join(format!("{id}.so"));
+        let md = landing_gear_md::ModelDescription::parse(&model_description)
+            .map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let guid = md.guid.clone();
+        let so = dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", md.model_identifier));
         let c_path = CString::new(so.to_string_lossy().as_bytes()).map_err(|_| "path with NUL")?;
         // RTLD_LOCAL: two FMUs with the same symbol names can live side by side.
         let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
@@ -198,16 +200,14 @@ impl Fmu {
             handle,
             functions,
             model_description,
+            md,
             guid,
         })
     }
 
     /// The value reference of the variable `name` in the modelDescription.
     pub fn value_reference(&self, name: &str) -> Option<u32> {
-        let start = self.model_description.find(&format!("name=\"{name}\""))?;
-        let rest = &self.model_description[start..];
-        let end = rest.find('>')?;
-        attribute(&rest[..end], "valueReference")?.parse().ok()
+        self.md.variable(name).map(|v| v.value_reference)
     }
 
     pub fn vr(&self, name: &str) -> u32 {
@@ -267,13 +267,6 @@ impl Drop for Fmu {
         unsafe { libc::dlclose(self.handle) };
         let _ = std::fs::remove_dir_all(&self.dir);
     }
-}
-
-fn attribute(xml: &str, name: &str) -> Option<String> {
-    let key = format!(" {name}=\"");
-    let start = xml.find(&key)? + key.len();
-    let end = xml[start..].find('"')?;
-    Some(xml[start..start + end].to_string())
 }
 
 /// One instance of the FMU.
