@@ -242,7 +242,7 @@ impl Gear {
 
     /// Full state at `alpha`.
     pub fn state_at(&self, alpha: f64) -> State {
-        self.state_from(alpha, &self.geo.eval(alpha))
+        self.state_of(alpha, &self.geo.eval(alpha))
     }
 
     /// State at alpha0: no load, no deflection.
@@ -257,13 +257,22 @@ impl Gear {
     }
 
     fn state_from(&self, alpha: f64, ev: &Eval) -> State {
+        self.state_with(alpha, ev, self.geo.kinematics(alpha).theta4)
+    }
+
+    /// [`Gear::state_from`] for `ev = geo.eval(alpha)`, whose cosine and spring length are the
+    /// ones `kinematics(alpha)` computes: the same state without a second sin/cos.
+    fn state_of(&self, alpha: f64, ev: &Eval) -> State {
+        self.state_with(alpha, ev, self.geo.theta4(ev.cos, ev.length))
+    }
+
+    fn state_with(&self, alpha: f64, ev: &Eval, theta4: f64) -> State {
         let k_s = self.params.k_s;
-        let kin = self.geo.kinematics(alpha);
         State {
             alpha,
             beta: PI - alpha,
-            theta3: kin.theta3,
-            theta4: kin.theta4,
+            theta3: alpha - theta4,
+            theta4,
             spring_length: ev.length,
             spring_force: k_s * ev.extension,
             height: ev.height,
@@ -325,7 +334,7 @@ impl Gear {
         }
         let (alpha, ev, evaluations) = self.iterate(target, alpha);
         Ok(Solution {
-            state: self.state_from(alpha, &ev),
+            state: self.state_of(alpha, &ev),
             overloaded: None,
             evaluations,
         })

@@ -73,6 +73,8 @@ pub(crate) struct Geometry {
 pub(crate) struct Eval {
     pub c2: f64,
     pub s2: f64,
+    /// cos alpha: `trig`'s when the angle is known ([`Geometry::eval`]), else `sqrt(c2)`.
+    pub cos: f64,
     pub length: f64,
     /// `L - L0`, m.
     pub extension: f64,
@@ -155,7 +157,10 @@ impl Geometry {
 
     pub fn eval(&self, alpha: f64) -> Eval {
         let (s, c) = trig(alpha);
-        self.eval_trig(c * c, s * s, s)
+        Eval {
+            cos: c,
+            ..self.eval_trig(c * c, s * s, s)
+        }
     }
 
     /// Both laws are `W = k_s g(u) (1 - L0/L(u))`; only g differs.
@@ -191,6 +196,7 @@ impl Geometry {
         Eval {
             c2,
             s2,
+            cos: c2.sqrt(),
             length: l,
             extension: stretch / (l + l0),
             w: g * m,
@@ -202,13 +208,19 @@ impl Geometry {
         }
     }
 
+    /// Angle DBC (eq. 4) from cos alpha and the spring length.
+    pub fn theta4(&self, cos: f64, length: f64) -> f64 {
+        let (l, xx) = (length, self.a * cos);
+        let arg = (l * l + self.bm * self.bm - xx * xx) / (2.0 * l * self.bm);
+        arg.clamp(-1.0, 1.0).acos()
+    }
+
     pub fn kinematics(&self, alpha: f64) -> Kinematics {
         let (s, c) = trig(alpha);
         let (c2, s2) = (c * c, s * s);
         let l = self.spring_length(c2, s2);
         let xx = self.a * c;
-        let arg = (l * l + self.bm * self.bm - xx * xx) / (2.0 * l * self.bm);
-        let theta4 = arg.clamp(-1.0, 1.0).acos();
+        let theta4 = self.theta4(c, l);
         let x_m = self.p * s;
         let pin_distance = self.pin_distance(c2, s2);
         let e = Vector2::new(c, s);
