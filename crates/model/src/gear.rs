@@ -327,9 +327,18 @@ impl Gear {
         let ((c2, s2), tolerance) = self.predictor.guess(target);
         let mut alpha = alpha_from(c2, s2);
         if let Some(w) = warm.filter(|w| (self.alpha_peak..=FRAC_PI_2).contains(w)) {
-            let (_, cw) = trig(w);
-            if (cw * cw - c2).abs() <= tolerance {
-                alpha = w;
+            // Skip the cosine where a cheap lower bound already fails the test: with d = |w -
+            // alpha|, |cos^2 w - cos^2 alpha| >= |sin 2 alpha| d - d^2 (curvature of cos^2 at
+            // most 2), cos^2 alpha and sin^2 alpha are c2 and s2 to 1e-15 (so `slope` is at most
+            // |sin 2 alpha|), and 1e-12 covers every rounding: the decision, and so the
+            // result, is the exact test's.
+            let slope = 2.0 * ((c2 - 1e-14).max(0.0) * (s2 - 1e-14).max(0.0)).sqrt();
+            let d = (w - alpha).abs();
+            if slope * d - d * d <= tolerance + 1e-12 {
+                let (_, cw) = trig(w);
+                if (cw * cw - c2).abs() <= tolerance {
+                    alpha = w;
+                }
             }
         }
         let (alpha, ev, evaluations) = self.iterate(target, alpha);
