@@ -429,20 +429,18 @@ impl Instance {
         ))
     }
 
-    fn needs_refresh(var: Var) -> bool {
-        matches!(
-            var.info().causality,
-            Causality::Output | Causality::CalculatedParameter
-        )
-    }
-
     /// Checks every value reference of a get before reading any, and
     /// refreshes the outputs if one of them is calculated. No allocation:
     /// this is on the path of every communication step.
     fn prepare_get(&mut self, ty: VarType, vr: &[u32]) -> Result {
         let mut calculated = false;
         for &r in vr {
-            calculated |= Self::needs_refresh(Self::variable(ty, r)?);
+            // The table entry itself, not its Var looked up again: one load less per reference.
+            let info = lookup(ty, r).ok_or_else(|| Self::unknown_reference(ty, r))?;
+            calculated |= matches!(
+                info.causality,
+                Causality::Output | Causality::CalculatedParameter
+            );
         }
         if calculated {
             self.refresh()
