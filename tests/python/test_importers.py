@@ -480,3 +480,36 @@ def test_fmutool_check_detects_a_broken_model_description(fmu_path, tmp_path):
     assert code != 0 and any(line.lstrip().startswith("ERROR") for line in bad), (
         f"fmutool -check accepted a continuous Boolean (exit code {code}):\n{output}"
     )
+
+
+# --------------------------------------------------------------------------
+# fmpy FMU2Slave: input derivatives inside the step, output derivatives
+
+
+def test_input_interpolation_and_output_derivatives(unzipped, model_description, vr, reference, fmu_log):
+    cs = model_description.coSimulation
+    assert cs.canInterpolateInputs and cs.maxOutputDerivativeOrder == 1
+    slave, env = new_slave(unzipped, model_description, "interp", fmu_log)
+    try:
+        initialize(slave, vr)
+        rate, h = 800.0, 0.75  # N/s over one step
+        slave.setRealInputDerivatives([vr["load"]], [1], [rate])
+        slave.doStep(0.0, h)
+        got = read_outputs(slave, vr)
+        # The step ends at the extrapolated input, and the outputs belong to it.
+        assert got["verticalLoad"] == pytest.approx(W0 + rate * h, rel=1e-15)
+        expected = reference(np.array([got["verticalLoad"]]))
+        assert_matches_reference(stack([got]), expected, "after an interpolated step")
+        # dy/dt = dy/dW * dW/dt, with dy/dW from a central difference of the reference.
+        names = ["deflection", "springForce", "beta"]
+        dydt = slave.getRealOutputDerivatives([vr[n] for n in names], [1, 1, 1])
+        dw = 1e-3
+        plus = reference(np.array([got["verticalLoad"] + dw]))
+        minus = reference(np.array([got["verticalLoad"] - dw]))
+        for name, d in zip(names, dydt):
+            fd = rate * (plus[name][0] - minus[name][0]) / (2 * dw)
+            assert d == pytest.approx(fd, rel=1e-5), name
+        slave.terminate()
+    finally:
+        slave.freeInstance()
+    no_errors(fmu_log, env)
