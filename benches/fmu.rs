@@ -841,7 +841,17 @@ fn full_run(opts: &Options) -> Result<(), String> {
     };
     let allocs = |c: &Option<Callgrind>| {
         c.as_ref()
-            .map_or("n/a".into(), |c| format!("{}", c.allocations_per_step))
+            .map_or("n/a".into(), |c| match c.allocations_per_step {
+                0.0 => "0".to_string(),
+                x => format!("{x:.2}"),
+            })
+    };
+    let deviation = |d: f64| {
+        if d == 0.0 {
+            "0 (same bits)".to_string()
+        } else {
+            format!("{d:.1e}")
+        }
     };
     let smooth_instr_ok = smooth_c
         .as_ref()
@@ -925,9 +935,9 @@ fn full_run(opts: &Options) -> Result<(), String> {
     );
     let _ = writeln!(
         t,
-        "| largest deviation from a cold solve, relative | {:.1e} | {:.1e} | <= 1e-12 | {} |",
-        smooth_r.deviation,
-        jumps_r.deviation,
+        "| largest deviation from a cold solve, relative | {} | {} | <= 1e-12 | {} |",
+        deviation(smooth_r.deviation),
+        deviation(jumps_r.deviation),
         yes(smooth_r.deviation <= 1e-12 && jumps_r.deviation <= 1e-12)
     );
     let _ = writeln!(
@@ -1043,6 +1053,47 @@ const DOC_TAIL: &str = "## How each figure is measured
   that panics are caught at the C boundary (no `panic = \"abort\"`).
 - **criterion** (`crates/model/benches/model.rs`): the model core alone on the nominal gear;
   the warm solve starts from the equilibrium of the previous step of a 1000-step sweep.
+
+## Where the instructions go
+
+Profile of one smooth-sweep step at the time of writing (callgrind, self cost per step, on an
+unstripped build of the same release profile; about 2250 in all):
+
+| part | instructions |
+|---|---:|
+| solver bookkeeping: Taylor steps, bracket, stop tests, state (`Gear::solve`) | ~400 |
+| 2 load-law evaluations (`eval_trig`) | ~245 |
+| 2 sin/cos (libm, one per evaluation) | ~240 |
+| 3 acos (libm: the table guess's angle, the first Taylor step's angle, theta4) | ~225 |
+| table guess (`Predictor::guess`) | ~170 |
+| `fmi2GetReal` of 6 outputs (checks every reference, then reads) | ~420 |
+| `fmi2SetReal` of 1 input (checks, then stores) | ~250 |
+| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~280 |
+
+The model core is about 1280 of them, of which about 460 are the five libm calls that keep the
+angle exact (alpha -> sin/cos -> evaluation -> Taylor step in cos^2 alpha -> acos -> alpha);
+the FMI layer about 950. The 1500 target would need both a thinner FMI layer and fewer
+evaluations per step.
+
+What was tried and kept (each its own commit, results bit-identical, checksums unchanged): the
+value-reference lookup inlined with its error message out of line (-162), the solved state's
+theta4 from the last evaluation's cosine and spring length instead of a second sin/cos (-112),
+a cheap lower bound that skips the warm-start test's cosine when it must fail anyway (-73), and
+the reference check reading the table entry it found (-18): 2608 -> 2241 per step.
+
+Tried and not kept:
+
+- `opt-level = \"s\"` / `\"z\"`: 2961 / 3565 instructions per step (+32 % / +59 %) for a
+  shared object only 1.7 % / 2.2 % smaller compressed (most of it is the standard library's
+  formatting and unwinding), so the release profile stays at `opt-level = 3`.
+- Starting a slowly varying load from the previous equilibrium's evaluation (a Taylor step from
+  there instead of the table guess): 1.60 instead of 1.97 evaluations per step, but no fewer
+  instructions (one more pass of the iteration's bookkeeping, larger values copied per step),
+  and the results then differ from a cold solve by up to 1.6e-12 relative, because two starts
+  stop at different points within the solver's 2.5e-13 tolerance on alpha; the agreement
+  target is 1e-12.
+- Skipping the acos of the last Taylor step with a bound on the correction: the usual last
+  evaluation already stops on its residual, before that step, so there was nothing to save.
 
 ## Reproduce
 

@@ -198,7 +198,10 @@ fn warm_started_steps_agree_with_cold_solves() {
         // The load the FMU applied, computed as it computes it.
         let applied = mass * g + load;
         let cold = gear.solve(applied, None).unwrap();
-        let overloaded = cold.overloaded.is_some();
+        // The FMU flags the limits themselves too (the z <= 0 side of its event indicators).
+        let overloaded = cold.overloaded.is_some()
+            || applied >= gear.capacity()
+            || applied <= gear.full_extension_load();
         assert_eq!(
             status,
             if overloaded { fmi2Warning } else { fmi2OK },
