@@ -716,12 +716,21 @@ fn model_exchange_refuses_states_and_wrong_indicator_counts() {
 fn a_load_exactly_at_capacity_is_the_limit_in_both_interfaces() {
     let gear = nominal();
     let exactly = gear.capacity() - 40.0 * G;
-    assert_eq!(40.0 * G + exactly, gear.capacity(), "the test needs W == capacity to the bit");
+    assert_eq!(
+        40.0 * G + exactly,
+        gear.capacity(),
+        "the test needs W == capacity to the bit"
+    );
     let f = Fmu::initialized();
     f.set(Var::Load, exactly);
     assert_eq!(f.step(0.0, 0.1), fmi2Warning);
     assert!(f.overloaded());
-    assert_close(f.get(Var::Alpha), gear.alpha_peak(), 1e-12, "alpha at the peak");
+    assert_close(
+        f.get(Var::Alpha),
+        gear.alpha_peak(),
+        1e-12,
+        "alpha at the peak",
+    );
     // Model Exchange: z0 = 0 is the overloaded side of the indicator, at the event.
     let me = me_instance();
     new_discrete_states(&me);
