@@ -450,7 +450,12 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result {
-        let outcome = self.prepare_get(VarType::Real, vr)?;
+        // Up to date (the usual case after fmi2DoStep): one pass is enough.
+        let outcome = if self.model.is_dirty() {
+            self.prepare_get(VarType::Real, vr)?
+        } else {
+            Outcome::Ok
+        };
         for (value, &r) in values.iter_mut().zip(vr) {
             let var = Self::variable(VarType::Real, r)?;
             *value = self
@@ -472,7 +477,11 @@ impl Instance {
     }
 
     pub fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result {
-        let outcome = self.prepare_get(VarType::Boolean, vr)?;
+        let outcome = if self.model.is_dirty() {
+            self.prepare_get(VarType::Boolean, vr)?
+        } else {
+            Outcome::Ok
+        };
         for (value, &r) in values.iter_mut().zip(vr) {
             let var = Self::variable(VarType::Boolean, r)?;
             *value = match var {
@@ -505,6 +514,13 @@ impl Instance {
     }
 
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result {
+        // One value (the usual input update): Model::set_real checks it before storing.
+        if let ([r], [value]) = (vr, values) {
+            let var = Self::variable(VarType::Real, *r)?;
+            self.check_settable(var)?;
+            self.model.set_real(var, *value)?;
+            return Ok(Outcome::Ok);
+        }
         // All or nothing: check every pair before the first is stored.
         for (&r, &value) in vr.iter().zip(values) {
             let var = Self::variable(VarType::Real, r)?;
