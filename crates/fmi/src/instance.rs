@@ -321,8 +321,13 @@ impl Instance {
         if call.allowed() & self.state as u32 != 0 {
             return Ok(());
         }
+        let why = match call {
+            // fmi2DoStep finishes its work before it returns, so a step is never pending.
+            Call::CancelStep => ": no step is in progress to cancel (fmi2DoStep is synchronous)",
+            _ => "",
+        };
         error(format!(
-            "illegal call sequence in state {}",
+            "illegal call sequence in state {}{why}",
             self.state.name()
         ))
     }

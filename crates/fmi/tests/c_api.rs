@@ -200,6 +200,9 @@ fn calls_in_the_wrong_state_are_refused_by_name_and_state() {
     assert_eq!(f.step(0.0, 0.1), fmi2Error);
     assert!(f.last().raw.contains("state Terminated"));
     assert_eq!(unsafe { fmi2CancelStep(f.c) }, fmi2Error);
+    let f = Fmu::initialized();
+    assert_eq!(unsafe { fmi2CancelStep(f.c) }, fmi2Error);
+    assert!(f.last().raw.contains("no step is in progress to cancel"));
 
     let f = Fmu::new();
     let mut v = 0.0;
