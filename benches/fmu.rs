@@ -485,11 +485,7 @@ fn replay(case: Case, n: usize) -> Result<Replay, String> {
         );
         std::array::from_fn(|i| u[i].abs().max(p[i].abs()))
     };
-    let mut warm = gear
-        .solve(mass * g, None)
-        .map_err(|e| e.to_string())?
-        .state
-        .alpha;
+    let mut warm = Some(gear.solve(mass * g, None).map_err(|e| e.to_string())?.warm);
     let mut replay = Replay {
         mean_evaluations: 0.0,
         max_evaluations: 0,
@@ -525,8 +521,8 @@ fn replay(case: Case, n: usize) -> Result<Replay, String> {
 
         // The model core, warm-started as the FMU does it, on the load the FMU computes.
         let w = mass * g + load;
-        let warm_solution = gear.solve(w, Some(warm)).map_err(|e| e.to_string())?;
-        warm = warm_solution.state.alpha;
+        let warm_solution = gear.solve_from(w, warm).map_err(|e| e.to_string())?;
+        warm = Some(warm_solution.warm);
         core_sum.add(&outputs_of(&warm_solution.state));
         if warm_solution.evaluations != evaluations {
             return Err(format!(

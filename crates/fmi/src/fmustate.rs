@@ -9,7 +9,7 @@
 //! | 38 | the GUID of the interface that wrote it |
 //! | 8 x 11 | a, b, L0, k_s, g, mass, load, time, stopTime (NaN: none), d(mass)/dt, d(load)/dt |
 //! | 4 x 4 | forceLaw, state machine state, last fmi2DoStep status, flags |
-//! | 8 | last equilibrium angle (NaN: none) |
+//! | 8 x 2 | warm start: cos^2 and sin^2 of the last equilibrium angle (NaN: none) |
 //! | 8 x 11 + 1 | the outputs and `overloaded` |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
@@ -22,7 +22,7 @@ use crate::instance::State;
 use crate::model::{Model, Outputs};
 use crate::types::fmi2Status;
 use crate::vars::GUID;
-use landing_gear_model::Gear;
+use landing_gear_model::{Gear, Warm};
 
 const MAGIC: &[u8; 8] = b"FBLGSTAT";
 const VERSION: u16 = 1;
@@ -42,7 +42,7 @@ pub struct Snapshot {
 const FLAG_GEAR: u32 = 1;
 const FLAG_DIRTY: u32 = 2;
 
-pub const SERIALIZED_SIZE: usize = 8 + 2 + 38 + 8 * 11 + 4 * 4 + 8 + 8 * 11 + 1 + 8;
+pub const SERIALIZED_SIZE: usize = 8 + 2 + 38 + 8 * 11 + 4 * 4 + 8 * 2 + 8 * 11 + 1 + 8;
 
 fn state_code(s: State) -> u32 {
     s as u32
@@ -106,7 +106,9 @@ impl Snapshot {
         ] {
             out.extend_from_slice(&x.to_le_bytes());
         }
-        out.extend_from_slice(&m.last_alpha.unwrap_or(f64::NAN).to_le_bytes());
+        let (c2, s2) = m.last_warm.map_or((f64::NAN, f64::NAN), Warm::trig_squares);
+        out.extend_from_slice(&c2.to_le_bytes());
+        out.extend_from_slice(&s2.to_le_bytes());
         for x in [
             o.vertical_load,
             o.deflection,
@@ -170,7 +172,7 @@ impl Snapshot {
             *x = r.f64();
         }
         let [force_law, state, last_step_status, flags] = [r.u32(), r.u32(), r.u32(), r.u32()];
-        let last_alpha = r.f64();
+        let (warm_c2, warm_s2) = (r.f64(), r.f64());
         let mut o = [0.0; 11];
         for x in &mut o {
             *x = r.f64();
@@ -184,7 +186,7 @@ impl Snapshot {
         ) = (f[0], f[1], f[2], f[3], f[4], f[5], f[6]);
         model.force_law = force_law as i32;
         (model.mass_rate, model.load_rate) = (f[9], f[10]);
-        model.last_alpha = last_alpha.is_finite().then_some(last_alpha);
+        model.last_warm = Warm::from_trig_squares(warm_c2, warm_s2);
         model.dirty = flags & FLAG_DIRTY != 0;
         model.outputs = Outputs {
             vertical_load: o[0],

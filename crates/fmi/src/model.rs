@@ -3,7 +3,7 @@
 //! glue in `export.rs` turns its results into FMI statuses and log messages.
 
 use crate::vars::{Start, Var};
-use landing_gear_model::{ForceLaw, Gear, Params, Partial, State};
+use landing_gear_model::{ForceLaw, Gear, Params, Partial, State, Warm};
 
 /// What an operation tells the host besides its values.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,8 +85,8 @@ pub struct Model {
     pub load_rate: f64,
     pub(crate) gear: Option<Gear>,
     pub(crate) outputs: Outputs,
-    /// Last equilibrium angle: the warm start of the next solve.
-    pub(crate) last_alpha: Option<f64>,
+    /// Last equilibrium: the warm start of the next solve.
+    pub(crate) last_warm: Option<Warm>,
     /// Inputs or k_s changed since the outputs were computed.
     pub(crate) dirty: bool,
     /// Load-law evaluations of the last update (for benchmarks).
@@ -129,7 +129,7 @@ impl Model {
             load_rate: 0.0,
             gear: None,
             outputs: Outputs::default(),
-            last_alpha: None,
+            last_warm: None,
             dirty: true,
             last_evaluations: 0,
         }
@@ -292,7 +292,7 @@ impl Model {
         }
         let gear = Gear::new(self.params()?).map_err(|e| e.to_string())?;
         self.gear = Some(gear);
-        self.last_alpha = None;
+        self.last_warm = None;
         self.dirty = true;
         self.update()
     }
@@ -317,7 +317,7 @@ impl Model {
             ));
         }
         let solution = gear
-            .solve(w, self.last_alpha)
+            .solve_from(w, self.last_warm)
             .map_err(|e| format!("equilibrium for W = {w} N: {e}"))?;
         // The limits themselves count as overloaded: that is the z <= 0 side
         // of the event indicators capacity - W and W - W(full extension), so
@@ -336,7 +336,7 @@ impl Model {
         }
         self.last_evaluations = solution.evaluations;
         self.outputs = outputs;
-        self.last_alpha = Some(solution.state.alpha);
+        self.last_warm = Some(solution.warm);
         self.dirty = false;
         Ok(self
             .overload_warning()

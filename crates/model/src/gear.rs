@@ -61,6 +61,36 @@ pub struct Solution {
     /// Load-law evaluations used (value and derivatives together count once), including the
     /// one that produced `state`.
     pub evaluations: u32,
+    /// Where this solve ended: the warm start of the next one ([`Gear::solve_from`]).
+    pub warm: Warm,
+}
+
+/// An equilibrium as the solver holds it (cos^2 and sin^2 of alpha), to start the next solve
+/// from without converting through the angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Warm {
+    c2: f64,
+    s2: f64,
+}
+
+impl Warm {
+    pub fn from_alpha(alpha: f64) -> Warm {
+        let (s, c) = trig(alpha);
+        Warm {
+            c2: c * c,
+            s2: s * s,
+        }
+    }
+
+    /// cos^2 and sin^2 of alpha, as stored (e.g. to serialize a warm start).
+    pub fn trig_squares(self) -> (f64, f64) {
+        (self.c2, self.s2)
+    }
+
+    /// The inverse of [`Warm::trig_squares`]; `None` unless both are finite in [0, 1].
+    pub fn from_trig_squares(c2: f64, s2: f64) -> Option<Warm> {
+        ((0.0..=1.0).contains(&c2) && (0.0..=1.0).contains(&s2)).then_some(Warm { c2, s2 })
+    }
 }
 
 /// Why [`Gear::solve`] could not run.
@@ -104,7 +134,6 @@ pub struct Gear {
 /// One end of the solver's bracket.
 #[derive(Clone, Copy)]
 struct End {
-    alpha: f64,
     c2: f64,
     s2: f64,
     /// The initial ends are known without evaluating the law.
@@ -307,6 +336,16 @@ impl Gear {
     /// full-extension load the 90 deg state with `Some(Limit::FullExtension)`; loads equal to
     /// either limit are in range. Only a non-finite load is an error.
     pub fn solve(&self, load: f64, warm: Option<f64>) -> Result<Solution, SolveError> {
+        let warm = warm
+            .filter(|w| (self.alpha_peak..=FRAC_PI_2).contains(w))
+            .map(Warm::from_alpha);
+        self.solve_from(load, warm)
+    }
+
+    /// [`Gear::solve`] warm-started from a previous solution's [`Solution::warm`]: no angle
+    /// conversion on the way in. The warm start replaces the table guess only when it agrees
+    /// with it to within the table's local accuracy.
+    pub fn solve_from(&self, load: f64, warm: Option<Warm>) -> Result<Solution, SolveError> {
         if !load.is_finite() {
             return Err(SolveError::NonFiniteLoad);
         }
@@ -314,6 +353,7 @@ impl Gear {
             state: self.state_at(alpha),
             overloaded,
             evaluations: 1,
+            warm: Warm::from_alpha(alpha),
         };
         if load >= self.capacity {
             let limit = (load > self.capacity).then_some(Limit::Capacity);
@@ -324,47 +364,43 @@ impl Gear {
             return Ok(at_end(FRAC_PI_2, limit));
         }
         let target = load / self.params.k_s;
-        let ((c2, s2), tolerance) = self.predictor.guess(target);
-        let mut alpha = alpha_from(c2, s2);
-        if let Some(w) = warm.filter(|w| (self.alpha_peak..=FRAC_PI_2).contains(w)) {
-            // Skip the cosine where a cheap lower bound already fails the test: with d = |w -
-            // alpha|, |cos^2 w - cos^2 alpha| >= |sin 2 alpha| d - d^2 (curvature of cos^2 at
-            // most 2), cos^2 alpha and sin^2 alpha are c2 and s2 to 1e-15 (so `slope` is at most
-            // |sin 2 alpha|), and 1e-12 covers every rounding: the decision, and so the
-            // result, is the exact test's.
-            let slope = 2.0 * ((c2 - 1e-14).max(0.0) * (s2 - 1e-14).max(0.0)).sqrt();
-            let d = (w - alpha).abs();
-            if slope * d - d * d <= tolerance + 1e-12 {
-                let (_, cw) = trig(w);
-                if (cw * cw - c2).abs() <= tolerance {
-                    alpha = w;
-                }
+        let (guess, tolerance) = self.predictor.guess(target);
+        let start = match warm {
+            // On the branch (cos^2 between the peak's and 0) and close to the guess.
+            Some(w)
+                if !below((w.c2, w.s2), (self.c2_peak, self.s2_peak))
+                    && (w.c2 - guess.0).abs() <= tolerance =>
+            {
+                (w.c2, w.s2)
             }
-        }
-        let (alpha, ev, evaluations) = self.iterate(target, alpha);
+            _ => guess,
+        };
+        let ((c2, s2), ev, evaluations) = self.iterate(target, start);
+        let alpha = alpha_from(c2, s2);
         Ok(Solution {
             state: self.state_of(alpha, &ev),
             overloaded: None,
             evaluations,
+            warm: Warm { c2, s2 },
         })
     }
 
     /// Geometric midpoint of the bracket in spring length: balanced even when the bracket spans
     /// decades of L (b - a/2 small, where W has a steep 1/L term).
-    fn bisect(&self, lo: &End, hi: &End) -> f64 {
+    fn bisect(&self, lo: &End, hi: &End) -> (f64, f64) {
         // Geometric mean of the lengths: L_m^2 - L_lo^2 = L_lo (L_hi - L_lo), and
         // L_hi - L_lo = 2ab (u_hi - u_lo) / (L_hi + L_lo); offsets keep c2 and s2 precise.
         let g = &self.geo;
         let (l_lo, l_hi) = (g.spring_length(lo.c2, lo.s2), g.spring_length(hi.c2, hi.s2));
         let du = (hi.c2 - lo.c2) * l_lo / (l_lo + l_hi);
-        alpha_from(lo.c2 + du, lo.s2 - du)
+        clamped(lo.c2 + du, lo.s2 - du)
     }
 
     /// Second-order Taylor step for the residual `r` in `t = -1/L`, where
     /// `W = k_s g (1 - L0/L)` is nearly linear (g varies slowly), even when L spans decades
     /// near full extension; t is as smooth as u at 90 deg and at the peak. Returns the step and
-    /// the alpha it leads to (clamped to [0, pi/2]).
-    fn model_step(&self, ev: &Eval, r: f64) -> (f64, f64) {
+    /// the point it leads to as (cos^2, sin^2), clamped to [0, pi/2].
+    fn model_step(&self, ev: &Eval, r: f64) -> (f64, (f64, f64)) {
         let (l, ab) = (ev.length, self.geo.ab);
         let du_dt = l * l * l / ab;
         let d2u_dt2 = 3.0 * l * du_dt;
@@ -377,47 +413,50 @@ impl Gear {
         let denominator = 1.0 - x;
         let candidate = if denominator > 0.0 {
             let du = l * l * x * (2.0 - x) / (denominator * denominator * 2.0 * ab);
-            alpha_from(ev.c2 + du, ev.s2 - du)
+            clamped(ev.c2 + du, ev.s2 - du)
         } else {
-            0.0
+            (1.0, 0.0)
         };
         (dt, candidate)
     }
 
-    /// Safeguarded second-order iteration for `W/k_s = target` from `alpha` on the branch;
-    /// see [`Gear::solve`]. Returns the point, its evaluation and the evaluations used.
-    fn iterate(&self, target: f64, mut alpha: f64) -> (f64, Eval, u32) {
+    /// Safeguarded second-order iteration for `W/k_s = target` from `start` = (cos^2 alpha,
+    /// sin^2 alpha) on the branch; see [`Gear::solve`]. It works in cos^2 alpha throughout (the
+    /// Taylor steps and bisections are offsets in it, and the law is evaluated from it), so no
+    /// angle is converted until the end. Returns the point, its evaluation and the evaluations
+    /// used. Bracket ends: `lo` on the peak's side (larger cos^2), `hi` on the 90 deg side.
+    fn iterate(&self, target: f64, start: (f64, f64)) -> ((f64, f64), Eval, u32) {
         let mut lo = End {
-            alpha: self.alpha_peak,
             c2: self.c2_peak,
             s2: self.s2_peak,
             evaluated: false,
         };
         let mut hi = End {
-            alpha: FRAC_PI_2,
             c2: 0.0,
             s2: 1.0,
             evaluated: false,
         };
-        let mut best: Option<(f64, f64, Eval)> = None;
+        let (mut c2, mut s2) = start;
+        let mut best: Option<(f64, (f64, f64), Eval)> = None;
         // Residual before the last model step, if the last step was one; see the progress test.
         let mut model_from: Option<f64> = None;
         let mut evaluations = 0;
         while evaluations < MAX_EVALUATIONS {
-            let ev = self.geo.eval(alpha);
+            let sin = s2.sqrt();
+            let ev = self.geo.eval_trig(c2, s2, sin);
             evaluations += 1;
             let r = ev.w - target;
             if r.abs() <= ev.w_err + 4.0 * f64::EPSILON * target.abs() {
-                return (alpha, ev, evaluations);
+                return ((c2, s2), ev, evaluations);
             }
             if best.as_ref().map_or(true, |(b, _, _)| r.abs() < *b) {
-                best = Some((r.abs(), alpha, ev));
+                best = Some((r.abs(), (c2, s2), ev));
             }
-            // W falls with alpha: carrying more than the load means the root lies at larger alpha.
+            // W falls with alpha: carrying more than the load means the root lies at larger
+            // alpha, that is smaller cos^2.
             let here = End {
-                alpha,
-                c2: ev.c2,
-                s2: ev.s2,
+                c2,
+                s2,
                 evaluated: true,
             };
             if r > 0.0 {
@@ -429,41 +468,42 @@ impl Gear {
             // Where W is extremely steep in alpha (b just above a/2, near 90 deg) the alpha test
             // alone would leave a visible residual, so it must be small too.
             let small = r.abs() <= RESIDUAL_TOLERANCE * target.abs().max(self.cap_n);
-            let correction = (candidate - alpha).abs();
+            // |alpha' - alpha| from sin(alpha' - alpha) = sin' cos - cos' sin, exact for the
+            // small corrections it is compared with; sin alpha <= alpha makes the tests strict.
+            let correction = (candidate.1.sqrt() * ev.cos - candidate.0.sqrt() * sin).abs();
             // A correction below two ulps of alpha: no representable alpha is closer.
-            let unresolvable = correction <= 2.0 * f64::EPSILON * alpha;
-            if dt.is_finite() && (unresolvable || (small && correction <= ALPHA_TOLERANCE * alpha))
-            {
-                return (alpha, ev, evaluations);
+            let unresolvable = correction <= 2.0 * f64::EPSILON * sin;
+            if dt.is_finite() && (unresolvable || (small && correction <= ALPHA_TOLERANCE * sin)) {
+                return ((c2, s2), ev, evaluations);
             }
             // Trust the model unless its last step failed to halve |r|; then bisect once, so at
             // least every second step is a bisection while the model does badly.
             let trusted = dt.is_finite() && model_from.map_or(true, |r0| r.abs() <= 0.5 * r0);
+            let (lo_p, hi_p) = ((lo.c2, lo.s2), (hi.c2, hi.s2));
             let next = if !trusted {
                 None
-            } else if candidate > lo.alpha && candidate < hi.alpha {
+            } else if below(lo_p, candidate) && below(candidate, hi_p) {
                 Some(candidate)
-            } else if candidate >= hi.alpha && !hi.evaluated {
+            } else if !below(candidate, hi_p) && !hi.evaluated {
                 // The root may sit at the end itself (load at full extension): try the end.
-                Some(hi.alpha)
-            } else if candidate <= lo.alpha && !lo.evaluated {
-                Some(lo.alpha)
+                Some(hi_p)
+            } else if !below(lo_p, candidate) && !lo.evaluated {
+                Some(lo_p)
             } else {
                 None
             };
             model_from = next.map(|_| r.abs());
             let next = next.unwrap_or_else(|| self.bisect(&lo, &hi));
-            let fresh_end =
-                (next == lo.alpha && !lo.evaluated) || (next == hi.alpha && !hi.evaluated);
-            if !(fresh_end || (next > lo.alpha && next < hi.alpha)) {
+            let fresh_end = (next == lo_p && !lo.evaluated) || (next == hi_p && !hi.evaluated);
+            if !(fresh_end || (below(lo_p, next) && below(next, hi_p))) {
                 // The bracket is down to adjacent floating-point numbers.
                 break;
             }
-            alpha = next;
+            (c2, s2) = next;
         }
         match best {
-            Some((_, alpha, ev)) => (alpha, ev, evaluations),
-            None => (alpha, self.geo.eval(alpha), evaluations),
+            Some((_, point, ev)) => (point, ev, evaluations),
+            None => ((c2, s2), self.geo.eval_trig(c2, s2, s2.sqrt()), evaluations),
         }
     }
 }
@@ -472,6 +512,22 @@ impl Gear {
 /// Unlike Newton it stays well scaled at the peak, where `w_x -> 0`; the branch has `w_x >= 0`,
 /// which picks the root on the branch side. If the model peaks below the target (a load just
 /// under the capacity), it steps to the model's vertex; elsewhere without a root, Newton.
+/// Whether the point `p` = (cos^2, sin^2) lies at a smaller alpha than `q`, compared in the
+/// better-resolved coordinate: sin^2 below 45 deg (cos^2 is all but 1 at small alpha), cos^2
+/// above.
+fn below(p: (f64, f64), q: (f64, f64)) -> bool {
+    if p.1.min(q.1) <= 0.5 {
+        p.1 < q.1
+    } else {
+        p.0 > q.0
+    }
+}
+
+/// cos^2 and sin^2 kept in [0, 1] (alpha in [0, pi/2]).
+fn clamped(c2: f64, s2: f64) -> (f64, f64) {
+    (c2.clamp(0.0, 1.0), s2.clamp(0.0, 1.0))
+}
+
 fn taylor_step(r: f64, w_x: f64, w_xx: f64) -> f64 {
     let slope = w_x.max(0.0);
     let disc = slope * slope - 2.0 * r * w_xx;
@@ -549,12 +605,14 @@ mod tests {
                     let load = g.full_extension_load + f * (g.capacity - g.full_extension_load);
                     let load = load.min(g.capacity * (1.0 - 1e-12));
                     for start in starts {
-                        let (alpha, ev, n) = g.iterate(load / p.k_s, start.min(FRAC_PI_2));
+                        let (s, c) = trig(start.min(FRAC_PI_2));
+                        let ((c2, s2), ev, n) = g.iterate(load / p.k_s, (c * c, s * s));
                         let residual = (p.k_s * ev.w - load).abs();
                         let scale = load.abs().max(g.capacity);
                         assert!(residual <= 1e-9 * scale, "{p:?} {load} {start}: {residual}");
+                        let alpha = alpha_from(c2, s2);
                         assert!(alpha >= g.alpha_peak && alpha <= FRAC_PI_2);
-                        assert_eq!(ev, g.geo.eval(alpha));
+                        assert_eq!(ev, g.geo.eval_trig(c2, s2, s2.sqrt()));
                         worst = worst.max(n);
                     }
                 }

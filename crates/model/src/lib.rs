@@ -16,7 +16,7 @@ mod params;
 mod predictor;
 mod sensitivity;
 
-pub use gear::{Gear, Limit, Solution, SolveError, State, ALPHA_TOLERANCE};
+pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
 pub use params::{ForceLaw, ParamError, Params};
 pub use sensitivity::{Partial, Rates, Sensitivities};

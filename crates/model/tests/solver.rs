@@ -85,7 +85,14 @@ fn assert_on_branch(g: &Gear, load: f64, alpha: f64, state_load: f64) {
         g.params()
     );
     assert!(alpha >= g.alpha_peak() && alpha <= FRAC_PI_2, "{alpha}");
-    assert_eq!(state_load, g.load_at(alpha));
+    // The state is evaluated at the solver's cos^2 alpha, which alpha represents to rounding:
+    // W(alpha) may differ by the law's rounding plus the slope times a few ulps of alpha.
+    let at_alpha = g.load_at(alpha);
+    let ulps = 4.0 * f64::EPSILON * alpha * load_slope(g, alpha);
+    assert!(
+        (state_load - at_alpha).abs() <= 64.0 * f64::EPSILON * scale + ulps,
+        "state load {state_load} vs W(alpha) {at_alpha}"
+    );
 }
 
 #[test]
