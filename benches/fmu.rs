@@ -1053,29 +1053,36 @@ const DOC_TAIL: &str = "## How each figure is measured
 ## Where the instructions go
 
 Profile of one smooth-sweep step at the time of writing (callgrind, self cost per step, on an
-unstripped build of the same release profile; about 2250 in all):
+unstripped build of the same release profile; about 1760 in all):
 
 | part | instructions |
 |---|---:|
-| solver bookkeeping: Taylor steps, bracket, stop tests, state (`Gear::solve`) | ~400 |
+| solver bookkeeping: Taylor steps, bracket, stop tests, state (`Gear::solve_from`) | ~470 |
 | 2 load-law evaluations (`eval_trig`) | ~245 |
-| 2 sin/cos (libm, one per evaluation) | ~240 |
-| 3 acos (libm: the table guess's angle, the first Taylor step's angle, theta4) | ~225 |
 | table guess (`Predictor::guess`) | ~170 |
-| `fmi2GetReal` of 6 outputs (checks every reference, then reads) | ~420 |
-| `fmi2SetReal` of 1 input (checks, then stores) | ~250 |
-| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~280 |
+| 2 acos (libm: alpha at the end, theta4) | ~155 |
+| `fmi2GetReal` of 6 outputs | ~250 |
+| `fmi2SetReal` of 1 input | ~190 |
+| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~250 |
 
-The model core is about 1280 of them, of which about 460 are the five libm calls that keep the
-angle exact (alpha -> sin/cos -> evaluation -> Taylor step in cos^2 alpha -> acos -> alpha);
-the FMI layer about 950. The 1500 target would need both a thinner FMI layer and fewer
-evaluations per step.
+History (each its own commit): the value-reference lookup inlined with its error message out of
+line (-162), the solved state's theta4 from the last evaluation's cosine and spring length
+instead of a second sin/cos (-112), a cheap lower bound that skips the warm-start test's cosine
+when it must fail anyway (-73), the reference check reading the table entry it found (-18):
+2608 -> 2241, results bit-identical. Then `fmi2GetReal` reading in one pass when the outputs
+are current and a single `fmi2SetReal` value checked once (-226): 2015, bit-identical. Then the
+solver iterating in cos^2/sin^2 alpha throughout (Taylor steps and bisections as offsets in
+them, the bracket ordered in whichever of the two is better resolved), converting to alpha once
+at the end, with the FMU warm-starting from the last solution's cos^2/sin^2 instead of its
+angle: no acos and no sin/cos per iteration (-256): 1759. That changes results in the last bits
+(new checksums); the model's agreement tests and the fast-path test pass unchanged.
 
-What was tried and kept (each its own commit, results bit-identical, checksums unchanged): the
-value-reference lookup inlined with its error message out of line (-162), the solved state's
-theta4 from the last evaluation's cosine and spring length instead of a second sin/cos (-112),
-a cheap lower bound that skips the warm-start test's cosine when it must fail anyway (-73), and
-the reference check reading the table entry it found (-18): 2608 -> 2241 per step.
+What is left for the 1500 target, about 260: the table guess is needed in a smooth sweep too (a
+step moves cos^2 by ~1e-4, the warm start is trusted only within the table's ~1e-7), and
+replacing it by a prediction from the last equilibrium stops the solve at a different point
+within the tolerance (below: up to 1.6e-12 from a cold solve, over the 1e-12 target); the FMI
+layer is ~500 per step (state check and unwinding guard per call, per-reference dispatch,
+copying the outputs), of which a variable store indexed by value reference might save 150.
 
 Tried and not kept:
 
