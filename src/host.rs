@@ -152,7 +152,6 @@ pub struct Fmu {
     dir: PathBuf,
     handle: *mut c_void,
     pub functions: Functions,
-    pub model_description: String,
     pub md: landing_gear_md::ModelDescription,
     pub guid: String,
 }
@@ -199,7 +198,6 @@ impl Fmu {
             dir,
             handle,
             functions,
-            model_description,
             md,
             guid,
         })
