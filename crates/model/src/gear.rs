@@ -366,10 +366,11 @@ impl Gear {
         let target = load / self.params.k_s;
         let (guess, tolerance) = self.predictor.guess(target);
         let start = match warm {
-            // On the branch (cos^2 between the peak's and 0) and close to the guess.
+            // Close to the guess (the cheap test, and the one that fails while the load moves)
+            // and on the branch (cos^2 between the peak's and 0).
             Some(w)
-                if !below((w.c2, w.s2), (self.c2_peak, self.s2_peak))
-                    && (w.c2 - guess.0).abs() <= tolerance =>
+                if (w.c2 - guess.0).abs() <= tolerance
+                    && !below((w.c2, w.s2), (self.c2_peak, self.s2_peak)) =>
             {
                 (w.c2, w.s2)
             }
@@ -480,9 +481,10 @@ impl Gear {
             // least every second step is a bisection while the model does badly.
             let trusted = dt.is_finite() && model_from.map_or(true, |r0| r.abs() <= 0.5 * r0);
             let (lo_p, hi_p) = ((lo.c2, lo.s2), (hi.c2, hi.s2));
-            let next = if !trusted {
+            let inside = |p| below(lo_p, p) && below(p, hi_p);
+            let model_next = if !trusted {
                 None
-            } else if below(lo_p, candidate) && below(candidate, hi_p) {
+            } else if inside(candidate) {
                 Some(candidate)
             } else if !below(candidate, hi_p) && !hi.evaluated {
                 // The root may sit at the end itself (load at full extension): try the end.
@@ -492,14 +494,20 @@ impl Gear {
             } else {
                 None
             };
-            model_from = next.map(|_| r.abs());
-            let next = next.unwrap_or_else(|| self.bisect(&lo, &hi));
-            let fresh_end = (next == lo_p && !lo.evaluated) || (next == hi_p && !hi.evaluated);
-            if !(fresh_end || (below(lo_p, next) && below(next, hi_p))) {
-                // The bracket is down to adjacent floating-point numbers.
-                break;
-            }
-            (c2, s2) = next;
+            model_from = model_next.map(|_| r.abs());
+            (c2, s2) = match model_next {
+                Some(next) => next,
+                None => {
+                    let mid = self.bisect(&lo, &hi);
+                    let fresh_end =
+                        (mid == lo_p && !lo.evaluated) || (mid == hi_p && !hi.evaluated);
+                    if !(fresh_end || inside(mid)) {
+                        // The bracket is down to adjacent floating-point numbers.
+                        break;
+                    }
+                    mid
+                }
+            };
         }
         match best {
             Some((_, point, ev)) => (point, ev, evaluations),
@@ -516,7 +524,9 @@ impl Gear {
 /// better-resolved coordinate: sin^2 below 45 deg (cos^2 is all but 1 at small alpha), cos^2
 /// above.
 fn below(p: (f64, f64), q: (f64, f64)) -> bool {
-    if p.1.min(q.1) <= 0.5 {
+    // `p.1 <= 0.5 || q.1 <= 0.5` is `p.1.min(q.1) <= 0.5`, NaN included, without min's NaN
+    // handling: this runs several times per iteration.
+    if p.1 <= 0.5 || q.1 <= 0.5 {
         p.1 < q.1
     } else {
         p.0 > q.0
