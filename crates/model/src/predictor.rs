@@ -13,6 +13,9 @@ use crate::geometry::{Eval, Geometry};
 /// Intervals of the table, uniform in L from alpha = 90 deg to the peak.
 const INTERVALS: usize = 32;
 const NODES: usize = INTERVALS + 1;
+/// Buckets uniform in s over `[0, s[0])`, each naming the interval its top lies in, so a guess
+/// finds its interval in a step or two instead of a binary search.
+const BUCKETS: usize = 64;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Predictor {
@@ -25,6 +28,10 @@ pub(crate) struct Predictor {
     /// Bound on |u_guess - u_true| in each interval, from the midpoints of it and its
     /// neighbours; local, because u spans decades near full extension when b - a/2 is small.
     tolerance: [f64; INTERVALS],
+    /// Per bucket: the last interval whose upper node is at or above the bucket's top.
+    bucket_start: [u8; BUCKETS],
+    /// BUCKETS / s[0]
+    bucket_scale: f64,
     c2_peak: f64,
     s2_peak: f64,
     cap: f64,
@@ -44,6 +51,8 @@ impl Predictor {
             bp: geo.bp,
             ab: geo.ab,
             tolerance: [f64::INFINITY; INTERVALS],
+            bucket_start: [0; BUCKETS],
+            bucket_scale: 0.0,
             c2_peak,
             s2_peak,
             cap,
@@ -75,6 +84,15 @@ impl Predictor {
                 };
                 table.dv_ds[j] = (table.v[k] - table.v[i]) / (table.s[k] - table.s[i]);
             }
+        }
+        table.bucket_scale = BUCKETS as f64 / table.s[0];
+        for k in 0..BUCKETS {
+            let top = (k + 1) as f64 / table.bucket_scale;
+            let last = (0..INTERVALS)
+                .rev()
+                .find(|&j| table.s[j] >= top)
+                .unwrap_or(0);
+            table.bucket_start[k] = last as u8;
         }
         let mut error = [0.0; INTERVALS];
         for (j, e) in error.iter_mut().enumerate() {
@@ -125,16 +143,19 @@ impl Predictor {
         if s >= self.s[0] {
             return (self.v[0], 0);
         }
-        // s is decreasing in the index: find j with s[j] >= s > s[j + 1].
-        let (mut lo, mut hi) = (0, INTERVALS);
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if self.s[mid] >= s {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+        // s is decreasing in the index: the interval is the last j < INTERVALS with
+        // s[j] >= s, found from s's bucket. Down only if rounding put s above its bucket's
+        // top (s[0] > s ends it); up past the nodes inside the bucket.
+        // Via i64: a signed conversion is one instruction, an unsigned one a branchy pair.
+        let bucket = ((s * self.bucket_scale) as i64).clamp(0, BUCKETS as i64 - 1) as usize;
+        let mut lo = usize::from(self.bucket_start[bucket]);
+        while self.s[lo] < s {
+            lo -= 1;
         }
+        while lo + 1 < INTERVALS && self.s[lo + 1] >= s {
+            lo += 1;
+        }
+        let hi = lo + 1;
         let (x0, x1) = (self.s[hi], self.s[lo]);
         let width = x1 - x0;
         let t = ((s - x0) / width).clamp(0.0, 1.0);
@@ -169,8 +190,46 @@ impl Predictor {
 
 #[cfg(test)]
 mod tests {
+    use super::INTERVALS;
     use crate::params::{ForceLaw, Params};
     use crate::Gear;
+
+    #[test]
+    fn buckets_find_the_interval_a_search_finds() {
+        for (a, b, l0) in [(0.2, 0.3, 0.24), (0.2, 0.106, 0.1), (1.0, 0.6, 0.2)] {
+            let p = Params {
+                a,
+                b,
+                l0,
+                k_s: 1.0,
+                law: ForceLaw::Exact,
+            };
+            let g = Gear::new(p).unwrap();
+            let t = g.predictor_for_tests();
+            let expected = |s: f64| (0..INTERVALS).rev().find(|&j| t.s[j] >= s).unwrap();
+            // Every node exactly, its neighbours in floating point, and a fine grid.
+            let mut probes: Vec<f64> = t.s[1..]
+                .iter()
+                .flat_map(|&x| {
+                    [
+                        x,
+                        f64::from_bits(x.to_bits() + 1),
+                        f64::from_bits(x.to_bits().max(1) - 1),
+                    ]
+                })
+                .collect();
+            probes.extend((0..10_000).map(|i| t.s[0] * f64::from(i) / 10_000.0));
+            for s in probes.into_iter().filter(|&s| s < t.s[0]) {
+                // w from s, then s back from w as guess_v forms it.
+                let w = t.cap * (1.0 - s * s);
+                let s = t.s_of(w);
+                if s >= t.s[0] {
+                    continue;
+                }
+                assert_eq!(t.guess_v(w).1, expected(s), "{p:?} s = {s}");
+            }
+        }
+    }
 
     #[test]
     fn guesses_are_within_the_measured_tolerance() {
