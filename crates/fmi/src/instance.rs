@@ -9,7 +9,9 @@ use crate::fmustate::{Snapshot, SNAPSHOT_MAGIC};
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
-use crate::vars::{lookup, Causality, Var, VarType, Variability, NUMBER_OF_EVENT_INDICATORS};
+use crate::vars::{
+    lookup, Causality, Var, VarInfo, VarType, Variability, NUMBER_OF_EVENT_INDICATORS,
+};
 
 /// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
 /// function can name the set of states it is allowed in.
@@ -305,28 +307,42 @@ impl Instance {
     }
 
     /// The one place the state machine is checked.
+    /// Inlined so that, with `call` a constant at every export, the check folds to a compare
+    /// and a bit test; the message is built out of line.
+    #[inline]
     pub fn check_state(&self, call: Call) -> Result<()> {
-        let wrong_interface = match self.kind {
+        if call.allowed() & self.state as u32 != 0 && !self.wrong_interface(call) {
+            Ok(())
+        } else {
+            Err(self.illegal_call(call))
+        }
+    }
+
+    #[inline]
+    fn wrong_interface(&self, call: Call) -> bool {
+        match self.kind {
             Kind::CoSimulation => call.is_model_exchange_only(),
             Kind::ModelExchange => call.is_co_simulation_only(),
-        };
-        if wrong_interface {
-            return error(format!(
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn illegal_call(&self, call: Call) -> Failure {
+        if self.wrong_interface(call) {
+            return Failure::Error(format!(
                 "illegal call sequence in state {}: {} belongs to the other interface than this instance's ({:?})",
                 self.state.name(),
                 call.name(),
                 self.kind
             ));
         }
-        if call.allowed() & self.state as u32 != 0 {
-            return Ok(());
-        }
         let why = match call {
             // fmi2DoStep finishes its work before it returns, so a step is never pending.
             Call::CancelStep => ": no step is in progress to cancel (fmi2DoStep is synchronous)",
             _ => "",
         };
-        error(format!(
+        Failure::Error(format!(
             "illegal call sequence in state {}{why}",
             self.state.name()
         ))
@@ -503,21 +519,37 @@ impl Instance {
 
     /// Which variables may be set now (FMI 2.0, section 4.2.4 and the
     /// causality/variability table).
+    #[inline]
     fn check_settable(&self, var: Var) -> Result<()> {
         let info = var.info();
-        match info.causality {
-            Causality::Input => Ok(()),
-            Causality::Parameter => match (info.variability, self.state) {
-                (Variability::Tunable, _) | (_, State::Instantiated | State::InitializationMode) => Ok(()),
-                _ => error(format!(
-                    "{} is a fixed parameter: it can be set only before fmi2ExitInitializationMode (reset the instance to change it)",
-                    info.name
-                )),
-            },
-            _ => error(format!("{} is {} and cannot be set", info.name, causality_name(info.causality))),
+        let settable = match info.causality {
+            Causality::Input => true,
+            Causality::Parameter => {
+                info.variability == Variability::Tunable
+                    || matches!(self.state, State::Instantiated | State::InitializationMode)
+            }
+            _ => false,
+        };
+        if settable {
+            Ok(())
+        } else {
+            Err(Self::not_settable(info))
         }
     }
 
+    #[cold]
+    #[inline(never)]
+    fn not_settable(info: &VarInfo) -> Failure {
+        Failure::Error(match info.causality {
+            Causality::Parameter => format!(
+                "{} is a fixed parameter: it can be set only before fmi2ExitInitializationMode (reset the instance to change it)",
+                info.name
+            ),
+            c => format!("{} is {} and cannot be set", info.name, causality_name(c)),
+        })
+    }
+
+    #[inline]
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result {
         // One value (the usual input update): Model::set_real checks it before storing.
         if let ([r], [value]) = (vr, values) {

@@ -107,6 +107,21 @@ fn start_integer(var: Var) -> i32 {
     }
 }
 
+/// Why [`Model::check_real`] refused `value`.
+#[cold]
+#[inline(never)]
+fn invalid_real(var: Var, value: f64) -> ModelError {
+    if !value.is_finite() {
+        return format!("{} = {value} is not a finite number", var.info().name);
+    }
+    match var {
+        Var::Mass => format!("mass = {value} kg must not be negative"),
+        Var::KS => format!("k_s = {value} N/m must be positive and finite"),
+        Var::G => format!("g = {value} m/s2 must not be negative"),
+        _ => format!("{} = {value} is not a valid value", var.info().name),
+    }
+}
+
 impl Default for Model {
     fn default() -> Self {
         Model::new()
@@ -196,23 +211,24 @@ impl Model {
 
     /// Checks a Real value for `var` without storing it (so that a vector of
     /// values is applied all or nothing).
+    #[inline]
     pub fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {
-        let info = var.info();
-        if !value.is_finite() {
-            return Err(format!("{} = {value} is not a finite number", info.name));
-        }
-        match var {
-            Var::Mass if value < 0.0 => Err(format!("mass = {value} kg must not be negative")),
-            Var::KS if value <= 0.0 => {
-                Err(format!("k_s = {value} N/m must be positive and finite"))
-            }
-            Var::G if value < 0.0 => Err(format!("g = {value} m/s2 must not be negative")),
-            _ => Ok(()),
+        let valid = value.is_finite()
+            && match var {
+                Var::Mass | Var::G => value >= 0.0,
+                Var::KS => value > 0.0,
+                _ => true,
+            };
+        if valid {
+            Ok(())
+        } else {
+            Err(invalid_real(var, value))
         }
     }
 
     /// Stores a checked Real value. A new k_s rescales the gear at once (it
     /// is tunable); the geometry waits for `initialize`.
+    #[inline(always)]
     pub fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
         self.check_real(var, value)?;
         match var {
@@ -222,15 +238,7 @@ impl Model {
             Var::G => self.g = value,
             Var::Mass => (self.mass, self.mass_rate) = (value, 0.0),
             Var::Load => (self.load, self.load_rate) = (value, 0.0),
-            Var::KS => {
-                if let Some(gear) = &self.gear {
-                    self.gear = Some(
-                        gear.with_spring_constant(value)
-                            .map_err(|e| e.to_string())?,
-                    );
-                }
-                self.k_s = value;
-            }
+            Var::KS => self.set_spring_constant(value)?,
             Var::VerticalLoad
             | Var::Deflection
             | Var::Height
@@ -249,6 +257,16 @@ impl Model {
             self.gear = None;
         }
         self.dirty = true;
+        Ok(())
+    }
+
+    /// Out of line: rescaling copies the gear, which the input path must not pay for.
+    #[inline(never)]
+    fn set_spring_constant(&mut self, k_s: f64) -> Result<(), ModelError> {
+        if let Some(gear) = &self.gear {
+            self.gear = Some(gear.with_spring_constant(k_s).map_err(|e| e.to_string())?);
+        }
+        self.k_s = k_s;
         Ok(())
     }
 
