@@ -10,7 +10,7 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
 use crate::vars::{
-    lookup, Causality, Var, VarInfo, VarType, Variability, NUMBER_OF_EVENT_INDICATORS,
+    lookup, lookup_var, Causality, Var, VarInfo, VarType, Variability, NUMBER_OF_EVENT_INDICATORS,
 };
 
 /// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
@@ -435,8 +435,8 @@ impl Instance {
     /// Inlined on the step path; the message is built out of line.
     #[inline]
     fn variable(ty: VarType, vr: u32) -> Result<Var> {
-        match lookup(ty, vr) {
-            Some(info) => Ok(info.var),
+        match lookup_var(ty, vr) {
+            Some(var) => Ok(var),
             None => Err(Self::unknown_reference(ty, vr)),
         }
     }
@@ -470,6 +470,7 @@ impl Instance {
         }
     }
 
+    #[inline]
     pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result {
         // Up to date (the usual case after fmi2DoStep): one pass is enough.
         let outcome = if self.model.is_dirty() {
@@ -479,12 +480,18 @@ impl Instance {
         };
         for (value, &r) in values.iter_mut().zip(vr) {
             let var = Self::variable(VarType::Real, r)?;
-            *value = self
-                .model
-                .get_real(var)
-                .ok_or_else(|| Failure::Error(format!("{} has no Real value", var.info().name)))?;
+            *value = match self.model.get_real(var) {
+                Some(x) => x,
+                None => return Err(Self::no_value(var, VarType::Real)),
+            };
         }
         Ok(outcome)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn no_value(var: Var, ty: VarType) -> Failure {
+        Failure::Error(format!("{} has no {} value", var.info().name, ty.name()))
     }
 
     pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result {
@@ -603,27 +610,19 @@ impl Instance {
         }
     }
 
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result {
         self.logger.log_call(|| {
             format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})")
         });
-        if !t.is_finite() || !h.is_finite() {
-            return error(format!("currentCommunicationPoint = {t} s and communicationStepSize = {h} s must be finite"));
-        }
-        if h <= 0.0 {
-            return error(format!("communicationStepSize = {h} s must be positive"));
-        }
         let eps = 1e-9 * self.time.abs().max(1.0);
-        if (t - self.time).abs() > eps {
-            return error(format!(
-                "currentCommunicationPoint = {t} s is not the instance's time {} s: steps must follow each other",
-                self.time
-            ));
-        }
-        if let Some(stop) = self.stop_time {
-            if t + h > stop + eps {
-                return error(format!("the step from {t} s by {h} s passes the stopTime {stop} s of fmi2SetupExperiment"));
-            }
+        let valid = t.is_finite()
+            && h.is_finite()
+            && h > 0.0
+            && (t - self.time).abs() <= eps
+            && self.stop_time.map_or(true, |stop| t + h <= stop + eps);
+        if !valid {
+            return Err(self.invalid_step(t, h, eps));
         }
         self.model.advance_inputs(h)?;
         self.model.update()?;
@@ -632,6 +631,27 @@ impl Instance {
             .model
             .overload_warning()
             .map_or(Outcome::Ok, Outcome::Warning))
+    }
+
+    /// Why fmi2DoStep refused (t, h): the first of its checks that failed.
+    #[cold]
+    #[inline(never)]
+    fn invalid_step(&self, t: f64, h: f64, eps: f64) -> Failure {
+        Failure::Error(if !t.is_finite() || !h.is_finite() {
+            format!("currentCommunicationPoint = {t} s and communicationStepSize = {h} s must be finite")
+        } else if h <= 0.0 {
+            format!("communicationStepSize = {h} s must be positive")
+        } else if (t - self.time).abs() > eps {
+            format!(
+                "currentCommunicationPoint = {t} s is not the instance's time {} s: steps must follow each other",
+                self.time
+            )
+        } else {
+            let stop = self.stop_time.unwrap_or(f64::NAN);
+            format!(
+                "the step from {t} s by {h} s passes the stopTime {stop} s of fmi2SetupExperiment"
+            )
+        })
     }
 
     pub fn snapshot(&self) -> Snapshot {

@@ -184,6 +184,7 @@ impl Model {
 
     /// The value of a Real variable. Outputs are the cached results of the
     /// last update.
+    #[inline]
     pub fn get_real(&self, var: Var) -> Option<f64> {
         let o = &self.outputs;
         Some(match var {
@@ -409,10 +410,16 @@ impl Model {
 
     /// Inputs at the end of a step of `h` seconds, extrapolated with their
     /// derivatives (canInterpolateInputs).
+    #[inline]
     pub fn advance_inputs(&mut self, h: f64) -> Result<(), ModelError> {
         if self.mass_rate == 0.0 && self.load_rate == 0.0 {
             return Ok(());
         }
+        self.extrapolate_inputs(h)
+    }
+
+    #[inline(never)]
+    fn extrapolate_inputs(&mut self, h: f64) -> Result<(), ModelError> {
         let mass = self.mass + h * self.mass_rate;
         let load = self.load + h * self.load_rate;
         if !(mass.is_finite() && load.is_finite()) {

@@ -261,6 +261,12 @@ impl ModelDescription {
                     v.value_reference
                 ));
             }
+            if v.value_reference > MAX_VALUE_REFERENCE {
+                return err(format!(
+                    "variable {} has value reference {}: the generated lookup tables take value references up to {MAX_VALUE_REFERENCE}",
+                    v.name, v.value_reference
+                ));
+            }
             let needs_start = matches!(v.causality.as_str(), "parameter" | "input")
                 || matches!(v.initial.as_deref(), Some("exact") | Some("approx"));
             let forbids_start = v.initial.as_deref() == Some("calculated");
@@ -444,6 +450,10 @@ pub fn rust_ident(name: &str) -> String {
     out
 }
 
+/// Largest value reference [`ModelDescription::check`] accepts: the generated lookup is a table
+/// per type indexed by value reference.
+pub const MAX_VALUE_REFERENCE: u32 = 4095;
+
 /// Generates the variable table for the FMI layer: an enum with one variant
 /// per variable, its value reference, type, causality, variability and start
 /// value, plus the GUID and the capability flags.
@@ -519,18 +529,43 @@ pub fn generate_rust(md: &ModelDescription) -> String {
         ));
     }
     s.push_str("];\n\n");
-    // A match per type compiles to a jump table: value-reference lookup is
-    // on the path of every fmi2GetReal/fmi2SetReal.
-    s.push_str("/// The variable of type `ty` with value reference `vr`, if there is one.\n");
-    s.push_str("pub fn lookup(ty: VarType, vr: u32) -> Option<&'static VarInfo> {\n    let index = match (ty, vr) {\n");
-    for (i, v) in md.variables.iter().enumerate() {
+    // One table per type, indexed by value reference: the lookup on the path of every
+    // fmi2GetReal/fmi2SetReal is a bounds check and a load.
+    let len = md
+        .variables
+        .iter()
+        .map(|v| v.value_reference as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let types = [
+        VarType::Real,
+        VarType::Integer,
+        VarType::Boolean,
+        VarType::String,
+    ];
+    for ty in types {
+        let mut table = vec!["None".to_string(); len];
+        for v in md.variables.iter().filter(|v| v.var_type == ty) {
+            table[v.value_reference as usize] = format!("Some(Var::{})", rust_ident(&v.name));
+        }
         s.push_str(&format!(
-            "        (VarType::{}, {}) => {i},\n",
-            v.var_type.name(),
-            v.value_reference
+            "static {}_BY_VR: [Option<Var>; {len}] = [{}];\n",
+            ty.name().to_uppercase(),
+            table.join(", ")
         ));
     }
-    s.push_str("        _ => return None,\n    };\n    Some(&VARIABLES[index])\n}\n");
+    s.push_str("\n/// The variable of type `ty` with value reference `vr`, if there is one.\n");
+    s.push_str("#[inline]\npub fn lookup_var(ty: VarType, vr: u32) -> Option<Var> {\n    let table: &[Option<Var>] = match ty {\n");
+    for ty in types {
+        s.push_str(&format!(
+            "        VarType::{} => &{}_BY_VR,\n",
+            ty.name(),
+            ty.name().to_uppercase()
+        ));
+    }
+    s.push_str("    };\n    table.get(usize::try_from(vr).ok()?).copied().flatten()\n}\n\n");
+    s.push_str("/// [`lookup_var`]'s table entry.\n");
+    s.push_str("pub fn lookup(ty: VarType, vr: u32) -> Option<&'static VarInfo> {\n    lookup_var(ty, vr).map(Var::info)\n}\n");
     s
 }
 
@@ -606,6 +641,11 @@ mod tests {
             .unwrap_err()
             .0
             .contains("share the Real value reference 1"));
+        let huge = SOURCE.replace("valueReference=\"2\"", "valueReference=\"4096\"");
+        assert!(ModelDescription::parse(&huge)
+            .unwrap_err()
+            .0
+            .contains("value references up to 4095"));
         let no_start = SOURCE.replace(
             "<Real unit=\"kg\" min=\"0\" start=\"40\"/>",
             "<Real unit=\"kg\" min=\"0\"/>",
