@@ -1053,17 +1053,17 @@ const DOC_TAIL: &str = "## How each figure is measured
 ## Where the instructions go
 
 Profile of one smooth-sweep step at the time of writing (callgrind, self cost per step, on an
-unstripped build of the same release profile; about 1760 in all):
+unstripped build of the same release profile; about 1390 in all):
 
 | part | instructions |
 |---|---:|
-| solver bookkeeping: Taylor steps, bracket, stop tests, state (`Gear::solve_from`) | ~470 |
+| solver bookkeeping: Taylor steps, bracket, stop tests, state (`Gear::solve_from`) | ~360 |
 | 2 load-law evaluations (`eval_trig`) | ~245 |
-| table guess (`Predictor::guess`) | ~170 |
+| table guess (`Predictor::guess`) | ~125 |
 | 2 acos (libm: alpha at the end, theta4) | ~155 |
-| `fmi2GetReal` of 6 outputs | ~250 |
-| `fmi2SetReal` of 1 input | ~190 |
-| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~250 |
+| `fmi2GetReal` of 6 outputs | ~165 |
+| `fmi2SetReal` of 1 input | ~100 |
+| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~240 |
 
 History (each its own commit): the value-reference lookup inlined with its error message out of
 line (-162), the solved state's theta4 from the last evaluation's cosine and spring length
@@ -1077,12 +1077,15 @@ at the end, with the FMU warm-starting from the last solution's cos^2/sin^2 inst
 angle: no acos and no sin/cos per iteration (-256): 1759. That changes results in the last bits
 (new checksums); the model's agreement tests and the fast-path test pass unchanged.
 
-What is left for the 1500 target, about 260: the table guess is needed in a smooth sweep too (a
-step moves cos^2 by ~1e-4, the warm start is trusted only within the table's ~1e-7), and
-replacing it by a prediction from the last equilibrium stops the solve at a different point
-within the tolerance (below: up to 1.6e-12 from a cold solve, over the 1e-12 target); the FMI
-layer is ~500 per step (state check and unwinding guard per call, per-reference dispatch,
-copying the outputs), of which a variable store indexed by value reference might save 150.
+Then, all bit-identical (same checksums): the solver's bracket tests without `f64::min`'s NaN
+handling, the warm start's cheap test first and the model step's point checked once (-105); the
+table guess finding its interval from a bucket of s instead of a binary search (-42); the input
+path inlined, with the value and state checks folding to compares (`call` is a constant at
+every export) and their messages and the k_s rescale out of line (-106); the same for
+`fmi2GetReal` and `fmi2DoStep`, and value references indexing a generated table per type
+instead of a match (-113): 1393, under the 1500 target. The wall time did not move with them
+(212 and 217 ns, within the noise): what went were cheap compares, moves and call overhead,
+while a step's time is the dependent chain of divisions, square roots and the two acos.
 
 Tried and not kept:
 
@@ -1095,6 +1098,9 @@ Tried and not kept:
   and the results then differ from a cold solve by up to 1.6e-12 relative, because two starts
   stop at different points within the solver's 2.5e-13 tolerance on alpha; the agreement
   target is 1e-12.
+- Keeping only the best point's position in the solver, not its evaluation (re-evaluating it
+  in the rare case the bracket runs out): +10 instructions per step, the register allocation
+  of the loop got worse.
 - Skipping the acos of the last Taylor step with a bound on the correction: the usual last
   evaluation already stops on its residual, before that step, so there was nothing to save.
 
