@@ -32,6 +32,7 @@ use landing_gear_fmi::instance::Instance;
 use landing_gear_fmi::types::*;
 use landing_gear_fmi::vars::{Var, GUID};
 use landing_gear_model::{Gear, State};
+use landing_gear_test_support::SplitMix64;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::collections::HashMap;
 use std::ffi::{c_void, CString};
@@ -126,27 +127,9 @@ impl Case {
     }
 }
 
-/// splitmix64: a fixed-seed generator, so every run steps through the same loads.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// The total loads W of `n` steps.
 fn totals(case: Case, capacity: f64, n: usize) -> Vec<f64> {
-    let mut rng = SplitMix(SEED);
+    let mut rng = SplitMix64::new(SEED);
     (1..=n)
         .map(|i| match case {
             Case::Smooth => {

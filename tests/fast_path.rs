@@ -7,6 +7,7 @@ use landing_gear_fmi::instance::Instance;
 use landing_gear_fmi::types::*;
 use landing_gear_fmi::vars::{Var, GUID};
 use landing_gear_model::{Gear, State};
+use landing_gear_test_support::SplitMix64;
 use std::ffi::{c_void, CString};
 
 const STEPS: usize = 100_000;
@@ -41,31 +42,12 @@ fn outputs_of(w: f64, s: &State) -> [f64; 10] {
     ]
 }
 
-/// splitmix64 with a fixed seed: the same run every time.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
 /// Total loads: segments of random jumps, cosine ramps between random loads, repeats, creeps
 /// towards the capacity; a few overloads and pulls beyond full extension.
 fn total_loads(gear: &Gear, n: usize) -> Vec<f64> {
     let (cap, full) = (gear.capacity(), gear.full_extension_load());
-    let mut rng = Rng(0x0fa5_7a7e_5eed_0005);
-    let random = |rng: &mut Rng| full * 1.02 + rng.unit() * (cap * 1.02 - full * 1.02);
+    let mut rng = SplitMix64::new(0x0fa5_7a7e_5eed_0005);
+    let random = |rng: &mut SplitMix64| full * 1.02 + rng.unit() * (cap * 1.02 - full * 1.02);
     let mut w = 0.0;
     let mut out = Vec::with_capacity(n);
     while out.len() < n {

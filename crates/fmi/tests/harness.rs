@@ -15,6 +15,7 @@ use common::{vr, Fmu};
 use landing_gear_fmi::export::*;
 use landing_gear_fmi::types::*;
 use landing_gear_fmi::vars::{Var, GUID, VARIABLES};
+use landing_gear_test_support::SplitMix64;
 use std::ptr;
 
 /// The standard's state machine written down independently of the FMU's
@@ -237,26 +238,15 @@ fn allowed(cs: bool, state: S, call: C) -> bool {
     }
 }
 
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64 <= p
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
-    }
+/// The harness's draws beyond the shared generator's.
+trait Hostile {
     /// Plausible values most of the time, hostile ones often enough.
+    fn value(&mut self, typical: f64) -> f64;
+    /// A value reference of the table, or one it does not have.
+    fn vr(&mut self) -> u32;
+}
+
+impl Hostile for SplitMix64 {
     fn value(&mut self, typical: f64) -> f64 {
         match self.below(12) {
             0 => f64::NAN,
@@ -269,11 +259,12 @@ impl Rng {
             _ => typical * self.uniform(0.0, 2.0),
         }
     }
+
     fn vr(&mut self) -> u32 {
         if self.chance(0.1) {
             self.below(1000) as u32 + 100
         } else {
-            VARIABLES[self.below(VARIABLES.len() as u64) as usize].vr
+            VARIABLES[self.below(VARIABLES.len())].vr
         }
     }
 }
@@ -314,7 +305,7 @@ fn is_finite_all(values: &[f64]) -> bool {
 
 /// One random sequence on a fresh instance; returns how many calls it made.
 fn run_sequence(seed: u64, index: u64) -> usize {
-    let mut rng = Rng(seed ^ index.wrapping_mul(0xd1b5_4a32_d192_ed03));
+    let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0xd1b5_4a32_d192_ed03));
     let cs = rng.chance(0.7);
     let (fmu, _) = Fmu::try_new(
         "fuzz",
@@ -334,9 +325,9 @@ fn run_sequence(seed: u64, index: u64) -> usize {
     let mut state = S::Instantiated;
     let mut time = 0.0;
     let mut snapshots: Vec<(fmi2FMUstate, S, f64)> = Vec::new();
-    let calls = 5 + rng.below(40) as usize;
+    let calls = 5 + rng.below(40);
     for _ in 0..calls {
-        let call = ALL[rng.below(ALL.len() as u64) as usize];
+        let call = ALL[rng.below(ALL.len())];
         let legal = allowed(cs, state, call);
         let mut determined_error = false;
         let mut note = String::new();
@@ -378,7 +369,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     s
                 }
                 C::SetReal => {
-                    let n = rng.below(4) as usize;
+                    let n = rng.below(4);
                     let refs: Vec<u32> = (0..n).map(|_| rng.vr()).collect();
                     let values: Vec<f64> = refs.iter().map(|&r| rng.value(typical(r))).collect();
                     note = format!("{refs:?} = {values:?}");
@@ -397,7 +388,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     }
                 }
                 C::GetReal => {
-                    let n = rng.below(6) as usize;
+                    let n = rng.below(6);
                     let refs: Vec<u32> = (0..n).map(|_| rng.vr()).collect();
                     let mut values = vec![0.0; n];
                     note = format!("{refs:?}");
@@ -445,9 +436,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     s
                 }
                 C::SetState => {
-                    if let Some(&(p, st, t)) =
-                        snapshots.get(rng.below(snapshots.len().max(1) as u64) as usize)
-                    {
+                    if let Some(&(p, st, t)) = snapshots.get(rng.below(snapshots.len().max(1))) {
                         let s = fmi2SetFMUstate(f.c, p);
                         if s <= fmi2Warning {
                             // Restoring brings back the saved state machine state too.
@@ -480,14 +469,15 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                             let corrupt = rng.chance(0.5);
                             if corrupt {
                                 match rng.below(3) {
-                                    0 => bytes.truncate(rng.below(size as u64) as usize),
+                                    0 => bytes.truncate(rng.below(size)),
                                     1 => {
-                                        let i = rng.below(size as u64) as usize;
+                                        let i = rng.below(size);
                                         bytes[i] ^= 1 << rng.below(8);
                                     }
                                     _ => {
-                                        bytes =
-                                            (0..rng.below(300)).map(|_| rng.next() as u8).collect()
+                                        bytes = (0..rng.below(300))
+                                            .map(|_| rng.next_u64() as u8)
+                                            .collect()
                                     }
                                 }
                             }
@@ -532,7 +522,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         c"logCalls".as_ptr(),
                         c"no%such".as_ptr(),
                     ];
-                    let n = rng.below(4) as usize;
+                    let n = rng.below(4);
                     fmi2SetDebugLogging(f.c, rng.below(2) as i32, n, names.as_ptr())
                 }
                 C::SetTime => {
@@ -555,11 +545,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                 }
                 C::EnterContinuous => fmi2EnterContinuousTimeMode(f.c),
                 C::EventIndicators => {
-                    let ni = if rng.chance(0.8) {
-                        2
-                    } else {
-                        rng.below(4) as usize
-                    };
+                    let ni = if rng.chance(0.8) { 2 } else { rng.below(4) };
                     let mut z = [0.0; 4];
                     let s = fmi2GetEventIndicators(f.c, z.as_mut_ptr(), ni);
                     determined_error = ni != 2;
@@ -573,11 +559,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     fmi2CompletedIntegratorStep(f.c, 1, &mut a, &mut b)
                 }
                 C::Derivatives => {
-                    let nx = if rng.chance(0.8) {
-                        0
-                    } else {
-                        1 + rng.below(3) as usize
-                    };
+                    let nx = if rng.chance(0.8) { 0 } else { 1 + rng.below(3) };
                     let mut x = [0.0; 4];
                     determined_error = nx != 0;
                     fmi2GetDerivatives(f.c, x.as_mut_ptr(), nx)

@@ -4,29 +4,9 @@
 use std::f64::consts::FRAC_PI_2;
 
 use landing_gear_model::{ForceLaw, Gear, Limit, Params, SolveError};
+use landing_gear_test_support::SplitMix64;
 
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
-
-fn random_params(rng: &mut Rng) -> Params {
+fn random_params(rng: &mut SplitMix64) -> Params {
     let a = rng.uniform(0.05, 1.0);
     let b = rng.uniform(a / 2.0 * 1.05, 3.0 * a);
     let l0 = rng.uniform(b - a / 2.0, b + a / 2.0);
@@ -97,7 +77,7 @@ fn assert_on_branch(g: &Gear, load: f64, alpha: f64, state_load: f64) {
 
 #[test]
 fn random_gears_and_loads() {
-    let mut rng = Rng(0x5EED_0001);
+    let mut rng = SplitMix64::new(0x5EED_0001);
     let (mut accepted, mut tried) = (0, 0);
     let (mut worst_evals, mut total_evals, mut solves) = (0, 0u64, 0u64);
     let mut worst_residual: f64 = 0.0;
@@ -308,7 +288,7 @@ fn efficiency(law: ForceLaw) -> (f64, u32, u32, u32) {
         warm = Some(s.state.alpha);
     }
     let mean = f64::from(total) / f64::from(steps + 1);
-    let mut rng = Rng(0x5EED_0002);
+    let mut rng = SplitMix64::new(0x5EED_0002);
     let (mut max_warm, mut max_cold) = (0, 0);
     let mut warm = None;
     for _ in 0..10_000 {
@@ -354,7 +334,7 @@ fn extreme_shapes_still_solve() {
         cases.push(p(0.2, 0.3, 0.24, 1e-3));
         cases.push(p(0.2, 0.3, 0.24, 1e12));
     }
-    let mut rng = Rng(0x5EED_0003);
+    let mut rng = SplitMix64::new(0x5EED_0003);
     let mut report = Vec::new();
     for params in cases {
         let Ok(g) = Gear::new(params) else {
