@@ -6,21 +6,32 @@ mod common;
 use common::{vr, Fmu};
 use landing_gear_fmi::export::*;
 use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::Var;
+use landing_gear_fmi::vars::{Causality, Var, VarType, VARIABLES};
 
-const OUTPUTS: [Var; 11] = [
-    Var::VerticalLoad,
-    Var::Deflection,
-    Var::Height,
-    Var::Alpha,
-    Var::Beta,
-    Var::Theta3,
-    Var::Theta4,
-    Var::SpringLength,
-    Var::SpringForce,
-    Var::Stiffness,
-    Var::Capacity,
-];
+/// Every Real unknown of the variable table (the outputs and the calculated capacity), so a new
+/// output is checked here without being listed.
+fn unknowns() -> Vec<Var> {
+    VARIABLES
+        .iter()
+        .filter(|v| {
+            v.ty == VarType::Real
+                && matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                )
+        })
+        .map(|v| v.var)
+        .collect()
+}
+
+#[test]
+fn the_checked_unknowns_are_the_real_outputs_and_the_capacity() {
+    let u = unknowns();
+    for v in [Var::Deflection, Var::Stiffness, Var::Capacity] {
+        assert!(u.contains(&v), "{v:?} missing from {u:?}");
+    }
+    assert!(!u.contains(&Var::Overloaded) && !u.contains(&Var::Mass));
+}
 
 fn outputs_at(mass: f64, load: f64, k_s: f64) -> Vec<f64> {
     let f = Fmu::new();
@@ -28,11 +39,11 @@ fn outputs_at(mass: f64, load: f64, k_s: f64) -> Vec<f64> {
     f.set(Var::Mass, mass);
     f.set(Var::Load, load);
     assert_eq!(f.init(), fmi2OK);
-    OUTPUTS.iter().map(|&v| f.get(v)).collect()
+    unknowns().into_iter().map(|v| f.get(v)).collect()
 }
 
 fn directional(f: &Fmu, known: Var, seed: f64) -> Vec<f64> {
-    let unknowns: Vec<u32> = OUTPUTS.iter().map(|&v| vr(v)).collect();
+    let unknowns: Vec<u32> = unknowns().into_iter().map(vr).collect();
     let mut out = vec![f64::NAN; unknowns.len()];
     let s = unsafe {
         fmi2GetDirectionalDerivative(
@@ -70,7 +81,7 @@ fn directional_derivatives_match_central_differences() {
                 _ => outputs_at(mass, load, k_s + d),
             };
             let (plus, minus) = (at(step), at(-step));
-            for (i, var) in OUTPUTS.iter().enumerate() {
+            for (i, var) in unknowns().iter().enumerate() {
                 let fd = (plus[i] - minus[i]) / (2.0 * step);
                 let scale = fd.abs().max(got[i].abs());
                 assert!(
