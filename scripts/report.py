@@ -2,7 +2,7 @@
 
 Every equilibrium number comes from target/fmu/FourBarLandingGear.fmu through
 fmpy's FMU2Slave (the product path). Only two things are closed forms of
-../shared/design/physics.md, evaluated with the parameters read back from the
+docs/model.md, evaluated with the parameters read back from the
 FMU: joint positions (not FMU outputs) and configurations beyond the
 snap-through, which no load can reach. Those are labelled "geometric".
 
@@ -730,7 +730,7 @@ def validation_markdown(r):
         "prescribed β are found by a bracketed Newton iteration on the load that uses the FMU's own "
         "`stiffness` output and the secant of its `deflection`/`beta` outputs "
         f"({r['beta_solves'][0]} such solves, largest |β − target| {r['beta_solves'][1]:.1e} rad). Two things are not FMU outputs and come from the closed forms of "
-        "physics.md, evaluated with the parameters read back from the FMU: the joint positions A-F "
+        "[docs/model.md](model.md), evaluated with the parameters read back from the FMU: the joint positions A-F "
         "(from the FMU's `alpha` output), and configurations beyond the snap-through (β = 150°, 160°), "
         "which no load reaches; those are labelled *geometric*.\n")
     add("Paper: Son, Adipta & Bur, *Analysis of the static behavior of a new landing gear model based "
@@ -921,6 +921,9 @@ def validation_markdown(r):
         "ours.\n")
 
     add("## Notes on physics.md\n")
+    add("physics.md is the team's reading of the paper that the model was built against (a design "
+        "document outside this repository); [docs/model.md](model.md) is the model as built. Where "
+        "the FMU and physics.md disagree:\n")
     add("- \"Both laws ... share the same unloaded state and the same snap-through angle\" holds only for "
         f"b = 1.5 a (the paper's proportions). For other b the exact law is W = T h / (3L) with "
         f"h = |EF| ≠ K sin α, so the peaks differ. Through the FMU (k_s = 1e5 N/m):")

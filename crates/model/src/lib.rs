@@ -4,7 +4,7 @@
 //! horizontal, BC and AD at beta = pi - alpha, and the coil spring is the diagonal DB. A vertical
 //! load between the upper pin E (main mass) and the lower pin F (wheel) flattens the links,
 //! stretches the spring and lowers the gear until the snap-through peak, past which there is no
-//! stable equilibrium. See `shared/design/physics.md` for the derivation.
+//! stable equilibrium. See `docs/model.md` for the derivation.
 //!
 //! Pure safe Rust, no panics: invalid parameters and non-finite loads are errors.
 

@@ -1,4 +1,4 @@
-//! The identities of shared/design/physics.md, checked numerically through the public API.
+//! The identities of docs/model.md, checked numerically through the public API.
 //! Expected values come from joint positions, finite differences or the paper, never from the
 //! formulas the crate itself uses.
 
