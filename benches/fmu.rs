@@ -30,12 +30,16 @@ use fourbar_landing_gear::host::{self, Fmu, Slave};
 use landing_gear_fmi::export as fmi;
 use landing_gear_fmi::instance::Instance;
 use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::{Var, GUID};
+use landing_gear_fmi::vars::Var;
 use landing_gear_model::{Gear, State};
 use landing_gear_test_support::SplitMix64;
+
+#[path = "../tests/support/in_process.rs"]
+mod in_process;
+use in_process::InProcessFmu;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::collections::HashMap;
-use std::ffi::{c_void, CString};
+use std::ffi::c_void;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -328,17 +332,9 @@ fn time_initialization(fmu: &Fmu) -> Result<(f64, f64), String> {
 // ---------------------------------------------------------------------------
 // The same code in this process: the rlib's exported functions.
 
-unsafe extern "C" fn ignore_message(
-    _env: *mut c_void,
-    _instance: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _message: fmi2String,
-) {
-}
-
+/// The in-process instance with what one benchmark step sets and reads.
 struct InProcess {
-    c: fmi2Component,
+    fmu: InProcessFmu,
     load: u32,
     outputs: [u32; 6],
     t: f64,
@@ -346,68 +342,29 @@ struct InProcess {
 
 impl InProcess {
     fn new() -> Result<InProcess, String> {
-        type Plain =
-            unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
-        type Variadic =
-            unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-        // The FMU passes no variadic arguments; on the C ABIs we target this call is sound.
-        let callbacks = fmi2CallbackFunctions {
-            logger: Some(unsafe { std::mem::transmute::<Plain, Variadic>(ignore_message) }),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: std::ptr::null_mut(),
-        };
-        let name = CString::new("replay").expect("no NUL");
-        let guid = CString::new(GUID).expect("no NUL");
-        let c = unsafe {
-            fmi::fmi2Instantiate(
-                name.as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &callbacks,
-                fmi2False,
-                fmi2False,
-            )
-        };
-        if c.is_null() {
-            return Err("in-process fmi2Instantiate failed".into());
-        }
-        let status = unsafe {
-            fmi::fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0)
-                .max(fmi::fmi2EnterInitializationMode(c))
-                .max(fmi::fmi2ExitInitializationMode(c))
-        };
-        let me = InProcess {
-            c,
+        Ok(InProcess {
+            fmu: InProcessFmu::new("replay")?,
             load: Var::Load.info().vr,
             outputs: OUTPUTS.map(|(_, v)| v.info().vr),
             t: 0.0,
-        };
-        if status != fmi2OK {
-            return Err(format!("in-process initialization returned {status}"));
-        }
-        Ok(me)
+        })
     }
 
     fn instance(&self) -> &Instance {
-        // SAFETY: c is a live instance made by this rlib's fmi2Instantiate.
-        unsafe { &*self.c.cast::<Instance>() }
+        self.fmu.instance()
     }
 
     fn real(&self, var: Var) -> f64 {
-        let mut v = f64::NAN;
-        unsafe { fmi::fmi2GetReal(self.c, &var.info().vr, 1, &mut v) };
-        v
+        self.fmu.real(var).1
     }
 
     fn step(&mut self, load: f64, y: &mut [f64; 6]) -> fmi2Status {
+        let c = self.fmu.c;
         let status = unsafe {
-            fmi::fmi2SetReal(self.c, &self.load, 1, &load)
-                .max(fmi::fmi2DoStep(self.c, self.t, H, fmi2True))
+            fmi::fmi2SetReal(c, &self.load, 1, &load)
+                .max(fmi::fmi2DoStep(c, self.t, H, fmi2True))
                 .max(fmi::fmi2GetReal(
-                    self.c,
+                    c,
                     self.outputs.as_ptr(),
                     6,
                     y.as_mut_ptr(),
@@ -415,12 +372,6 @@ impl InProcess {
         };
         self.t += H;
         status
-    }
-}
-
-impl Drop for InProcess {
-    fn drop(&mut self) {
-        unsafe { fmi::fmi2FreeInstance(self.c) };
     }
 }
 

@@ -3,12 +3,14 @@
 //! `Gear::solve(w, None)` of the model core, over a long random run of jumps, smooth segments,
 //! repeated loads, loads creeping up to the capacity, overloads and pulls.
 use landing_gear_fmi::export::*;
-use landing_gear_fmi::instance::Instance;
 use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::{Var, GUID};
+use landing_gear_fmi::vars::Var;
 use landing_gear_model::{Gear, State};
 use landing_gear_test_support::SplitMix64;
-use std::ffi::{c_void, CString};
+
+#[path = "support/in_process.rs"]
+mod in_process;
+use in_process::InProcessFmu;
 
 const STEPS: usize = 100_000;
 const H: f64 = 1e-3;
@@ -94,56 +96,17 @@ fn total_loads(gear: &Gear, n: usize) -> Vec<f64> {
     out
 }
 
-unsafe extern "C" fn ignore(
-    _env: *mut c_void,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _message: fmi2String,
-) {
-}
-
 #[test]
 fn warm_started_steps_agree_with_cold_solves() {
-    type Plain = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
-    type Variadic =
-        unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    let callbacks = fmi2CallbackFunctions {
-        // The FMU passes no variadic arguments; on the C ABIs we build for this is sound.
-        logger: Some(unsafe { std::mem::transmute::<Plain, Variadic>(ignore) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let name = CString::new("fast-path").unwrap();
-    let guid = CString::new(GUID).unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            name.as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            fmi2False,
-            fmi2False,
-        )
-    };
-    assert!(!c.is_null());
-    let status = unsafe {
-        fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0)
-            .max(fmi2EnterInitializationMode(c))
-            .max(fmi2ExitInitializationMode(c))
-    };
-    assert_eq!(status, fmi2OK);
+    let fmu = InProcessFmu::new("fast-path").unwrap();
+    let c = fmu.c;
     let get = |var: Var| {
-        let mut v = f64::NAN;
-        assert_eq!(unsafe { fmi2GetReal(c, &var.info().vr, 1, &mut v) }, fmi2OK);
+        let (status, v) = fmu.real(var);
+        assert_eq!(status, fmi2OK);
         v
     };
     let (mass, g) = (get(Var::Mass), get(Var::G));
-    // SAFETY: c is a live instance of this rlib.
-    let params = unsafe { &*c.cast::<Instance>() }.model.params().unwrap();
+    let params = fmu.instance().model.params().unwrap();
     let gear = Gear::new(params).unwrap();
     assert_eq!(get(Var::Capacity), gear.capacity());
 
@@ -203,10 +166,10 @@ fn warm_started_steps_agree_with_cold_solves() {
             );
             worst = worst.max(deviation);
         }
-        let evaluations = unsafe { &*c.cast::<Instance>() }.model.last_evaluations;
+        let evaluations = fmu.instance().model.last_evaluations;
         most_evaluations = most_evaluations.max(evaluations);
     }
-    unsafe { fmi2FreeInstance(c) };
+    drop(fmu);
     // The run does reach both ends of the branch, and the solver's bound holds on the way.
     assert!(overloads > 20, "{overloads}");
     assert!(
