@@ -10,7 +10,7 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
 use crate::vars::{
-    lookup, lookup_var, Causality, Var, VarInfo, VarType, Variability, NUMBER_OF_EVENT_INDICATORS,
+    lookup, lookup_var, Causality, Var, VarType, Variability, NUMBER_OF_EVENT_INDICATORS,
 };
 
 /// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
@@ -270,8 +270,10 @@ impl From<ModelError> for Failure {
     }
 }
 
-fn error<T>(message: impl Into<String>) -> Result<T> {
-    Err(Failure::Error(message.into()))
+#[cold]
+#[inline(never)]
+fn error<T>(message: std::fmt::Arguments) -> Result<T> {
+    Err(Failure::Error(message.to_string()))
 }
 
 /// Marks a live instance, so that a stale or foreign pointer is refused
@@ -308,41 +310,30 @@ impl Instance {
 
     /// The one place the state machine is checked.
     /// Inlined so that, with `call` a constant at every export, the check folds to a compare
-    /// and a bit test; the message is built out of line.
-    #[inline]
+    /// and a bit test (`error` formats its message out of line).
+    #[inline(always)]
     pub fn check_state(&self, call: Call) -> Result<()> {
-        if call.allowed() & self.state as u32 != 0 && !self.wrong_interface(call) {
-            Ok(())
-        } else {
-            Err(self.illegal_call(call))
-        }
-    }
-
-    #[inline]
-    fn wrong_interface(&self, call: Call) -> bool {
-        match self.kind {
+        let wrong_interface = match self.kind {
             Kind::CoSimulation => call.is_model_exchange_only(),
             Kind::ModelExchange => call.is_co_simulation_only(),
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn illegal_call(&self, call: Call) -> Failure {
-        if self.wrong_interface(call) {
-            return Failure::Error(format!(
+        };
+        if wrong_interface {
+            return error(format_args!(
                 "illegal call sequence in state {}: {} belongs to the other interface than this instance's ({:?})",
                 self.state.name(),
                 call.name(),
                 self.kind
             ));
         }
+        if call.allowed() & self.state as u32 != 0 {
+            return Ok(());
+        }
         let why = match call {
             // fmi2DoStep finishes its work before it returns, so a step is never pending.
             Call::CancelStep => ": no step is in progress to cancel (fmi2DoStep is synchronous)",
             _ => "",
         };
-        Failure::Error(format!(
+        error(format_args!(
             "illegal call sequence in state {}{why}",
             self.state.name()
         ))
@@ -357,15 +348,19 @@ impl Instance {
         self.logger.log_call(|| format!("fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start_time}, stopTime={stop_time:?})"));
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0) {
-                return error(format!("tolerance = {tol} must be positive and finite"));
+                return error(format_args!(
+                    "tolerance = {tol} must be positive and finite"
+                ));
             }
         }
         if !start_time.is_finite() {
-            return error(format!("startTime = {start_time} s is not a finite number"));
+            return error(format_args!(
+                "startTime = {start_time} s is not a finite number"
+            ));
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return error(format!(
+                return error(format_args!(
                     "stopTime = {stop} s must be finite and not before startTime = {start_time} s"
                 ));
             }
@@ -482,16 +477,10 @@ impl Instance {
             let var = Self::variable(VarType::Real, r)?;
             *value = match self.model.get_real(var) {
                 Some(x) => x,
-                None => return Err(Self::no_value(var, VarType::Real)),
+                None => return error(format_args!("{} has no Real value", var.info().name)),
             };
         }
         Ok(outcome)
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn no_value(var: Var, ty: VarType) -> Failure {
-        Failure::Error(format!("{} has no {} value", var.info().name, ty.name()))
     }
 
     pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Result {
@@ -529,31 +518,17 @@ impl Instance {
     #[inline]
     fn check_settable(&self, var: Var) -> Result<()> {
         let info = var.info();
-        let settable = match info.causality {
-            Causality::Input => true,
-            Causality::Parameter => {
-                info.variability == Variability::Tunable
-                    || matches!(self.state, State::Instantiated | State::InitializationMode)
-            }
-            _ => false,
-        };
-        if settable {
-            Ok(())
-        } else {
-            Err(Self::not_settable(info))
+        match info.causality {
+            Causality::Input => Ok(()),
+            Causality::Parameter => match (info.variability, self.state) {
+                (Variability::Tunable, _) | (_, State::Instantiated | State::InitializationMode) => Ok(()),
+                _ => error(format_args!(
+                    "{} is a fixed parameter: it can be set only before fmi2ExitInitializationMode (reset the instance to change it)",
+                    info.name
+                )),
+            },
+            _ => error(format_args!("{} is {} and cannot be set", info.name, causality_name(info.causality))),
         }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn not_settable(info: &VarInfo) -> Failure {
-        Failure::Error(match info.causality {
-            Causality::Parameter => format!(
-                "{} is a fixed parameter: it can be set only before fmi2ExitInitializationMode (reset the instance to change it)",
-                info.name
-            ),
-            c => format!("{} is {} and cannot be set", info.name, causality_name(c)),
-        })
     }
 
     #[inline]
@@ -596,7 +571,7 @@ impl Instance {
         }
         match vr.first() {
             None => Ok(Outcome::Ok),
-            Some(&r) => error(format!(
+            Some(&r) => error(format_args!(
                 "no settable Boolean variable has value reference {r}"
             )),
         }
@@ -615,14 +590,25 @@ impl Instance {
         self.logger.log_call(|| {
             format!("fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})")
         });
+        if !t.is_finite() || !h.is_finite() {
+            return error(format_args!("currentCommunicationPoint = {t} s and communicationStepSize = {h} s must be finite"));
+        }
+        if h <= 0.0 {
+            return error(format_args!(
+                "communicationStepSize = {h} s must be positive"
+            ));
+        }
         let eps = 1e-9 * self.time.abs().max(1.0);
-        let valid = t.is_finite()
-            && h.is_finite()
-            && h > 0.0
-            && (t - self.time).abs() <= eps
-            && self.stop_time.map_or(true, |stop| t + h <= stop + eps);
-        if !valid {
-            return Err(self.invalid_step(t, h, eps));
+        if (t - self.time).abs() > eps {
+            return error(format_args!(
+                "currentCommunicationPoint = {t} s is not the instance's time {} s: steps must follow each other",
+                self.time
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + eps {
+                return error(format_args!("the step from {t} s by {h} s passes the stopTime {stop} s of fmi2SetupExperiment"));
+            }
         }
         self.model.advance_inputs(h)?;
         self.model.update()?;
@@ -631,27 +617,6 @@ impl Instance {
             .model
             .overload_warning()
             .map_or(Outcome::Ok, Outcome::Warning))
-    }
-
-    /// Why fmi2DoStep refused (t, h): the first of its checks that failed.
-    #[cold]
-    #[inline(never)]
-    fn invalid_step(&self, t: f64, h: f64, eps: f64) -> Failure {
-        Failure::Error(if !t.is_finite() || !h.is_finite() {
-            format!("currentCommunicationPoint = {t} s and communicationStepSize = {h} s must be finite")
-        } else if h <= 0.0 {
-            format!("communicationStepSize = {h} s must be positive")
-        } else if (t - self.time).abs() > eps {
-            format!(
-                "currentCommunicationPoint = {t} s is not the instance's time {} s: steps must follow each other",
-                self.time
-            )
-        } else {
-            let stop = self.stop_time.unwrap_or(f64::NAN);
-            format!(
-                "the step from {t} s by {h} s passes the stopTime {stop} s of fmi2SetupExperiment"
-            )
-        })
     }
 
     pub fn snapshot(&self) -> Snapshot {
@@ -683,7 +648,7 @@ impl Instance {
 
     pub fn set_time(&mut self, t: f64) -> Result {
         if !t.is_finite() {
-            return error(format!("time = {t} s is not a finite number"));
+            return error(format_args!("time = {t} s is not a finite number"));
         }
         self.time = t;
         Ok(Outcome::Ok)
@@ -710,7 +675,7 @@ impl Instance {
         if nx == 0 {
             Ok(Outcome::Ok)
         } else {
-            error(format!(
+            error(format_args!(
                 "nx = {nx}, but this model has no continuous states (numberOfContinuousStates = 0)"
             ))
         }
@@ -720,7 +685,7 @@ impl Instance {
     /// the stable range, so a sign change is an overload event.
     pub fn event_indicators(&mut self, z: &mut [f64]) -> Result {
         if z.len() != NUMBER_OF_EVENT_INDICATORS {
-            return error(format!(
+            return error(format_args!(
                 "ni = {}, but this model has {NUMBER_OF_EVENT_INDICATORS} event indicators",
                 z.len()
             ));
@@ -753,7 +718,7 @@ impl Instance {
         for (&r, &dv) in knowns.iter().zip(seed) {
             let var = Self::variable(VarType::Real, r)?;
             if !dv.is_finite() {
-                return error(format!(
+                return error(format_args!(
                     "the seed for {} = {dv} is not finite",
                     var.info().name
                 ));
@@ -763,7 +728,7 @@ impl Instance {
                 Var::Load => d_load += dv,
                 Var::KS => d_ks += dv,
                 _ => {
-                    return error(format!(
+                    return error(format_args!(
                         "{} cannot be a known: derivatives are with respect to mass, load and k_s",
                         var.info().name
                     ))
@@ -780,7 +745,7 @@ impl Instance {
             })?;
             let d = p.load * d_load + p.k_s * d_ks;
             if !d.is_finite() {
-                return error(format!(
+                return error(format_args!(
                     "the derivative of {} is unbounded here (alpha = {:.6} rad): the gear is at full extension or at the snap-through peak",
                     var.info().name,
                     self.model.outputs().alpha
@@ -808,7 +773,7 @@ impl Instance {
         for ((value, &r), &n) in out.iter_mut().zip(vr).zip(order) {
             let var = Self::variable(VarType::Real, r)?;
             if n != 1 {
-                return error(format!(
+                return error(format_args!(
                     "order {n} for {}: maxOutputDerivativeOrder is 1",
                     var.info().name
                 ));
@@ -819,7 +784,7 @@ impl Instance {
                 .ok_or_else(|| Failure::Error(format!("{} is not an output", var.info().name)))?;
             let d = p.load * w_rate;
             if !d.is_finite() {
-                return error(format!(
+                return error(format_args!(
                     "the time derivative of {} is unbounded here",
                     var.info().name
                 ));

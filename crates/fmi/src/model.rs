@@ -107,19 +107,12 @@ fn start_integer(var: Var) -> i32 {
     }
 }
 
-/// Why [`Model::check_real`] refused `value`.
+/// A refusal's message, formatted out of line so that a check on the input path costs a
+/// compare.
 #[cold]
 #[inline(never)]
-fn invalid_real(var: Var, value: f64) -> ModelError {
-    if !value.is_finite() {
-        return format!("{} = {value} is not a finite number", var.info().name);
-    }
-    match var {
-        Var::Mass => format!("mass = {value} kg must not be negative"),
-        Var::KS => format!("k_s = {value} N/m must be positive and finite"),
-        Var::G => format!("g = {value} m/s2 must not be negative"),
-        _ => format!("{} = {value} is not a valid value", var.info().name),
-    }
+fn refusal(message: std::fmt::Arguments) -> ModelError {
+    message.to_string()
 }
 
 impl Default for Model {
@@ -211,19 +204,27 @@ impl Model {
     }
 
     /// Checks a Real value for `var` without storing it (so that a vector of
-    /// values is applied all or nothing).
-    #[inline]
+    /// values is applied all or nothing). Always inlined: on the input path the
+    /// checks fold to compares, and `refusal` formats out of line.
+    #[inline(always)]
     pub fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {
-        let valid = value.is_finite()
-            && match var {
-                Var::Mass | Var::G => value >= 0.0,
-                Var::KS => value > 0.0,
-                _ => true,
-            };
-        if valid {
-            Ok(())
-        } else {
-            Err(invalid_real(var, value))
+        if !value.is_finite() {
+            let name = var.info().name;
+            return Err(refusal(format_args!(
+                "{name} = {value} is not a finite number"
+            )));
+        }
+        match var {
+            Var::Mass if value < 0.0 => Err(refusal(format_args!(
+                "mass = {value} kg must not be negative"
+            ))),
+            Var::KS if value <= 0.0 => Err(refusal(format_args!(
+                "k_s = {value} N/m must be positive and finite"
+            ))),
+            Var::G if value < 0.0 => Err(refusal(format_args!(
+                "g = {value} m/s2 must not be negative"
+            ))),
+            _ => Ok(()),
         }
     }
 
