@@ -9,9 +9,7 @@ use crate::fmustate::{Snapshot, SNAPSHOT_MAGIC};
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
-use crate::vars::{
-    lookup, lookup_var, Causality, Var, VarType, Variability, NUMBER_OF_EVENT_INDICATORS,
-};
+use crate::vars::{lookup_var, Causality, Var, VarType, Variability, NUMBER_OF_EVENT_INDICATORS};
 
 /// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
 /// function can name the set of states it is allowed in.
@@ -451,10 +449,8 @@ impl Instance {
     fn prepare_get(&mut self, ty: VarType, vr: &[u32]) -> Result {
         let mut calculated = false;
         for &r in vr {
-            // The table entry itself, not its Var looked up again: one load less per reference.
-            let info = lookup(ty, r).ok_or_else(|| Self::unknown_reference(ty, r))?;
             calculated |= matches!(
-                info.causality,
+                Self::variable(ty, r)?.info().causality,
                 Causality::Output | Causality::CalculatedParameter
             );
         }

@@ -75,9 +75,9 @@ mod tests {
 
     #[test]
     fn lookup_misses_unknown_references_and_types() {
-        assert!(lookup(VarType::Real, 9999).is_none());
-        assert!(lookup(VarType::String, Var::A.info().vr).is_none());
-        assert!(lookup(VarType::Integer, Var::A.info().vr).is_none());
+        assert!(lookup_var(VarType::Real, 9999).is_none());
+        assert!(lookup_var(VarType::String, Var::A.info().vr).is_none());
+        assert!(lookup_var(VarType::Integer, Var::A.info().vr).is_none());
     }
 
     #[test]
@@ -85,7 +85,7 @@ mod tests {
         for (i, v) in VARIABLES.iter().enumerate() {
             assert_eq!(v.var as usize, i, "{}", v.name);
             assert_eq!(v.var.info().name, v.name);
-            assert_eq!(lookup(v.ty, v.vr).map(|found| found.name), Some(v.name));
+            assert_eq!(lookup_var(v.ty, v.vr), Some(v.var));
         }
     }
 }

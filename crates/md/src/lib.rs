@@ -563,9 +563,7 @@ pub fn generate_rust(md: &ModelDescription) -> String {
             ty.name().to_uppercase()
         ));
     }
-    s.push_str("    };\n    table.get(usize::try_from(vr).ok()?).copied().flatten()\n}\n\n");
-    s.push_str("/// [`lookup_var`]'s table entry.\n");
-    s.push_str("pub fn lookup(ty: VarType, vr: u32) -> Option<&'static VarInfo> {\n    lookup_var(ty, vr).map(Var::info)\n}\n");
+    s.push_str("    };\n    table.get(usize::try_from(vr).ok()?).copied().flatten()\n}\n");
     s
 }
 
