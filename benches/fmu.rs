@@ -987,7 +987,7 @@ const DOC_TAIL: &str = "## How each figure is measured
 ## Where the instructions go
 
 Profile of one smooth-sweep step at the time of writing (callgrind, self cost per step, on an
-unstripped build of the same release profile; about 1390 in all):
+unstripped build of the same release profile; about 1380 in all):
 
 | part | instructions |
 |---|---:|
@@ -995,9 +995,9 @@ unstripped build of the same release profile; about 1390 in all):
 | 2 load-law evaluations (`eval_trig`) | ~245 |
 | table guess (`Predictor::guess`) | ~125 |
 | 2 acos (libm: alpha at the end, theta4) | ~155 |
-| `fmi2GetReal` of 6 outputs | ~165 |
-| `fmi2SetReal` of 1 input | ~100 |
-| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~240 |
+| `fmi2GetReal` of 6 outputs | ~175 |
+| `fmi2SetReal` of 1 input | ~95 |
+| `fmi2DoStep` around the solve (checks, `Model::update`, outputs) | ~225 |
 
 History (each its own commit): the value-reference lookup inlined with its error message out of
 line (-162), the solved state's theta4 from the last evaluation's cosine and spring length
@@ -1017,8 +1017,10 @@ table guess finding its interval from a bucket of s instead of a binary search (
 path inlined, with the value and state checks folding to compares (`call` is a constant at
 every export) and their messages and the k_s rescale out of line (-106); the same for
 `fmi2GetReal` and `fmi2DoStep`, and value references indexing a generated table per type
-instead of a match (-113): 1393, under the 1500 target. The wall time did not move with them
-(212 and 217 ns, within the noise): what went were cheap compares, moves and call overhead,
+instead of a match (-113): 1393, under the 1500 target. Then the per-check message functions
+folded back into one mechanism: the shared `error` helper takes `fmt::Arguments` and is cold, so
+every check formats its message out of line and keeps its plain sequential form (-11): 1382. The wall time did not move with them
+(212 ns before, 206 to 217 ns in runs after: noise): what went were cheap compares, moves and call overhead,
 while a step's time is the dependent chain of divisions, square roots and the two acos.
 
 Tried and not kept:
