@@ -47,14 +47,25 @@
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="1"/>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
     </Unit>
   </UnitDefinitions>
 
+  <TypeDefinitions>
+    <SimpleType name="ForceLaw" description="Which load law relates the spring tension to the vertical load">
+      <Enumeration>
+        <Item name="exact" value="1" description="Virtual work: W = T h / (3 L), h = |EF| (default)"/>
+        <Item name="paper" value="2" description="The paper's eq. 8: W = T a sin(alpha) / (2 L), half the exact load for b = 1.5 a"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+
   <LogCategories>
-    <Category name="logStatusWarning" description="Warnings: a load outside the stable range (overload), clamped configurations"/>
+    <Category name="logEvents" description="Where an overload episode starts and where it ends (one message each)"/>
+    <Category name="logStatusWarning" description="Warnings: with warnOnOverload = true, every call that computes an overloaded configuration"/>
     <Category name="logStatusError" description="Errors: invalid parameters or inputs, illegal call sequences, bad arguments"/>
     <Category name="logStatusFatal" description="Fatal errors: an internal failure (a caught panic); the instance is unusable"/>
     <Category name="logCalls" description="Every FMI function call with its arguments"/>
@@ -75,7 +86,7 @@
     <!-- 5 --><ScalarVariable name="g" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration acting on the supported mass">
       <Real unit="m/s2" start="9.81"/></ScalarVariable>
     <!-- 6 --><ScalarVariable name="forceLaw" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Load law: 1 exact (virtual work, default), 2 the paper's eq. 8 (half the exact load for b = 1.5 a)">
-      <Integer min="1" max="2" start="1"/></ScalarVariable>
+      <Enumeration declaredType="ForceLaw" start="1"/></ScalarVariable>
     <!-- 7 --><ScalarVariable name="mass" valueReference="7" causality="input" variability="continuous" description="Supported mass (must not be negative)">
       <Real unit="kg" min="0" start="40"/></ScalarVariable>
     <!-- 8 --><ScalarVariable name="load" valueReference="8" causality="input" variability="continuous" description="Extra vertical load, positive downwards (compressing); total W = mass*g + load">
@@ -104,6 +115,10 @@
       <Real unit="N"/></ScalarVariable>
     <!-- 20 --><ScalarVariable name="overloaded" valueReference="20" causality="output" variability="discrete" initial="calculated" description="True when W is outside the stable range (above capacity, or a pull beyond full extension); outputs then hold the limiting configuration">
       <Boolean/></ScalarVariable>
+    <!-- 21 --><ScalarVariable name="warnOnOverload" valueReference="21" causality="parameter" variability="tunable" initial="exact" description="If true, a call that computes an overloaded configuration returns fmi2Warning; if false (default) it returns fmi2OK and overloaded is the signal, with one logEvents message where an overload starts and one where it ends">
+      <Boolean start="false"/></ScalarVariable>
+    <!-- 22 --><ScalarVariable name="loadRatio" valueReference="22" causality="output" variability="continuous" initial="calculated" description="Utilisation W / capacity: 1 at the snap-through peak, negative for a pull">
+      <Real unit="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -119,6 +134,7 @@
       <Unknown index="17" dependencies="7 8" dependenciesKind="dependent dependent"/>
       <Unknown index="18" dependencies="7 8" dependenciesKind="dependent dependent"/>
       <Unknown index="20"/>
+      <Unknown index="22" dependencies="7 8" dependenciesKind="dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="9"/>
@@ -133,6 +149,7 @@
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
+      <Unknown index="22"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

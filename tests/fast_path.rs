@@ -148,9 +148,8 @@ fn warm_started_steps_agree_with_cold_solves() {
             || applied >= gear.capacity()
             || applied <= gear.full_extension_load();
         assert_eq!(
-            status,
-            if overloaded { fmi2Warning } else { fmi2OK },
-            "step {step}"
+            status, fmi2OK,
+            "step {step}: an overload is not a warning by default"
         );
         assert_eq!(flag == fmi2True, overloaded, "step {step}: W = {applied}");
         overloads += usize::from(overloaded);

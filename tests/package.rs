@@ -142,8 +142,20 @@ fn the_main_job_prints_the_ramp_to_capacity_and_the_overload() {
     );
     let rows = text
         .lines()
-        .filter(|l| l.trim_end().ends_with("false") || l.contains("true"))
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|t| t.parse::<f64>().is_ok())
+        })
         .count();
     assert_eq!(rows, 22, "{text}");
+    assert_eq!(
+        text.lines()
+            .filter(|l| l.trim_end().ends_with("true"))
+            .count(),
+        2,
+        "the last two rows are overloaded: {text}"
+    );
+    assert!(text.contains("overload begins: W = "), "{text}");
     assert!(text.contains("is at or above the capacity"), "{text}");
 }

@@ -30,7 +30,7 @@ EXPECTED_VARIABLES = {
     "L0": ("Real", "parameter", "fixed", "m", 0.24),
     "k_s": ("Real", "parameter", "tunable", "N/m", 1e5),
     "g": ("Real", "parameter", "fixed", "m/s2", 9.81),
-    "forceLaw": ("Integer", "parameter", "fixed", None, 1),
+    "forceLaw": ("Enumeration", "parameter", "fixed", None, 1),
     "mass": ("Real", "input", "continuous", "kg", 40.0),
     "load": ("Real", "input", "continuous", "N", 0.0),
     "verticalLoad": ("Real", "output", "continuous", "N", None),
@@ -45,6 +45,8 @@ EXPECTED_VARIABLES = {
     "stiffness": ("Real", "output", "continuous", "N/m", None),
     "capacity": ("Real", "calculatedParameter", "tunable", "N", None),
     "overloaded": ("Boolean", "output", "discrete", None, None),
+    "warnOnOverload": ("Boolean", "parameter", "tunable", None, False),
+    "loadRatio": ("Real", "output", "continuous", "1", None),
 }
 ANGLES = ("alpha", "beta", "theta3", "theta4")
 
@@ -94,17 +96,21 @@ def test_model_description(model_description):
         if start is None:
             assert v.start is None, f"{name} has a start value {v.start!r}"
             assert v.initial == "calculated", f"{name}: initial={v.initial}"
+        elif isinstance(start, bool):
+            assert v.start == str(start).lower(), f"{name}: start {v.start!r} != {start}"
         else:
             assert v.start is not None and float(v.start) == start, f"{name}: start {v.start!r} != {start}"
+        if v.type == "Enumeration":
+            items = [(i.name, int(i.value)) for i in v.declaredType.items]
+            assert items == [("exact", 1), ("paper", 2)], f"{name}: items {items}"
         if name in ANGLES:
             assert v.displayUnit == "deg", f"{name}: displayUnit {v.displayUnit}"
     assert variables["mass"].min is not None and float(variables["mass"].min) == 0.0
-    assert (variables["forceLaw"].min, variables["forceLaw"].max) in (("1", "2"), (1, 2))
 
     outputs = [u.variable.name for u in md.outputs]
-    assert sorted(outputs) == sorted(OUTPUTS)
+    assert sorted(outputs) == sorted(OUTPUTS + ("loadRatio",))
     initial = [u.variable.name for u in md.initialUnknowns]
-    assert sorted(initial) == sorted(OUTPUTS + ("capacity",))
+    assert sorted(initial) == sorted(OUTPUTS + ("loadRatio", "capacity"))
     units = {u.name for u in md.unitDefinitions}
     assert {"m", "N", "kg", "N/m", "m/s2", "rad"} <= units
 
@@ -141,7 +147,7 @@ def test_simulate_load_ramp(case, fmu_path, reference, fmu_log):
         output_interval=0.01,
         start_values=params,
         input=signals,
-        output=list(OUTPUTS) + ["capacity"],
+        output=list(OUTPUTS) + ["capacity", "loadRatio"],
         logger=fmu_log.log,
     )
     fmu_log.reinstall()
@@ -161,6 +167,9 @@ def test_simulate_load_ramp(case, fmu_path, reference, fmu_log):
     expected = reference(result["verticalLoad"], **ref_params)
     assert_matches_reference(result, expected, f"simulate_fmu {case} {params}")
     np.testing.assert_allclose(result["capacity"], capacity, rtol=RTOL, atol=0, err_msg=f"{case}: capacity")
+    np.testing.assert_allclose(
+        result["loadRatio"], result["verticalLoad"] / capacity, rtol=RTOL, atol=0, err_msg=f"{case}: loadRatio"
+    )
 
     over = result["verticalLoad"] > capacity
     assert over.any() and (~over).any(), f"{case}: the ramp must cross the capacity"
@@ -175,9 +184,17 @@ def test_simulate_load_ramp(case, fmu_path, reference, fmu_log):
         assert not bad.any(), (
             f"{case}: overloaded rows' {name} {result[name][over][bad]} != peak value {peak[name]!r}"
         )
+    # By default an overload is no warning: one logEvents message where it
+    # begins and one where it ends (the ramp comes back below the capacity
+    # only if its last load is below it).
     warnings = [m for (_, s, _, m) in messages if s == FMI2_WARNING]
-    assert warnings, f"{case}: no fmi2Warning logged for an overload"
-    assert all("overload" in m for m in warnings), warnings
+    assert warnings == [], f"{case}: an overload must not warn by default: {warnings}"
+    events = [m for (_, s, c, m) in messages if c == "logEvents"]
+    begins = [m for m in events if "overload begins" in m]
+    ends = [m for m in events if "overload ends" in m]
+    assert len(begins) == 1 and len(ends) <= 1 and len(events) == len(begins) + len(ends), (
+        f"{case}: expected one message per overload episode, got {events}"
+    )
 
 
 # --------------------------------------------------------------------------
@@ -194,7 +211,7 @@ def new_slave(unzipped, md, name, fmu_log):
         instanceName=name,
     )
     slave.instantiate(callbacks=callbacks, loggingOn=True)
-    slave.setDebugLogging(True, ["logStatusWarning", "logStatusError", "logStatusFatal"])
+    slave.setDebugLogging(True, ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal"])
     return slave, env
 
 
@@ -331,9 +348,11 @@ def test_two_instances_side_by_side(unzipped, model_description, vr, reference, 
     for env, name in ((env_a, "gearA"), (env_b, "gearB")):
         names = {n for (n, _, _, _) in fmu_log.messages(env)}
         assert names <= {name}, f"messages with {name}'s componentEnvironment name {names}"
-    warnings_a = fmu_log.texts(env_a, min_status=FMI2_WARNING)
-    assert warnings_a and all("overload" in m for m in warnings_a), warnings_a
+    assert fmu_log.texts(env_a, min_status=FMI2_WARNING) == []
     assert fmu_log.texts(env_b, min_status=FMI2_WARNING) == []
+    overloads_a = [m for m in fmu_log.texts(env_a) if "overload begins" in m]
+    assert len(overloads_a) == 1 and "[logEvents]" in overloads_a[0], overloads_a
+    assert not [m for m in fmu_log.texts(env_b) if "overload" in m]
 
 
 def test_negative_mass_is_an_error(unzipped, model_description, vr, reference, fmu_log):

@@ -89,6 +89,17 @@ def simulate_ramp(fmu_path, fmu_log, reference, fmi_type, **kwargs):
     messages = [r[1:] for r in fmu_log.records[first:]]
     errors = [m for m in messages if m[1] > FMI2_WARNING]
     assert errors == [], f"{fmi_type}: FMU logged discard/error messages: {errors}"
+    # Two overload episodes (above the capacity, then the pull beyond full
+    # extension), each told once where it begins; the first also where it ends.
+    # No warnings: a master that stops at fmi2Warning runs on.
+    warnings = [m for m in messages if m[1] == FMI2_WARNING]
+    assert warnings == [], f"{fmi_type}: an overload must not warn by default: {warnings}"
+    overload = [m[3] for m in messages if "overload" in m[3]]
+    begins = [m for m in overload if "overload begins" in m]
+    ends = [m for m in overload if "overload ends" in m]
+    assert (len(begins), len(ends), len(overload)) == (2, 1, 3), (
+        f"{fmi_type}: expected one message where each overload episode begins and ends, got {overload}"
+    )
     return result, w_of_t, capacity
 
 
@@ -376,7 +387,10 @@ def test_libcosimpy_override_manipulator(fmu_path, vr, reference):
     index = execution.add_local_slave(local_slave=gear)
     assert index >= 0, f"add_local_slave failed: {index}"
     described = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
-    assert described == vr, f"libcosim's variables {described} differ from the model description {vr}"
+    # libcosim 0.0.6 ignores FMI 2.0 Enumeration variables ("variable type not
+    # supported"): forceLaw cannot be set from libcosim, everything else can.
+    expected = {name: ref for name, ref in vr.items() if name != "forceLaw"}
+    assert described == expected, f"libcosim's variables {described} differ from the model description {expected}"
 
     last = CosimObserver.create_last_value()
     series = CosimObserver.create_time_series()

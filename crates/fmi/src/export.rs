@@ -52,6 +52,10 @@ fn run(c: fmi2Component, call: Call, op: impl FnOnce(&mut Instance) -> Result) -
     let name = call.name();
     match result {
         Ok(Ok(Outcome::Ok)) => fmi2OK,
+        Ok(Ok(Outcome::Event(message))) => {
+            inst.logger.log_event(&format!("{name}: {message}"));
+            fmi2OK
+        }
         Ok(Ok(Outcome::Warning(message))) => {
             inst.logger
                 .log_status(fmi2Warning, &format!("{name}: {message}"));
@@ -364,11 +368,14 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     run(c, Call::GetBoolean, |inst| {
         let vr = unsafe { slice(vr, nvr, "vr")? };
         let values = unsafe { slice_mut(value, nvr, "value")? };
-        let mut flags = [false; 1];
+        let mut flags = [false; 8];
         let mut outcome = Outcome::Ok;
         // In chunks, so no allocation is needed for any nvr.
         for (vr, values) in vr.chunks(flags.len()).zip(values.chunks_mut(flags.len())) {
-            outcome = inst.get_boolean(vr, &mut flags[..vr.len()])?;
+            let chunk = inst.get_boolean(vr, &mut flags[..vr.len()])?;
+            if outcome == Outcome::Ok {
+                outcome = chunk;
+            }
             for (v, &f) in values.iter_mut().zip(&flags) {
                 *v = if f { fmi2True } else { fmi2False };
             }
@@ -436,8 +443,16 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> fmi2Status {
     run(c, Call::SetBoolean, |inst| {
         let vr = unsafe { slice(vr, nvr, "vr")? };
-        unsafe { slice(value, nvr, "value")? };
-        inst.set_boolean(vr)
+        let values = unsafe { slice(value, nvr, "value")? };
+        let mut flags = [false; 8];
+        // In chunks, so no allocation is needed for any nvr; each chunk is all or nothing.
+        for (vr, values) in vr.chunks(flags.len()).zip(values.chunks(flags.len())) {
+            for (f, &v) in flags.iter_mut().zip(values) {
+                *f = v != fmi2False;
+            }
+            inst.set_boolean(vr, &flags[..vr.len()])?;
+        }
+        Ok(Outcome::Ok)
     })
 }
 

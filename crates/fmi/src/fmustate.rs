@@ -1,6 +1,6 @@
 //! FMU states (fmi2GetFMUstate and friends) and their serialized form.
 //!
-//! The byte format, version 1, little endian:
+//! The byte format, version 2, little endian:
 //!
 //! | bytes | content |
 //! |---|---|
@@ -8,9 +8,9 @@
 //! | 2 | format version |
 //! | 38 | the GUID of the interface that wrote it |
 //! | 8 x 11 | a, b, L0, k_s, g, mass, load, time, stopTime (NaN: none), d(mass)/dt, d(load)/dt |
-//! | 4 x 4 | forceLaw, state machine state, last fmi2DoStep status, flags |
+//! | 4 x 5 | forceLaw, interface (0 ME, 1 CS), state machine state, last fmi2DoStep status, flags |
 //! | 8 x 2 | warm start: cos^2 and sin^2 of the last equilibrium angle (NaN: none) |
-//! | 8 x 11 + 1 | the outputs and `overloaded` |
+//! | 8 x 12 + 1 | the outputs and `overloaded` |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
 //! Deserializing checks length, magic, version, GUID and checksum before it
@@ -18,14 +18,14 @@
 //! again), so no byte string can put the instance into a state it could not
 //! have reached through the API.
 
-use crate::instance::State;
+use crate::instance::{Kind, State};
 use crate::model::{Model, Outputs};
 use crate::types::fmi2Status;
 use crate::vars::GUID;
 use landing_gear_model::{Gear, Warm};
 
 const MAGIC: &[u8; 8] = b"FBLGSTAT";
-const VERSION: u16 = 1;
+const VERSION: u16 = 2;
 /// Marks a live snapshot behind an `fmi2FMUstate` pointer.
 pub const SNAPSHOT_MAGIC: u64 = 0x4c47_5354_4154_0001;
 
@@ -36,32 +36,25 @@ pub struct Snapshot {
     pub time: f64,
     pub stop_time: Option<f64>,
     pub state: State,
+    /// The interface of the instance it was taken from: a state machine state of
+    /// one interface means nothing in the other.
+    pub kind: Kind,
     pub last_step_status: fmi2Status,
+    pub overload_reported: bool,
 }
 
 const FLAG_GEAR: u32 = 1;
 const FLAG_DIRTY: u32 = 2;
+const FLAG_WARN_ON_OVERLOAD: u32 = 4;
+const FLAG_OVERLOAD_REPORTED: u32 = 8;
 
-pub const SERIALIZED_SIZE: usize = 8 + 2 + 38 + 8 * 11 + 4 * 4 + 8 * 2 + 8 * 11 + 1 + 8;
+pub const SERIALIZED_SIZE: usize = 8 + 2 + 38 + 8 * 11 + 4 * 5 + 8 * 2 + 8 * 12 + 1 + 8;
 
-fn state_code(s: State) -> u32 {
-    s as u32
-}
-
-fn state_from_code(code: u32) -> Option<State> {
-    [
-        State::Instantiated,
-        State::InitializationMode,
-        State::StepComplete,
-        State::StepInProgress,
-        State::StepFailed,
-        State::StepCanceled,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ]
-    .into_iter()
-    .find(|&s| s as u32 == code)
+fn kind_code(kind: Kind) -> u32 {
+    match kind {
+        Kind::ModelExchange => 0,
+        Kind::CoSimulation => 1,
+    }
 }
 
 pub fn checksum(bytes: &[u8]) -> u64 {
@@ -96,11 +89,19 @@ impl Snapshot {
         ] {
             out.extend_from_slice(&x.to_le_bytes());
         }
-        let flags =
-            if m.gear.is_some() { FLAG_GEAR } else { 0 } | if m.dirty { FLAG_DIRTY } else { 0 };
+        let flags = [
+            (m.gear.is_some(), FLAG_GEAR),
+            (m.dirty, FLAG_DIRTY),
+            (m.warn_on_overload, FLAG_WARN_ON_OVERLOAD),
+            (self.overload_reported, FLAG_OVERLOAD_REPORTED),
+        ]
+        .into_iter()
+        .filter_map(|(on, flag)| on.then_some(flag))
+        .sum::<u32>();
         for x in [
             m.force_law as u32,
-            state_code(self.state),
+            kind_code(self.kind),
+            self.state as u32,
             self.last_step_status,
             flags,
         ] {
@@ -121,6 +122,7 @@ impl Snapshot {
             o.spring_force,
             o.stiffness,
             o.capacity,
+            o.load_ratio,
         ] {
             out.extend_from_slice(&x.to_le_bytes());
         }
@@ -171,15 +173,20 @@ impl Snapshot {
         for x in &mut f {
             *x = r.f64();
         }
-        let [force_law, state, last_step_status, flags] = [r.u32(), r.u32(), r.u32(), r.u32()];
+        let [force_law, kind, state, last_step_status, flags] =
+            [r.u32(), r.u32(), r.u32(), r.u32(), r.u32()];
         let (warm_c2, warm_s2) = (r.f64(), r.f64());
-        let mut o = [0.0; 11];
+        let mut o = [0.0; 12];
         for x in &mut o {
             *x = r.f64();
         }
         let overloaded = r.u8() != 0;
-        let state =
-            state_from_code(state).ok_or_else(|| format!("invalid state machine state {state}"))?;
+        let state = State::from_code(state)
+            .ok_or_else(|| format!("invalid state machine state {state}"))?;
+        let kind = [Kind::ModelExchange, Kind::CoSimulation]
+            .into_iter()
+            .find(|&k| kind_code(k) == kind)
+            .ok_or_else(|| format!("invalid interface code {kind}"))?;
         let mut model = Model::new();
         (
             model.a, model.b, model.l0, model.k_s, model.g, model.mass, model.load,
@@ -188,6 +195,7 @@ impl Snapshot {
         (model.mass_rate, model.load_rate) = (f[9], f[10]);
         model.last_warm = Warm::from_trig_squares(warm_c2, warm_s2);
         model.dirty = flags & FLAG_DIRTY != 0;
+        model.warn_on_overload = flags & FLAG_WARN_ON_OVERLOAD != 0;
         model.outputs = Outputs {
             vertical_load: o[0],
             deflection: o[1],
@@ -200,6 +208,7 @@ impl Snapshot {
             spring_force: o[8],
             stiffness: o[9],
             capacity: o[10],
+            load_ratio: o[11],
             overloaded,
         };
         if flags & FLAG_GEAR != 0 {
@@ -226,7 +235,9 @@ impl Snapshot {
             time: f[7],
             stop_time: f[8].is_finite().then_some(f[8]),
             state,
+            kind,
             last_step_status,
+            overload_reported: flags & FLAG_OVERLOAD_REPORTED != 0,
         })
     }
 }
@@ -268,7 +279,9 @@ mod tests {
             time: 1.5,
             stop_time: None,
             state: State::StepComplete,
+            kind: Kind::CoSimulation,
             last_step_status: 0,
+            overload_reported: false,
         }
     }
 
@@ -281,6 +294,22 @@ mod tests {
         assert_eq!(back.serialize(), bytes);
         assert_eq!(back.model.outputs(), s.model.outputs());
         assert_eq!(back.time, 1.5);
+    }
+
+    #[test]
+    fn every_state_of_both_interfaces_round_trips() {
+        for &state in State::ALL {
+            for kind in [Kind::ModelExchange, Kind::CoSimulation] {
+                let s = Snapshot {
+                    state,
+                    kind,
+                    ..snapshot()
+                };
+                let back = Snapshot::deserialize(&s.serialize())
+                    .unwrap_or_else(|e| panic!("{state:?} {kind:?}: {e}"));
+                assert_eq!((back.state, back.kind), (state, kind));
+            }
+        }
     }
 
     #[test]
@@ -311,10 +340,10 @@ mod tests {
     fn foreign_and_future_states_are_named() {
         let bytes = snapshot().serialize();
         let mut other_version = bytes.clone();
-        other_version[8] = 2;
+        other_version[8] = 3;
         assert!(Snapshot::deserialize(&other_version)
             .unwrap_err()
-            .contains("version 2"));
+            .contains("version 3"));
         let mut foreign = bytes.clone();
         foreign[11] ^= 1;
         let sum = checksum(&foreign[..SERIALIZED_SIZE - 8]);

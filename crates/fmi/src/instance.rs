@@ -11,38 +11,48 @@ use crate::model::{Model, ModelError, Outcome};
 use crate::types::*;
 use crate::vars::{lookup_var, Causality, Var, VarType, Variability, NUMBER_OF_EVENT_INDICATORS};
 
-/// States of FMI 2.0 Co-Simulation (section 4.2.4), as bits so that each
-/// function can name the set of states it is allowed in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    Instantiated = 1 << 0,
-    InitializationMode = 1 << 1,
-    StepComplete = 1 << 2,
-    StepInProgress = 1 << 3,
-    StepFailed = 1 << 4,
-    StepCanceled = 1 << 5,
-    Terminated = 1 << 6,
-    Error = 1 << 7,
-    Fatal = 1 << 8,
-    EventMode = 1 << 9,
-    ContinuousTimeMode = 1 << 10,
+/// Declares the states once: the enum, its names and the exhaustive list
+/// that decoding (FMU states) walks.
+macro_rules! states {
+    ($($state:ident = $bit:literal,)*) => {
+        /// States of the FMI 2.0 state machines (sections 3.2.3 and 4.2.4), as bits so
+        /// that each function can name the set of states it is allowed in.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum State {
+            $($state = 1 << $bit,)*
+        }
+
+        impl State {
+            /// Every state, in bit order.
+            pub const ALL: &'static [State] = &[$(State::$state,)*];
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(State::$state => stringify!($state),)*
+                }
+            }
+        }
+    };
+}
+
+states! {
+    Instantiated = 0,
+    InitializationMode = 1,
+    StepComplete = 2,
+    StepInProgress = 3,
+    StepFailed = 4,
+    StepCanceled = 5,
+    Terminated = 6,
+    Error = 7,
+    Fatal = 8,
+    EventMode = 9,
+    ContinuousTimeMode = 10,
 }
 
 impl State {
-    pub fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepComplete => "StepComplete",
-            State::StepInProgress => "StepInProgress",
-            State::StepFailed => "StepFailed",
-            State::StepCanceled => "StepCanceled",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-            State::EventMode => "EventMode",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-        }
+    /// The state whose bit is `code`, if any.
+    pub fn from_code(code: u32) -> Option<State> {
+        State::ALL.iter().copied().find(|&s| s as u32 == code)
     }
 }
 
@@ -250,6 +260,15 @@ pub enum Kind {
     CoSimulation,
 }
 
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::ModelExchange => "Model Exchange",
+            Kind::CoSimulation => "Co-Simulation",
+        }
+    }
+}
+
 /// What an operation returns to the glue: the status it earned and, when
 /// not OK, the message the host must see.
 pub type Result<T = Outcome> = std::result::Result<T, Failure>;
@@ -287,8 +306,11 @@ pub struct Instance {
     pub time: f64,
     pub stop_time: Option<f64>,
     pub last_step_status: fmi2Status,
-    /// `overloaded` as of the last event (Model Exchange, continuous-time mode).
-    pub overloaded_at_event: bool,
+    /// `overloaded` as the host last heard of it: at the last fmi2DoStep or
+    /// initialization (Co-Simulation), at the last event (Model Exchange, where it is
+    /// also the value read in continuous-time mode). An overload episode starts and
+    /// ends where the model's flag leaves this value.
+    pub overload_reported: bool,
 }
 
 impl Instance {
@@ -302,7 +324,7 @@ impl Instance {
             time: 0.0,
             stop_time: None,
             last_step_status: fmi2OK,
-            overloaded_at_event: false,
+            overload_reported: false,
         }
     }
 
@@ -343,7 +365,14 @@ impl Instance {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Result {
-        self.logger.log_call(|| format!("fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start_time}, stopTime={stop_time:?})"));
+        self.logger.log_call(|| {
+            let or_none = |x: Option<f64>| x.map_or("none".to_string(), |x| x.to_string());
+            format!(
+                "fmi2SetupExperiment(tolerance={}, startTime={start_time}, stopTime={})",
+                or_none(tolerance),
+                or_none(stop_time)
+            )
+        });
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0) {
                 return error(format_args!(
@@ -376,13 +405,12 @@ impl Instance {
     /// Parameters are checked and the gear is built here; outputs are
     /// consistent from now on, before any step.
     pub fn exit_initialization_mode(&mut self) -> Result {
-        let outcome = self.model.initialize()?;
+        self.model.initialize()?;
         self.state = match self.kind {
             Kind::CoSimulation => State::StepComplete,
             Kind::ModelExchange => State::EventMode,
         };
-        self.overloaded_at_event = self.model.outputs().overloaded;
-        Ok(outcome)
+        Ok(self.report_overload())
     }
 
     pub fn terminate(&mut self) -> Result {
@@ -396,6 +424,7 @@ impl Instance {
         self.time = 0.0;
         self.stop_time = None;
         self.last_step_status = fmi2OK;
+        self.overload_reported = false;
         self.state = State::Instantiated;
         Ok(Outcome::Ok)
     }
@@ -413,16 +442,32 @@ impl Instance {
         if !self.model.is_dirty() || !computing {
             return Ok(Outcome::Ok);
         }
-        let outcome = if self.model.gear().is_none() {
-            self.model.initialize()?
+        if self.model.gear().is_none() {
+            self.model.initialize()?;
         } else {
-            self.model.update()?
-        };
-        // Model Exchange: a discrete output changes only at events.
-        if self.state != State::ContinuousTimeMode {
-            self.overloaded_at_event = self.model.outputs().overloaded;
+            self.model.update()?;
         }
-        Ok(outcome)
+        // Model Exchange: a discrete output changes only at events, and the
+        // host hears of it there. Co-Simulation reports at fmi2DoStep.
+        if self.kind == Kind::ModelExchange && self.state != State::ContinuousTimeMode {
+            return Ok(self.report_overload());
+        }
+        Ok(Outcome::Ok)
+    }
+
+    /// The one place where the host hears of the overload flag (see
+    /// [`Model::overload_outcome`]).
+    fn report_overload(&mut self) -> Outcome {
+        let outcome = self.model.overload_outcome(self.overload_reported);
+        self.overload_reported = self.model.outputs().overloaded;
+        match outcome {
+            // Rounded to the nanosecond for the reader: sums of steps carry float noise.
+            Outcome::Event(message) => Outcome::Event(format!(
+                "t = {} s: {message}",
+                (self.time * 1e9).round() / 1e9
+            )),
+            other => other,
+        }
     }
 
     /// Inlined on the step path; the message is built out of line.
@@ -499,7 +544,7 @@ impl Instance {
             let var = Self::variable(VarType::Boolean, r)?;
             *value = match var {
                 Var::Overloaded if self.state == State::ContinuousTimeMode => {
-                    self.overloaded_at_event
+                    self.overload_reported
                 }
                 _ => self.model.get_boolean(var).ok_or_else(|| {
                     Failure::Error(format!("{} has no Boolean value", var.info().name))
@@ -560,17 +605,15 @@ impl Instance {
         Ok(Outcome::Ok)
     }
 
-    pub fn set_boolean(&mut self, vr: &[u32]) -> Result {
-        for &r in vr {
+    pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result {
+        let mut staged = self.model.clone();
+        for (&r, &value) in vr.iter().zip(values) {
             let var = Self::variable(VarType::Boolean, r)?;
             self.check_settable(var)?;
+            staged.set_boolean(var, value)?;
         }
-        match vr.first() {
-            None => Ok(Outcome::Ok),
-            Some(&r) => error(format_args!(
-                "no settable Boolean variable has value reference {r}"
-            )),
-        }
+        self.model = staged;
+        Ok(Outcome::Ok)
     }
 
     /// This model has no String variables: any value reference is unknown.
@@ -609,10 +652,7 @@ impl Instance {
         self.model.advance_inputs(h)?;
         self.model.update()?;
         self.time = t + h;
-        Ok(self
-            .model
-            .overload_warning()
-            .map_or(Outcome::Ok, Outcome::Warning))
+        Ok(self.report_overload())
     }
 
     pub fn snapshot(&self) -> Snapshot {
@@ -622,19 +662,30 @@ impl Instance {
             time: self.time,
             stop_time: self.stop_time,
             state: self.state,
+            kind: self.kind,
             last_step_status: self.last_step_status,
+            overload_reported: self.overload_reported,
         }
     }
 
     /// Restores everything a snapshot holds, the state machine's state too
     /// (so a master can roll back out of an error, as the standard allows).
+    /// A state of the other interface is refused: its state machine state means
+    /// nothing here.
     pub fn restore(&mut self, s: &Snapshot) -> Result {
+        if s.kind != self.kind {
+            return error(format_args!(
+                "the FMU state was taken from a {} instance; this instance is {}",
+                s.kind.name(),
+                self.kind.name()
+            ));
+        }
         self.model = s.model.clone();
         self.time = s.time;
         self.stop_time = s.stop_time;
         self.state = s.state;
         self.last_step_status = s.last_step_status;
-        self.overloaded_at_event = s.model.outputs().overloaded;
+        self.overload_reported = s.overload_reported;
         Ok(Outcome::Ok)
     }
 
@@ -657,8 +708,11 @@ impl Instance {
 
     pub fn new_discrete_states(&mut self) -> Result {
         let outcome = self.refresh()?;
-        self.overloaded_at_event = self.model.outputs().overloaded;
-        Ok(outcome)
+        // The outputs may have been computed in continuous-time mode, unreported.
+        Ok(match outcome {
+            Outcome::Ok => self.report_overload(),
+            other => other,
+        })
     }
 
     pub fn enter_continuous_time_mode(&mut self) -> Result {

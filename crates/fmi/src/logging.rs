@@ -10,6 +10,7 @@ use std::ffi::CString;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
+    Events,
     StatusWarning,
     StatusError,
     StatusFatal,
@@ -17,7 +18,8 @@ pub enum Category {
 }
 
 impl Category {
-    pub const ALL: [Category; 4] = [
+    pub const ALL: [Category; 5] = [
+        Category::Events,
         Category::StatusWarning,
         Category::StatusError,
         Category::StatusFatal,
@@ -28,6 +30,7 @@ impl Category {
 
     pub fn name(self) -> &'static str {
         match self {
+            Category::Events => "logEvents",
             Category::StatusWarning => "logStatusWarning",
             Category::StatusError => "logStatusError",
             Category::StatusFatal => "logStatusFatal",
@@ -76,8 +79,8 @@ impl Logger {
         logger
     }
 
-    /// With logging off the host still hears of warnings (overloads); with
-    /// logging on it hears everything, calls included.
+    /// With logging off the host still hears of overload episodes and warnings;
+    /// with logging on it hears everything, calls included.
     pub fn set_defaults(&mut self, logging_on: bool) {
         for c in Category::ALL {
             self.enabled[c as usize] = logging_on || c != Category::Calls;
@@ -132,6 +135,13 @@ impl Logger {
         let category = Category::for_status(status);
         if status >= fmi2Error || self.is_enabled(category) {
             self.send(status, category, message);
+        }
+    }
+
+    /// Sends news of the model (an overload episode starting or ending) with fmi2OK.
+    pub fn log_event(&self, message: &str) {
+        if self.is_enabled(Category::Events) {
+            self.send(fmi2OK, Category::Events, message);
         }
     }
 

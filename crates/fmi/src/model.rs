@@ -9,7 +9,11 @@ use landing_gear_model::{ForceLaw, Gear, Params, Partial, State, Warm};
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
     Ok,
-    /// The call did its job but something is not quite right (an overload).
+    /// The call did its job and has news for the log (fmi2OK, category logEvents):
+    /// an overload episode starts or ends.
+    Event(String),
+    /// The call did its job but something is not quite right (an overload, with
+    /// warnOnOverload = true).
     Warning(String),
 }
 
@@ -29,12 +33,15 @@ pub struct Outputs {
     pub spring_force: f64,
     pub stiffness: f64,
     pub capacity: f64,
+    /// W / capacity.
+    pub load_ratio: f64,
     pub overloaded: bool,
 }
 
 impl Outputs {
     fn from_state(s: &State, vertical_load: f64, capacity: f64, overloaded: bool) -> Outputs {
         Outputs {
+            load_ratio: vertical_load / capacity,
             vertical_load,
             deflection: s.deflection,
             height: s.height,
@@ -63,6 +70,7 @@ impl Outputs {
             self.spring_force,
             self.stiffness,
             self.capacity,
+            self.load_ratio,
         ]
         .iter()
         .all(|x| x.is_finite())
@@ -77,6 +85,8 @@ pub struct Model {
     pub k_s: f64,
     pub g: f64,
     pub force_law: i32,
+    /// fmi2Warning from the calls that compute an overloaded configuration.
+    pub warn_on_overload: bool,
     pub mass: f64,
     pub load: f64,
     /// First time derivatives of the inputs (fmi2SetRealInputDerivatives),
@@ -107,6 +117,10 @@ fn start_integer(var: Var) -> i32 {
     }
 }
 
+fn start_boolean(var: Var) -> bool {
+    matches!(var.info().start, Start::Boolean(true))
+}
+
 /// A refusal's message, formatted out of line so that a check on the input path costs a
 /// compare.
 #[cold]
@@ -131,6 +145,7 @@ impl Model {
             k_s: start_real(Var::KS),
             g: start_real(Var::G),
             force_law: start_integer(Var::ForceLaw),
+            warn_on_overload: start_boolean(Var::WarnOnOverload),
             mass: start_real(Var::Mass),
             load: start_real(Var::Load),
             mass_rate: 0.0,
@@ -199,7 +214,8 @@ impl Model {
             Var::SpringForce => o.spring_force,
             Var::Stiffness => o.stiffness,
             Var::Capacity => o.capacity,
-            Var::ForceLaw | Var::Overloaded => return None,
+            Var::LoadRatio => o.load_ratio,
+            Var::ForceLaw | Var::Overloaded | Var::WarnOnOverload => return None,
         })
     }
 
@@ -252,8 +268,10 @@ impl Model {
             | Var::SpringForce
             | Var::Stiffness
             | Var::Capacity
+            | Var::LoadRatio
             | Var::ForceLaw
-            | Var::Overloaded => return Err(format!("{} cannot be set", var.info().name)),
+            | Var::Overloaded
+            | Var::WarnOnOverload => return Err(format!("{} cannot be set", var.info().name)),
         }
         if matches!(var, Var::A | Var::B | Var::L0 | Var::G) {
             self.gear = None;
@@ -297,7 +315,18 @@ impl Model {
     pub fn get_boolean(&self, var: Var) -> Option<bool> {
         match var {
             Var::Overloaded => Some(self.outputs.overloaded),
+            Var::WarnOnOverload => Some(self.warn_on_overload),
             _ => None,
+        }
+    }
+
+    pub fn set_boolean(&mut self, var: Var, value: bool) -> Result<(), ModelError> {
+        match var {
+            Var::WarnOnOverload => {
+                self.warn_on_overload = value;
+                Ok(())
+            }
+            _ => Err(format!("{} cannot be set", var.info().name)),
         }
     }
 
@@ -358,13 +387,31 @@ impl Model {
         self.outputs = outputs;
         self.last_warm = Some(solution.warm);
         self.dirty = false;
-        Ok(self
-            .overload_warning()
-            .map_or(Outcome::Ok, Outcome::Warning))
+        Ok(Outcome::Ok)
     }
 
-    /// The warning the host must see while the load is outside the stable range.
-    pub fn overload_warning(&self) -> Option<String> {
+    /// What the host hears of the overload flag, given the flag it last heard
+    /// (`reported`): with warnOnOverload a warning at every call while overloaded,
+    /// otherwise one event message where an episode starts and one where it ends.
+    pub fn overload_outcome(&self, reported: bool) -> Outcome {
+        let now = self.outputs.overloaded;
+        match self.overload_message() {
+            Some(message) if self.warn_on_overload => Outcome::Warning(format!("overloaded: {message}")),
+            Some(message) if !reported => Outcome::Event(format!(
+                "overload begins: {message}; the calls return fmi2OK (set warnOnOverload = true for fmi2Warning)"
+            )),
+            None if reported && !now => Outcome::Event(format!(
+                "overload ends: W = {:.6} N is back in the stable range ({:.6} N to the capacity {:.6} N)",
+                self.outputs.vertical_load,
+                self.gear.as_ref().map_or(f64::NAN, Gear::full_extension_load),
+                self.outputs.capacity
+            )),
+            _ => Outcome::Ok,
+        }
+    }
+
+    /// What is wrong while the load is outside the stable range.
+    pub fn overload_message(&self) -> Option<String> {
         let gear = self.gear.as_ref()?;
         if !self.outputs.overloaded {
             return None;
@@ -372,14 +419,14 @@ impl Model {
         let w = self.outputs.vertical_load;
         if w >= gear.capacity() {
             Some(format!(
-                "overloaded: W = {w:.6} N is at or above the capacity {:.6} N (snap-through at beta = {:.4} deg); \
+                "W = {w:.6} N is at or above the capacity {:.6} N (snap-through at beta = {:.4} deg); \
                  outputs hold the snap-through configuration",
                 gear.capacity(),
                 (std::f64::consts::PI - gear.alpha_peak()).to_degrees()
             ))
         } else {
             Some(format!(
-                "overloaded: W = {w:.6} N pulls to or beyond full extension ({:.6} N at alpha = 90 deg); \
+                "W = {w:.6} N pulls to or beyond full extension ({:.6} N at alpha = 90 deg); \
                  outputs hold the fully extended configuration",
                 gear.full_extension_load()
             ))
@@ -454,6 +501,14 @@ impl Model {
             Var::SpringForce => s.spring_force,
             Var::Stiffness => s.stiffness,
             Var::Capacity => s.capacity,
+            // W / C(k_s): C is proportional to k_s.
+            Var::LoadRatio => {
+                let (w, c) = (self.outputs.vertical_load, self.outputs.capacity);
+                Partial {
+                    load: 1.0 / c,
+                    k_s: -w / (c * c) * s.capacity.k_s,
+                }
+            }
             Var::A
             | Var::B
             | Var::L0
@@ -462,7 +517,8 @@ impl Model {
             | Var::ForceLaw
             | Var::Mass
             | Var::Load
-            | Var::Overloaded => return None,
+            | Var::Overloaded
+            | Var::WarnOnOverload => return None,
         })
     }
 

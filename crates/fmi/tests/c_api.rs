@@ -260,17 +260,22 @@ fn a_vector_set_is_all_or_nothing() {
 }
 
 #[test]
-fn overload_holds_the_peak_warns_and_recovers() {
+fn overload_holds_the_peak_and_is_told_once_per_episode() {
     let f = Fmu::initialized();
     let gear = nominal();
     let peak = gear.at_capacity();
     assert_eq!(f.set(Var::Load, 2.0 * gear.capacity()), fmi2OK);
-    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
-    let m = f.last();
     assert_eq!(
-        (m.status, m.category.as_str()),
-        (fmi2Warning, "logStatusWarning")
+        f.step(0.0, 0.1),
+        fmi2OK,
+        "an overload does not stop a master"
     );
+    let log = f.take_log();
+    assert_eq!(log.len(), 1, "{log:?}");
+    let m = &log[0];
+    assert_eq!((m.status, m.category.as_str()), (fmi2OK, "logEvents"));
+    assert!(m.raw.contains("overload begins"), "{}", m.raw);
+    assert!(m.raw.contains("t = 0.1 s"), "{}", m.raw);
     assert!(m.raw.contains("is at or above the capacity"), "{}", m.raw);
     assert!(
         m.raw.contains(&format!("{:.6}", gear.capacity())),
@@ -278,6 +283,12 @@ fn overload_holds_the_peak_warns_and_recovers() {
         m.raw
     );
     assert!(f.overloaded());
+    assert_close(
+        f.get(Var::LoadRatio),
+        2.0 + 40.0 * G / gear.capacity(),
+        1e-12,
+        "loadRatio",
+    );
     assert_close(f.get(Var::Alpha), peak.alpha, 1e-12, "alpha at the peak");
     assert_close(
         f.get(Var::SpringLength),
@@ -286,16 +297,70 @@ fn overload_holds_the_peak_warns_and_recovers() {
         "L at the peak",
     );
     assert!(f.get(Var::VerticalLoad) > gear.capacity());
-    // Still overloaded at the next step: warned again.
-    assert_eq!(f.step(0.1, 0.1), fmi2Warning);
+    // Still overloaded at the next steps: nothing new to say.
+    for i in 1..5 {
+        assert_eq!(f.step(0.1 * f64::from(i), 0.1), fmi2OK);
+    }
+    assert!(f.take_log().is_empty(), "one message per episode");
     assert_eq!(f.set(Var::Load, 0.0), fmi2OK);
-    assert_eq!(f.step(0.2, 0.1), fmi2OK);
+    assert_eq!(f.step(0.5, 0.1), fmi2OK);
+    let log = f.take_log();
+    assert_eq!(log.len(), 1, "{log:?}");
+    assert_eq!(log[0].category, "logEvents");
+    assert!(log[0].raw.contains("overload ends"), "{}", log[0].raw);
     assert!(!f.overloaded());
+    assert_eq!(f.step(0.6, 0.1), fmi2OK);
+    assert!(f.take_log().is_empty());
     assert_close(
         f.get(Var::Deflection),
         gear.solve(40.0 * G, None).unwrap().state.deflection,
         1e-12,
         "recovered",
+    );
+}
+
+#[test]
+fn warn_on_overload_gives_a_warning_at_every_overloaded_step() {
+    let f = Fmu::new();
+    assert_eq!(f.set_bool(Var::WarnOnOverload, true), fmi2OK);
+    let gear = nominal();
+    assert_eq!(f.set(Var::Load, 2.0 * gear.capacity()), fmi2OK);
+    assert_eq!(f.init(), fmi2Warning, "overloaded from the start");
+    for i in 0..3 {
+        assert_eq!(f.step(0.1 * f64::from(i), 0.1), fmi2Warning);
+        let m = f.last();
+        assert_eq!(
+            (m.status, m.category.as_str()),
+            (fmi2Warning, "logStatusWarning")
+        );
+        assert!(m.raw.contains("overloaded: W = "), "{}", m.raw);
+    }
+    // Tunable: switched off, the episode goes on silently.
+    assert_eq!(f.set_bool(Var::WarnOnOverload, false), fmi2OK);
+    assert_eq!(f.step(0.3, 0.1), fmi2OK);
+    assert!(f.take_log().is_empty());
+    assert_eq!(f.set(Var::Load, 0.0), fmi2OK);
+    assert_eq!(f.step(0.4, 0.1), fmi2OK);
+    assert!(f.last().raw.contains("overload ends"));
+    // An output cannot be set.
+    assert_eq!(f.set_bool(Var::Overloaded, true), fmi2Error);
+    assert!(f.last().raw.contains("overloaded is an output"));
+}
+
+#[test]
+fn an_overload_at_initialization_is_not_a_failure() {
+    let f = Fmu::new();
+    assert_eq!(f.set(Var::Load, 4000.0), fmi2OK);
+    assert_eq!(f.init(), fmi2OK);
+    assert!(f.overloaded());
+    let log = f.take_category("logEvents");
+    assert_eq!(log.len(), 1, "{log:?}");
+    assert!(
+        log[0]
+            .raw
+            .starts_with("fmi2ExitInitializationMode: t = 0 s: overload begins"),
+        "{}",
+        log[0].raw
     );
 }
 
@@ -310,7 +375,7 @@ fn a_pull_beyond_full_extension_holds_alpha_90_degrees() {
         ),
         fmi2OK
     );
-    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
     assert!(f.last().raw.contains("full extension"));
     assert!(f.overloaded());
     assert_close(
@@ -468,6 +533,7 @@ fn status_queries_answer_or_discard() {
 #[test]
 fn debug_logging_categories_are_honoured_and_percent_is_escaped() {
     let f = Fmu::initialized();
+    assert_eq!(f.set_bool(Var::WarnOnOverload, true), fmi2OK);
     let cats = [c"logStatusWarning".as_ptr()];
     assert_eq!(
         unsafe { fmi2SetDebugLogging(f.c, fmi2False, 1, cats.as_ptr()) },
@@ -726,7 +792,7 @@ fn a_load_exactly_at_capacity_is_the_limit_in_both_interfaces() {
     );
     let f = Fmu::initialized();
     f.set(Var::Load, exactly);
-    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
     assert!(f.overloaded());
     assert_close(
         f.get(Var::Alpha),

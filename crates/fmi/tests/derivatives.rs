@@ -148,10 +148,18 @@ fn seeds_combine_linearly_and_bad_knowns_are_refused() {
 fn overloaded_outputs_do_not_move_with_the_load() {
     let f = Fmu::initialized();
     f.set(Var::Load, 1e5);
-    assert_eq!(f.step(0.0, 0.1), fmi2Warning);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
     let d = directional(&f, Var::Load, 1.0);
-    assert_eq!(d[0], 1.0, "verticalLoad still follows the load");
-    assert!(d[1..].iter().all(|&x| x == 0.0), "{d:?}");
+    let capacity = f.get(Var::Capacity);
+    for (var, x) in unknowns().into_iter().zip(d) {
+        let expected = match var {
+            // The load and its ratio to the capacity still follow the load.
+            Var::VerticalLoad => 1.0,
+            Var::LoadRatio => 1.0 / capacity,
+            _ => 0.0,
+        };
+        assert_eq!(x, expected, "{var:?}");
+    }
 }
 
 #[test]

@@ -148,3 +148,105 @@ fn a_freed_or_foreign_state_pointer_is_refused() {
         assert!(g.last().raw.contains("FMUstate"));
     }
 }
+
+fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    let s = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut out) };
+    (s, out)
+}
+
+fn model_exchange() -> Fmu {
+    let f = Fmu::try_new("me", landing_gear_fmi::vars::GUID, fmi2ModelExchange)
+        .0
+        .expect("Model Exchange is declared");
+    assert_eq!(f.init(), fmi2OK);
+    f
+}
+
+/// Every state machine state a Model Exchange instance passes through, serialized
+/// and restored in another instance: the decoder knows them all.
+#[test]
+fn model_exchange_states_round_trip_in_event_and_continuous_time_mode() {
+    let a = model_exchange();
+    a.set(Var::Load, 900.0);
+    let in_event_mode = get_state(&a);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(a.c) }, fmi2OK);
+    a.set(Var::Load, 1500.0);
+    let in_continuous_time = get_state(&a);
+    for (saved, load) in [(in_event_mode, 900.0), (in_continuous_time, 1500.0)] {
+        let bytes = serialize(&a, saved);
+        let b = model_exchange();
+        let (s, restored) = deserialize(&b, &bytes);
+        assert_eq!(s, fmi2OK, "{:?}", b.take_log());
+        assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+        assert_eq!(b.get(Var::Load), load);
+        assert_eq!(
+            serialize(&b, restored),
+            bytes,
+            "the round trip keeps every byte"
+        );
+        let mut slot = restored;
+        unsafe { fmi2FreeFMUstate(b.c, &mut slot) };
+    }
+    // Restored into continuous-time mode, the instance takes continuous-time calls.
+    let b = model_exchange();
+    let (_, restored) = deserialize(&b, &serialize(&a, in_continuous_time));
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+    assert_eq!(unsafe { fmi2SetTime(b.c, 0.5) }, fmi2OK);
+    let mut enter = fmi2True;
+    let mut terminate = fmi2True;
+    assert_eq!(
+        unsafe { fmi2CompletedIntegratorStep(b.c, fmi2True, &mut enter, &mut terminate) },
+        fmi2OK
+    );
+    for (f, s) in [
+        (&a, in_event_mode),
+        (&a, in_continuous_time),
+        (&b, restored),
+    ] {
+        let mut slot = s;
+        unsafe { fmi2FreeFMUstate(f.c, &mut slot) };
+    }
+}
+
+#[test]
+fn a_state_of_the_other_interface_is_refused() {
+    let cs = Fmu::initialized();
+    assert_eq!(cs.step(0.0, 0.1), fmi2OK);
+    let cs_state = get_state(&cs);
+    let me = model_exchange();
+    let me_state = get_state(&me);
+    for (f, foreign, words) in [
+        (
+            &me,
+            cs_state,
+            "taken from a Co-Simulation instance; this instance is Model Exchange",
+        ),
+        (
+            &cs,
+            me_state,
+            "taken from a Model Exchange instance; this instance is Co-Simulation",
+        ),
+    ] {
+        // In memory and through bytes alike.
+        let bytes = serialize(f, foreign);
+        let (s, decoded) = deserialize(f, &bytes);
+        assert_eq!(s, fmi2OK, "the bytes themselves are sound");
+        for state in [foreign, decoded] {
+            let g = if std::ptr::eq(f, &me) {
+                model_exchange()
+            } else {
+                Fmu::initialized()
+            };
+            assert_eq!(unsafe { fmi2SetFMUstate(g.c, state) }, fmi2Error);
+            assert!(g.last().raw.contains(words));
+        }
+        let mut slot = decoded;
+        unsafe { fmi2FreeFMUstate(f.c, &mut slot) };
+    }
+    let (mut a, mut b) = (cs_state, me_state);
+    unsafe {
+        fmi2FreeFMUstate(cs.c, &mut a);
+        fmi2FreeFMUstate(me.c, &mut b);
+    }
+}

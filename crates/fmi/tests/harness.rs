@@ -330,6 +330,8 @@ fn run_sequence(seed: u64, index: u64) -> usize {
         let call = ALL[rng.below(ALL.len())];
         let legal = allowed(cs, state, call);
         let mut determined_error = false;
+        // Good arguments of a call that has no other reason to fail (an uncorrupted state).
+        let mut must_succeed = false;
         let mut note = String::new();
         let status = unsafe {
             match call {
@@ -484,6 +486,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                             let mut out: fmi2FMUstate = ptr::null_mut();
                             note = format!("corrupt={corrupt} len={}", bytes.len());
                             determined_error = corrupt;
+                            must_succeed = !corrupt;
                             let s = fmi2DeSerializeFMUstate(
                                 f.c,
                                 bytes.as_ptr().cast(),
@@ -629,6 +632,11 @@ fn run_sequence(seed: u64, index: u64) -> usize {
         if legal && cannot_fail && !determined_error && status > fmi2Warning {
             seq.fail(format!(
                 "{call:?} in {state:?} with good arguments returned {status}: {log:?}"
+            ));
+        }
+        if legal && must_succeed && status > fmi2Warning {
+            seq.fail(format!(
+                "{call:?} in {state:?} refused an uncorrupted argument with {status}: {log:?}"
             ));
         }
         if legal && determined_error && status != fmi2Error {

@@ -57,6 +57,16 @@ pub struct Variable {
     pub display_unit: Option<String>,
     pub min: Option<String>,
     pub max: Option<String>,
+    /// The `declaredType` of an `<Enumeration>` variable. FMI 2.0 reads and writes
+    /// enumerations with the Integer functions, so `var_type` is then `Integer`.
+    pub enumeration: Option<String>,
+}
+
+/// An `<Enumeration>` of `<TypeDefinitions>`: its name and its items (name, value).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Enumeration {
+    pub name: String,
+    pub items: Vec<(String, i32)>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -74,6 +84,7 @@ pub struct ModelDescription {
     pub units: Vec<String>,
     pub display_units: Vec<String>,
     pub default_experiment: BTreeMap<String, String>,
+    pub enumerations: Vec<Enumeration>,
     pub variables: Vec<Variable>,
     /// 1-based indices into `variables`.
     pub outputs: Vec<usize>,
@@ -165,6 +176,27 @@ impl ModelDescription {
                     get("name").unwrap_or_default(),
                     get("description").unwrap_or_default(),
                 )),
+                ("TypeDefinitions", "SimpleType") => md.enumerations.push(Enumeration {
+                    name: get("name").unwrap_or_default(),
+                    items: Vec::new(),
+                }),
+                ("Enumeration", "Item") => {
+                    let name = get("name").unwrap_or_default();
+                    let value = get("value")
+                        .and_then(|v| v.parse::<i32>().ok())
+                        .ok_or_else(|| {
+                            Error(format!(
+                                "enumeration item {name}: value missing or not an integer"
+                            ))
+                        })?;
+                    md.enumerations
+                        .last_mut()
+                        .ok_or_else(|| {
+                            Error(format!("enumeration item {name} outside a SimpleType"))
+                        })?
+                        .items
+                        .push((name, value));
+                }
                 ("UnitDefinitions", "Unit") => md.units.push(get("name").unwrap_or_default()),
                 ("Unit", "DisplayUnit") => md.display_units.push(get("name").unwrap_or_default()),
                 ("fmiModelDescription", "DefaultExperiment") => {
@@ -188,6 +220,7 @@ impl ModelDescription {
                         display_unit: None,
                         min: None,
                         max: None,
+                        enumeration: None,
                         name,
                     });
                 }
@@ -195,7 +228,16 @@ impl ModelDescription {
                     let var = current
                         .as_mut()
                         .ok_or_else(|| Error(format!("<{t}> outside a ScalarVariable")))?;
-                    var.var_type = VarType::from_tag(t).ok_or_else(|| {
+                    if t == "Enumeration" {
+                        var.enumeration = Some(get("declaredType").ok_or_else(|| {
+                            Error(format!(
+                                "variable {}: <Enumeration> needs a declaredType",
+                                var.name
+                            ))
+                        })?);
+                    }
+                    let tag = if t == "Enumeration" { "Integer" } else { t };
+                    var.var_type = VarType::from_tag(tag).ok_or_else(|| {
                         Error(format!(
                             "variable {}: unsupported type element <{t}>",
                             var.name
@@ -308,6 +350,24 @@ impl ModelDescription {
             if v.description.is_empty() {
                 return err(format!("variable {} has no description", v.name));
             }
+            if let Some(declared) = &v.enumeration {
+                let Some(e) = self.enumerations.iter().find(|e| &e.name == declared) else {
+                    return err(format!(
+                        "variable {} is of type {declared}, which TypeDefinitions does not define",
+                        v.name
+                    ));
+                };
+                if e.items.is_empty() {
+                    return err(format!("enumeration {declared} has no items"));
+                }
+                let start = v.start.as_deref().and_then(|x| x.parse::<i32>().ok());
+                if let Some(x) = start.filter(|x| !e.items.iter().any(|(_, value)| value == x)) {
+                    return err(format!(
+                        "variable {} starts at {x}, which is not a value of {declared}",
+                        v.name
+                    ));
+                }
+            }
         }
         let expected_outputs: Vec<usize> = self.indices_where(|v| v.causality == "output");
         if self.outputs != expected_outputs {
@@ -362,7 +422,7 @@ impl ModelDescription {
                 "{}|{}|{}|{}|{}|{}|{}|{}\n",
                 v.name,
                 v.value_reference,
-                v.var_type.name(),
+                v.enumeration.as_deref().unwrap_or(v.var_type.name()),
                 v.causality,
                 v.variability,
                 v.initial.as_deref().unwrap_or("-"),
@@ -600,8 +660,8 @@ mod tests {
     fn the_source_parses_and_passes_the_structure_checks() {
         let md = ModelDescription::parse(SOURCE).unwrap();
         assert_eq!(md.model_identifier, "FourBarLandingGear");
-        assert_eq!(md.variables.len(), 20);
-        for cat in ["logStatusWarning", "logStatusError", "logAll"] {
+        assert_eq!(md.variables.len(), 22);
+        for cat in ["logEvents", "logStatusWarning", "logStatusError", "logAll"] {
             assert!(md.log_categories.iter().any(|(n, _)| n == cat), "{cat}");
         }
     }
@@ -630,8 +690,11 @@ mod tests {
 
     #[test]
     fn structure_errors_are_explained() {
-        let missing_output =
-            SOURCE.replace("<Unknown index=\"20\"/>\n    </Outputs>", "</Outputs>");
+        let missing_output = SOURCE.replacen(
+            "<Unknown index=\"20\"/>\n      <Unknown index=\"22\"",
+            "<Unknown index=\"22\"",
+            1,
+        );
         let e = ModelDescription::parse(&missing_output).unwrap_err();
         assert!(e.0.contains("Outputs"), "{e}");
         let dup = SOURCE.replace("valueReference=\"2\"", "valueReference=\"1\"");
@@ -660,6 +723,34 @@ mod tests {
             .unwrap_err()
             .0
             .contains("lbf/in"));
+        let undeclared = SOURCE.replace("declaredType=\"ForceLaw\"", "declaredType=\"Law\"");
+        assert!(ModelDescription::parse(&undeclared)
+            .unwrap_err()
+            .0
+            .contains("forceLaw is of type Law, which TypeDefinitions does not define"));
+        let off_list = SOURCE.replace(
+            "<Enumeration declaredType=\"ForceLaw\" start=\"1\"/>",
+            "<Enumeration declaredType=\"ForceLaw\" start=\"3\"/>",
+        );
+        assert!(ModelDescription::parse(&off_list)
+            .unwrap_err()
+            .0
+            .contains("forceLaw starts at 3, which is not a value of ForceLaw"));
+    }
+
+    #[test]
+    fn enumerations_are_read_as_integers_with_their_items() {
+        let md = ModelDescription::parse(SOURCE).unwrap();
+        let law = md.variable("forceLaw").unwrap();
+        assert_eq!(law.var_type, VarType::Integer);
+        assert_eq!(law.enumeration.as_deref(), Some("ForceLaw"));
+        let items = &md
+            .enumerations
+            .iter()
+            .find(|e| e.name == "ForceLaw")
+            .unwrap()
+            .items;
+        assert_eq!(items, &[("exact".to_string(), 1), ("paper".to_string(), 2)]);
     }
 
     #[test]

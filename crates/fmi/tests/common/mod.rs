@@ -132,6 +132,19 @@ impl Fmu {
         v
     }
 
+    pub fn set_bool(&self, var: Var, value: bool) -> fmi2Status {
+        let value = if value { fmi2True } else { fmi2False };
+        unsafe { fmi2SetBoolean(self.c, &vr(var), 1, &value) }
+    }
+
+    /// The messages of one category, emptying the log.
+    pub fn take_category(&self, category: &str) -> Vec<Message> {
+        self.take_log()
+            .into_iter()
+            .filter(|m| m.category == category)
+            .collect()
+    }
+
     pub fn overloaded(&self) -> bool {
         let mut v = -1;
         let s = unsafe { fmi2GetBoolean(self.c, &vr(Var::Overloaded), 1, &mut v) };
