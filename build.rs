@@ -1,9 +1,9 @@
-//! Packaging: builds the FMI crate (`crates/fmi`) as a release cdylib and
+//! Packaging: builds the model crate (`crates/gear-load`) as a release cdylib and
 //! zips `target/fmu/FourBarLandingGear.fmu`.
 //!
 //! A cdylib's own build script runs before the library exists, so the
 //! packaging lives in this separate package, whose build script runs cargo
-//! once more for `landing-gear-fmi` with its own target directory
+//! once more for `gear-load` with its own target directory
 //! (`target/fmu-build`, so the outer build's lock is never waited on). The
 //! FMU is always the release build: the tests test what users get.
 use std::io::Write;
@@ -14,7 +14,8 @@ fn main() {
     let root =
         PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     for watched in [
-        "crates/fmi",
+        "crates/fmi2",
+        "crates/gear-load",
         "crates/model",
         "crates/md",
         "modelDescription",
@@ -31,9 +32,9 @@ fn main() {
     let (platform, lib_prefix, lib_ext) = platform();
 
     let library = build_library(&root, &target_dir.join("fmu-build"), lib_prefix, lib_ext);
-    let source = read(&root.join("modelDescription/modelDescription.xml"));
+    let source = read(&root.join("modelDescription/FourBarLandingGear.xml"));
     let xml = landing_gear_md::render(&source)
-        .unwrap_or_else(|e| fail(&format!("modelDescription/modelDescription.xml: {e}")));
+        .unwrap_or_else(|e| fail(&format!("modelDescription/FourBarLandingGear.xml: {e}")));
     let md =
         landing_gear_md::ModelDescription::parse(&source).unwrap_or_else(|e| fail(&e.to_string()));
     let docs = documentation(
@@ -96,7 +97,7 @@ fn build_library(root: &Path, target_dir: &Path, prefix: &str, ext: &str) -> Pat
         "build",
         "--release",
         "-p",
-        "landing-gear-fmi",
+        "gear-load",
         "--lib",
         "--manifest-path",
     ])
@@ -118,13 +119,13 @@ fn build_library(root: &Path, target_dir: &Path, prefix: &str, ext: &str) -> Pat
         .unwrap_or_else(|e| fail(&format!("cannot run cargo: {e}")));
     if !output.status.success() {
         fail(&format!(
-            "building crates/fmi failed:\n{}",
+            "building crates/gear-load failed:\n{}",
             String::from_utf8_lossy(&output.stderr)
         ));
     }
     target_dir
         .join("release")
-        .join(format!("{prefix}landing_gear_fmi.{ext}"))
+        .join(format!("{prefix}gear_load.{ext}"))
 }
 
 /// documentation/index.html: the hand-written page with the variable table

@@ -18,7 +18,7 @@
 //!
 //! The shared object exports only the 44 fmi2 functions, so the load-law evaluation counter
 //! (`Model::last_evaluations`) cannot be read from it. The identical input sequence is therefore
-//! replayed in this process through the exported C functions of the `landing_gear_fmi` rlib
+//! replayed in this process through the exported C functions of the `gear_load` rlib
 //! (the same source as the shared object), reading the counter from the instance after each
 //! step, and once more through the model core (`Gear::solve` with the FMU's warm-start chain);
 //! the three output checksums must agree bit for bit, and the model core's evaluation counts
@@ -27,10 +27,10 @@
 #![allow(non_upper_case_globals)]
 
 use fourbar_landing_gear::host::{self, Fmu, Slave};
-use landing_gear_fmi::export as fmi;
-use landing_gear_fmi::instance::Instance;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::Var;
+use gear_load::export as fmi;
+use gear_load::types::*;
+use gear_load::vars::{Var, Variable};
+use gear_load::Instance;
 use landing_gear_model::{Gear, State};
 use landing_gear_test_support::SplitMix64;
 
@@ -960,7 +960,7 @@ const DOC_TAIL: &str = "## How each figure is measured
   The per-call rows come from `callgrind_annotate --inclusive=yes` of the same runs.
 - **Load-law evaluations**: the shared object exports exactly the 44 `fmi2` functions, so the
   counter cannot be read from it. The benchmark replays the identical input sequence in process
-  through the exported C functions of the `landing_gear_fmi` rlib (the same source, built with
+  through the exported C functions of the `gear_load` rlib (the same source, built with
   the same release profile) and reads `Model::last_evaluations` from the instance after each
   step; it replays it a third time through the model core (`Gear::solve` with the previous
   step's equilibrium as warm start, as the FMU does) and requires the same count at every step

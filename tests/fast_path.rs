@@ -1,10 +1,10 @@
 //! The fast path gives the answers of a cold solve: a warm-started co-simulation step through
-//! the exported C functions (the `landing_gear_fmi` rlib, in process) against
+//! the exported C functions (the `gear_load` rlib, in process) against
 //! `Gear::solve(w, None)` of the model core, over a long random run of jumps, smooth segments,
 //! repeated loads, loads creeping up to the capacity, overloads and pulls.
-use landing_gear_fmi::export::*;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::Var;
+use gear_load::export::*;
+use gear_load::types::*;
+use gear_load::vars::{Var, Variable};
 use landing_gear_model::{Gear, State};
 use landing_gear_test_support::SplitMix64;
 

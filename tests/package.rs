@@ -53,7 +53,7 @@ fn the_shared_object_exports_exactly_the_44_fmi2_functions() {
         .filter_map(|l| l.split_whitespace().last().map(str::to_string))
         .collect();
     exported.sort();
-    let header = include_str!("../crates/fmi/tests/fmi2Functions.symbols");
+    let header = include_str!("../crates/fmi2/tests/fmi2Functions.symbols");
     let mut declared: Vec<String> = header.split_whitespace().map(str::to_string).collect();
     declared.sort();
     assert_eq!(exported, declared);
@@ -65,7 +65,7 @@ fn the_packaged_description_is_the_source_with_the_derived_guid() {
     let packaged = String::from_utf8(entry("modelDescription.xml")).unwrap();
     let source = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/modelDescription/modelDescription.xml"
+        "/modelDescription/FourBarLandingGear.xml"
     ))
     .unwrap();
     let packaged = ModelDescription::parse(&packaged).unwrap();

@@ -184,10 +184,11 @@ def test_simulate_load_ramp(case, fmu_path, reference, fmu_log):
         assert not bad.any(), (
             f"{case}: overloaded rows' {name} {result[name][over][bad]} != peak value {peak[name]!r}"
         )
-    # By default an overload is no warning: one logEvents message where it
-    # begins and one where it ends (the ramp comes back below the capacity
-    # only if its last load is below it).
-    warnings = [m for (_, s, _, m) in messages if s == FMI2_WARNING]
+    # By default an overload returns no warning status: one logEvents message
+    # where it begins (logged as a warning, so hosts that show only warnings show
+    # it) and one where it ends (the ramp comes back below the capacity only if
+    # its last load is below it).
+    warnings = [m for (_, s, c, m) in messages if s == FMI2_WARNING and not (c == "logEvents" and "overload begins" in m)]
     assert warnings == [], f"{case}: an overload must not warn by default: {warnings}"
     events = [m for (_, s, c, m) in messages if c == "logEvents"]
     begins = [m for m in events if "overload begins" in m]
@@ -348,10 +349,10 @@ def test_two_instances_side_by_side(unzipped, model_description, vr, reference, 
     for env, name in ((env_a, "gearA"), (env_b, "gearB")):
         names = {n for (n, _, _, _) in fmu_log.messages(env)}
         assert names <= {name}, f"messages with {name}'s componentEnvironment name {names}"
-    assert fmu_log.texts(env_a, min_status=FMI2_WARNING) == []
+    overloads_a = fmu_log.texts(env_a, min_status=FMI2_WARNING)
+    assert len(overloads_a) == 1 and overloads_a[0].startswith("[logEvents]"), overloads_a
+    assert "overload begins" in overloads_a[0], overloads_a
     assert fmu_log.texts(env_b, min_status=FMI2_WARNING) == []
-    overloads_a = [m for m in fmu_log.texts(env_a) if "overload begins" in m]
-    assert len(overloads_a) == 1 and "[logEvents]" in overloads_a[0], overloads_a
     assert not [m for m in fmu_log.texts(env_b) if "overload" in m]
 
 

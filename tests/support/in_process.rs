@@ -1,12 +1,12 @@
-//! An instance of the `landing_gear_fmi` rlib driven through its exported C functions in
+//! An instance of the `gear_load` rlib driven through its exported C functions in
 //! process, with a logger that drops every message: shared by the fast-path test and the
 //! benchmark's replay, which read the instance's internals besides its outputs.
 //! Included with `#[path]` (cargo does not build `tests/support/` as a test of its own).
 
-use landing_gear_fmi::export::*;
-use landing_gear_fmi::instance::Instance;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::{Var, GUID};
+use gear_load::export::*;
+use gear_load::types::*;
+use gear_load::vars::{Var, Variable, GUID};
+use gear_load::Instance;
 use std::ffi::{c_void, CString};
 
 unsafe extern "C" fn ignore(

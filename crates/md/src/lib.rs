@@ -1,4 +1,4 @@
-//! The modelDescription source (`modelDescription/modelDescription.xml`) is the
+//! The modelDescription source (`modelDescription/FourBarLandingGear.xml`) is the
 //! one place the FMU's interface is written down. This crate reads it, checks
 //! what fmpy's validator would check about its structure, derives the GUID from
 //! the variable table, renders the packaged XML and generates the Rust variable
@@ -60,6 +60,9 @@ pub struct Variable {
     /// The `declaredType` of an `<Enumeration>` variable. FMI 2.0 reads and writes
     /// enumerations with the Integer functions, so `var_type` is then `Integer`.
     pub enumeration: Option<String>,
+    /// The `derivative` attribute of a Real: the 1-based index of the state it is
+    /// the derivative of.
+    pub derivative: Option<usize>,
 }
 
 /// An `<Enumeration>` of `<TypeDefinitions>`: its name and its items (name, value).
@@ -88,6 +91,8 @@ pub struct ModelDescription {
     pub variables: Vec<Variable>,
     /// 1-based indices into `variables`.
     pub outputs: Vec<usize>,
+    /// ModelStructure/Derivatives: one per continuous state.
+    pub derivatives: Vec<usize>,
     pub initial_unknowns: Vec<usize>,
 }
 
@@ -221,6 +226,7 @@ impl ModelDescription {
                         min: None,
                         max: None,
                         enumeration: None,
+                        derivative: None,
                         name,
                     });
                 }
@@ -244,19 +250,29 @@ impl ModelDescription {
                         ))
                     })?;
                     var.start = get("start");
+                    var.derivative = get("derivative")
+                        .map(|d| {
+                            d.parse::<usize>().map_err(|_| {
+                                Error(format!(
+                                    "variable {}: derivative = {d:?} is not an index",
+                                    var.name
+                                ))
+                            })
+                        })
+                        .transpose()?;
                     var.unit = get("unit");
                     var.display_unit = get("displayUnit");
                     var.min = get("min");
                     var.max = get("max");
                 }
-                ("Outputs", "Unknown") | ("InitialUnknowns", "Unknown") => {
+                ("Outputs" | "Derivatives" | "InitialUnknowns", "Unknown") => {
                     let index = get("index")
                         .and_then(|v| v.parse::<usize>().ok())
                         .ok_or_else(|| Error(format!("an {parent} Unknown has no valid index")))?;
-                    if parent == "Outputs" {
-                        md.outputs.push(index);
-                    } else {
-                        md.initial_unknowns.push(index);
+                    match parent {
+                        "Outputs" => md.outputs.push(index),
+                        "Derivatives" => md.derivatives.push(index),
+                        _ => md.initial_unknowns.push(index),
                     }
                 }
                 _ => {}
@@ -376,13 +392,37 @@ impl ModelDescription {
                 self.outputs, expected_outputs
             ));
         }
+        let derivatives: Vec<&Variable> = self
+            .derivatives
+            .iter()
+            .map(|&i| {
+                self.variables
+                    .get(i.wrapping_sub(1))
+                    .filter(|v| v.derivative.is_some())
+                    .ok_or_else(|| {
+                        Error(format!(
+                            "ModelStructure/Derivatives index {i} is not a state derivative"
+                        ))
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        let states: Vec<usize> = derivatives.iter().filter_map(|v| v.derivative).collect();
         let expected_initial = self.indices_where(|v| {
-            (v.causality == "output" && v.initial.as_deref() != Some("exact"))
+            let index = self
+                .variables
+                .iter()
+                .position(|w| std::ptr::eq(w, v))
+                .map(|i| i + 1);
+            let is_state_or_derivative =
+                v.derivative.is_some() || index.is_some_and(|i| states.contains(&i));
+            let computed = v.initial.as_deref() != Some("exact");
+            (v.causality == "output" && computed)
                 || v.causality == "calculatedParameter"
+                || (is_state_or_derivative && computed)
         });
         if self.initial_unknowns != expected_initial {
             return err(format!(
-                "ModelStructure/InitialUnknowns lists {:?} but it must be {:?} (outputs and calculated parameters)",
+                "ModelStructure/InitialUnknowns lists {:?} but it must be {:?} (outputs, calculated parameters, and states and derivatives that are not initial=\"exact\")",
                 self.initial_unknowns, expected_initial
             ));
         }
@@ -500,7 +540,7 @@ pub fn render(source: &str) -> Result<String, Error> {
 /// Rust identifier for a variable name: `k_s` -> `KS`, `forceLaw` -> `ForceLaw`.
 pub fn rust_ident(name: &str) -> String {
     let mut out = String::new();
-    for part in name.split('_') {
+    for part in name.split(|c: char| !c.is_ascii_alphanumeric()) {
         let mut chars = part.chars();
         if let Some(c) = chars.next() {
             out.extend(c.to_uppercase());
@@ -514,49 +554,15 @@ pub fn rust_ident(name: &str) -> String {
 /// per type indexed by value reference.
 pub const MAX_VALUE_REFERENCE: u32 = 4095;
 
-/// Generates the variable table for the FMI layer: an enum with one variant
-/// per variable, its value reference, type, causality, variability and start
-/// value, plus the GUID and the capability flags.
+/// Generates the variable table for the FMI layer (crate `fmi2`): an enum with one
+/// variant per variable, and its `impl fmi2::vars::Variable` holding the table (value
+/// reference, type, causality, variability, start value), the GUID and the capability
+/// flags.
 pub fn generate_rust(md: &ModelDescription) -> String {
     let mut s = String::new();
-    s.push_str("// @generated by landing-gear-md from modelDescription/modelDescription.xml: do not edit.\n\n");
-    s.push_str(&format!(
-        "pub const GUID: &str = {:?};\n",
-        md.derived_guid()
-    ));
-    s.push_str(&format!(
-        "pub const MODEL_IDENTIFIER: &str = {:?};\n",
-        md.model_identifier
-    ));
-    for (flag, value) in &md.co_simulation {
-        if value == "true" || value == "false" {
-            s.push_str(&format!(
-                "pub const {}: bool = {};\n",
-                const_ident(flag),
-                value
-            ));
-        }
-    }
-    s.push_str(&format!(
-        "pub const PROVIDES_MODEL_EXCHANGE: bool = {};\n",
-        md.model_exchange.is_some()
-    ));
-    s.push_str(&format!(
-        "pub const NUMBER_OF_EVENT_INDICATORS: usize = {};\n",
-        md.number_of_event_indicators
-    ));
-    s.push_str(&format!(
-        "pub const MAX_OUTPUT_DERIVATIVE_ORDER: u32 = {};\n",
-        md.co_simulation
-            .get("maxOutputDerivativeOrder")
-            .map(String::as_str)
-            .unwrap_or("0")
-    ));
-    s.push_str("pub const LOG_CATEGORIES: &[&str] = &[");
-    for (name, _) in &md.log_categories {
-        s.push_str(&format!("{name:?}, "));
-    }
-    s.push_str("];\n\n");
+    s.push_str(
+        "// @generated by landing-gear-md from the modelDescription source: do not edit.\n\n",
+    );
     s.push_str("#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]\npub enum Var {\n");
     for v in &md.variables {
         s.push_str(&format!(
@@ -568,17 +574,17 @@ pub fn generate_rust(md: &ModelDescription) -> String {
         ));
     }
     s.push_str("}\n\n");
-    s.push_str("pub const VARIABLES: &[VarInfo] = &[\n");
+    s.push_str("pub const VARIABLES: &[fmi2::vars::VarInfo<Var>] = &[\n");
     for v in &md.variables {
         let start = match (&v.start, v.var_type) {
-            (None, _) => "Start::None".to_string(),
-            (Some(x), VarType::Real) => format!("Start::Real({})", float_literal(x)),
-            (Some(x), VarType::Integer) => format!("Start::Integer({x})"),
-            (Some(x), VarType::Boolean) => format!("Start::Boolean({})", x == "true" || x == "1"),
-            (Some(x), VarType::String) => format!("Start::String({x:?})"),
+            (None, _) => "None".to_string(),
+            (Some(x), VarType::Real) => format!("Real({})", float_literal(x)),
+            (Some(x), VarType::Integer) => format!("Integer({x})"),
+            (Some(x), VarType::Boolean) => format!("Boolean({})", x == "true" || x == "1"),
+            (Some(x), VarType::String) => format!("String({x:?})"),
         };
         s.push_str(&format!(
-            "    VarInfo {{ var: Var::{}, name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{}, variability: Variability::{}, start: {} }},\n",
+            "    fmi2::vars::VarInfo {{ var: Var::{}, name: {:?}, vr: {}, ty: fmi2::vars::VarType::{}, causality: fmi2::vars::Causality::{}, variability: fmi2::vars::Variability::{}, start: fmi2::vars::Start::{} }},\n",
             rust_ident(&v.name),
             v.name,
             v.value_reference,
@@ -614,32 +620,89 @@ pub fn generate_rust(md: &ModelDescription) -> String {
             table.join(", ")
         ));
     }
-    s.push_str("\n/// The variable of type `ty` with value reference `vr`, if there is one.\n");
-    s.push_str("#[inline]\npub fn lookup_var(ty: VarType, vr: u32) -> Option<Var> {\n    let table: &[Option<Var>] = match ty {\n");
+    let flag = |name: &str| md.capability(name);
+    let me_flag = |name: &str| {
+        md.model_exchange
+            .as_ref()
+            .and_then(|me| me.get(name))
+            .is_some_and(|v| v == "true")
+    };
+    let both = |name: &str| {
+        if md.model_exchange.is_some() && me_flag(name) != flag(name) {
+            panic!(
+                "{name} must be the same in ModelExchange and CoSimulation: one binary serves both"
+            );
+        }
+        flag(name)
+    };
+    s.push_str("\nimpl fmi2::vars::Variable for Var {\n");
+    s.push_str(&format!(
+        "    const GUID: &'static str = {:?};\n",
+        md.derived_guid()
+    ));
+    s.push_str(&format!(
+        "    const MODEL_IDENTIFIER: &'static str = {:?};\n",
+        md.model_identifier
+    ));
+    s.push_str("    const CAPABILITIES: fmi2::vars::Capabilities = fmi2::vars::Capabilities {\n");
+    s.push_str(&format!(
+        "        provides_model_exchange: {},\n",
+        md.model_exchange.is_some()
+    ));
+    for (field, name) in [
+        ("can_get_and_set_fmu_state", "canGetAndSetFMUstate"),
+        ("can_serialize_fmu_state", "canSerializeFMUstate"),
+        (
+            "provides_directional_derivative",
+            "providesDirectionalDerivative",
+        ),
+    ] {
+        s.push_str(&format!("        {field}: {},\n", both(name)));
+    }
+    for (field, name) in [
+        ("can_interpolate_inputs", "canInterpolateInputs"),
+        (
+            "can_handle_variable_communication_step_size",
+            "canHandleVariableCommunicationStepSize",
+        ),
+    ] {
+        s.push_str(&format!("        {field}: {},\n", flag(name)));
+    }
+    s.push_str(&format!(
+        "        max_output_derivative_order: {},\n",
+        md.co_simulation
+            .get("maxOutputDerivativeOrder")
+            .map(String::as_str)
+            .unwrap_or("0")
+    ));
+    s.push_str(&format!(
+        "        number_of_event_indicators: {},\n",
+        md.number_of_event_indicators
+    ));
+    s.push_str(&format!(
+        "        number_of_continuous_states: {},\n",
+        md.derivatives.len()
+    ));
+    s.push_str("    };\n");
+    s.push_str("    const LOG_CATEGORIES: &'static [&'static str] = &[");
+    for (name, _) in &md.log_categories {
+        s.push_str(&format!("{name:?}, "));
+    }
+    s.push_str("];\n");
+    s.push_str("    const TABLE: &'static [fmi2::vars::VarInfo<Var>] = VARIABLES;\n\n");
+    s.push_str("    #[inline]\n    fn index(self) -> usize {\n        // VARIABLES is in declaration order, so the discriminant is the index.\n        self as usize\n    }\n\n");
+    s.push_str("    #[inline]\n    fn lookup(ty: fmi2::vars::VarType, vr: u32) -> Option<Var> {\n        let table: &[Option<Var>] = match ty {\n");
     for ty in types {
         s.push_str(&format!(
-            "        VarType::{} => &{}_BY_VR,\n",
+            "            fmi2::vars::VarType::{} => &{}_BY_VR,\n",
             ty.name(),
             ty.name().to_uppercase()
         ));
     }
-    s.push_str("    };\n    table.get(usize::try_from(vr).ok()?).copied().flatten()\n}\n");
+    s.push_str(
+        "        };\n        table.get(usize::try_from(vr).ok()?).copied().flatten()\n    }\n}\n",
+    );
     s
-}
-
-fn const_ident(flag: &str) -> String {
-    // A word starts at an upper-case letter after a lower-case one, so
-    // "FMUstate" stays one word.
-    let mut out = String::new();
-    let mut prev_lower = false;
-    for c in flag.chars() {
-        if c.is_uppercase() && prev_lower {
-            out.push('_');
-        }
-        prev_lower = c.is_lowercase();
-        out.extend(c.to_uppercase());
-    }
-    out
 }
 
 fn float_literal(x: &str) -> String {
@@ -654,7 +717,7 @@ fn float_literal(x: &str) -> String {
 mod tests {
     use super::*;
 
-    const SOURCE: &str = include_str!("../../../modelDescription/modelDescription.xml");
+    const SOURCE: &str = include_str!("../../../modelDescription/FourBarLandingGear.xml");
 
     #[test]
     fn the_source_parses_and_passes_the_structure_checks() {
@@ -759,9 +822,6 @@ mod tests {
         assert_eq!(rust_ident("forceLaw"), "ForceLaw");
         assert_eq!(rust_ident("L0"), "L0");
         assert_eq!(rust_ident("calculatedParameter"), "CalculatedParameter");
-        assert_eq!(
-            const_ident("canGetAndSetFMUstate"),
-            "CAN_GET_AND_SET_FMUSTATE"
-        );
+        assert_eq!(rust_ident("der(z)"), "DerZ");
     }
 }

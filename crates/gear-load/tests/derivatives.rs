@@ -4,9 +4,9 @@
 mod common;
 
 use common::{vr, Fmu};
-use landing_gear_fmi::export::*;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::{Causality, Var, VarType, VARIABLES};
+use gear_load::export::*;
+use gear_load::types::*;
+use gear_load::vars::{Causality, Var, VarType, VARIABLES};
 
 /// Every Real unknown of the variable table (the outputs and the calculated capacity), so a new
 /// output is checked here without being listed.

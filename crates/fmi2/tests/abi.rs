@@ -1,8 +1,12 @@
-//! Compile-time proof that our C types and the signatures of all 44 exported
-//! functions are those of the standard header, as bound by `fmi-sys`: a
-//! mismatch in any argument or return type fails to compile.
+//! Compile-time proof that our C types and the signatures of all 44 functions
+//! that `export_fmu!` exports (here for the layer's test model) are those of the
+//! standard header, as bound by `fmi-sys`: a mismatch in any argument or return
+//! type fails to compile.
+mod mock;
+
+use fmi2::types as ours;
 use fmi_sys::fmi2 as sys;
-use landing_gear_fmi::{export, types as ours};
+use mock::export;
 use std::mem::{align_of, offset_of, size_of};
 
 /// Type equality, checked by the compiler.

@@ -28,6 +28,13 @@ impl Category {
     /// The pseudo-category that switches every other one.
     pub const LOG_ALL: &'static str = "logAll";
 
+    /// Every name a modelDescription must declare in LogCategories, logAll last.
+    pub fn names() -> Vec<&'static str> {
+        let mut names: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
+        names.push(Category::LOG_ALL);
+        names
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Category::Events => "logEvents",
@@ -138,10 +145,11 @@ impl Logger {
         }
     }
 
-    /// Sends news of the model (an overload episode starting or ending) with fmi2OK.
-    pub fn log_event(&self, message: &str) {
+    /// Sends news of the model (a condition beginning or ending) under logEvents,
+    /// with the severity of the news (the call itself returns fmi2OK).
+    pub fn log_event(&self, status: fmi2Status, message: &str) {
         if self.is_enabled(Category::Events) {
-            self.send(fmi2OK, Category::Events, message);
+            self.send(status, Category::Events, message);
         }
     }
 
@@ -182,16 +190,6 @@ pub fn to_c_string(s: &str) -> CString {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn categories_are_those_of_the_model_description() {
-        let mut names: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
-        names.push(Category::LOG_ALL);
-        let mut declared = crate::vars::LOG_CATEGORIES.to_vec();
-        names.sort();
-        declared.sort();
-        assert_eq!(names, declared);
-    }
 
     #[test]
     fn set_debug_logging_switches_categories() {

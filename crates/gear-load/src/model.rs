@@ -1,24 +1,11 @@
 //! The landing gear behind the variable table: parameter and input values,
 //! the cached outputs, and the equilibrium update. Safe code, no FFI: the
-//! glue in `export.rs` turns its results into FMI statuses and log messages.
+//! layer (`fmi2`) turns its results into FMI statuses and log messages.
 
-use crate::vars::{Start, Var};
+use crate::vars::{Var, Variable};
+use fmi2::fmustate::{StateReader, StateWriter};
+use fmi2::{Model, ModelError};
 use landing_gear_model::{ForceLaw, Gear, Params, Partial, State, Warm};
-
-/// What an operation tells the host besides its values.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Outcome {
-    Ok,
-    /// The call did its job and has news for the log (fmi2OK, category logEvents):
-    /// an overload episode starts or ends.
-    Event(String),
-    /// The call did its job but something is not quite right (an overload, with
-    /// warnOnOverload = true).
-    Warning(String),
-}
-
-/// An error the host must hear about; the model's values are unchanged.
-pub type ModelError = String;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
@@ -57,7 +44,11 @@ impl Outputs {
         }
     }
 
-    fn all_finite(&self) -> bool {
+    /// The Real outputs, in one order for serialization and the finiteness check.
+    pub const REALS: usize = 12;
+
+    #[inline]
+    pub fn reals(&self) -> [f64; Outputs::REALS] {
         [
             self.vertical_load,
             self.deflection,
@@ -72,13 +63,36 @@ impl Outputs {
             self.capacity,
             self.load_ratio,
         ]
-        .iter()
-        .all(|x| x.is_finite())
+    }
+
+    pub fn from_reals(x: [f64; Outputs::REALS], overloaded: bool) -> Outputs {
+        let [vertical_load, deflection, height, alpha, beta, theta3, theta4, spring_length, spring_force, stiffness, capacity, load_ratio] =
+            x;
+        Outputs {
+            vertical_load,
+            deflection,
+            height,
+            alpha,
+            beta,
+            theta3,
+            theta4,
+            spring_length,
+            spring_force,
+            stiffness,
+            capacity,
+            load_ratio,
+            overloaded,
+        }
+    }
+
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.reals().iter().all(|x| x.is_finite())
     }
 }
 
 #[derive(Clone, Debug)]
-pub struct Model {
+pub struct GearLoad {
     pub a: f64,
     pub b: f64,
     pub l0: f64,
@@ -103,24 +117,6 @@ pub struct Model {
     pub last_evaluations: u32,
 }
 
-fn start_real(var: Var) -> f64 {
-    match var.info().start {
-        Start::Real(x) => x,
-        _ => f64::NAN,
-    }
-}
-
-fn start_integer(var: Var) -> i32 {
-    match var.info().start {
-        Start::Integer(x) => x,
-        _ => 0,
-    }
-}
-
-fn start_boolean(var: Var) -> bool {
-    matches!(var.info().start, Start::Boolean(true))
-}
-
 /// A refusal's message, formatted out of line so that a check on the input path costs a
 /// compare.
 #[cold]
@@ -129,25 +125,25 @@ fn refusal(message: std::fmt::Arguments) -> ModelError {
     message.to_string()
 }
 
-impl Default for Model {
+impl Default for GearLoad {
     fn default() -> Self {
-        Model::new()
+        GearLoad::new()
     }
 }
 
-impl Model {
+impl GearLoad {
     /// The instantiated defaults: the start values of the modelDescription.
-    pub fn new() -> Model {
-        Model {
-            a: start_real(Var::A),
-            b: start_real(Var::B),
-            l0: start_real(Var::L0),
-            k_s: start_real(Var::KS),
-            g: start_real(Var::G),
-            force_law: start_integer(Var::ForceLaw),
-            warn_on_overload: start_boolean(Var::WarnOnOverload),
-            mass: start_real(Var::Mass),
-            load: start_real(Var::Load),
+    pub fn new() -> GearLoad {
+        GearLoad {
+            a: Var::A.start_real(),
+            b: Var::B.start_real(),
+            l0: Var::L0.start_real(),
+            k_s: Var::KS.start_real(),
+            g: Var::G.start_real(),
+            force_law: Var::ForceLaw.start_integer(),
+            warn_on_overload: Var::WarnOnOverload.start_boolean(),
+            mass: Var::Mass.start_real(),
+            load: Var::Load.start_real(),
             mass_rate: 0.0,
             load_rate: 0.0,
             gear: None,
@@ -332,7 +328,7 @@ impl Model {
 
     /// Builds the gear from the parameters (fixed from here on) and computes
     /// the outputs for the current inputs.
-    pub fn initialize(&mut self) -> Result<Outcome, ModelError> {
+    pub fn initialize(&mut self) -> Result<(), ModelError> {
         if !(self.g.is_finite() && self.g >= 0.0) {
             return Err(format!(
                 "g = {} m/s2 must be finite and not negative",
@@ -348,7 +344,7 @@ impl Model {
 
     /// Outputs for the current inputs, if they changed; warm-started from the
     /// last equilibrium. On error the outputs keep their last valid values.
-    pub fn update(&mut self) -> Result<Outcome, ModelError> {
+    pub fn update(&mut self) -> Result<(), ModelError> {
         let Some(gear) = &self.gear else {
             return Err(
                 "the gear is not built yet: parameters are checked in fmi2ExitInitializationMode"
@@ -356,7 +352,7 @@ impl Model {
             );
         };
         if !self.dirty {
-            return Ok(Outcome::Ok);
+            return Ok(());
         }
         let w = self.total_load();
         if !w.is_finite() {
@@ -387,27 +383,7 @@ impl Model {
         self.outputs = outputs;
         self.last_warm = Some(solution.warm);
         self.dirty = false;
-        Ok(Outcome::Ok)
-    }
-
-    /// What the host hears of the overload flag, given the flag it last heard
-    /// (`reported`): with warnOnOverload a warning at every call while overloaded,
-    /// otherwise one event message where an episode starts and one where it ends.
-    pub fn overload_outcome(&self, reported: bool) -> Outcome {
-        let now = self.outputs.overloaded;
-        match self.overload_message() {
-            Some(message) if self.warn_on_overload => Outcome::Warning(format!("overloaded: {message}")),
-            Some(message) if !reported => Outcome::Event(format!(
-                "overload begins: {message}; the calls return fmi2OK (set warnOnOverload = true for fmi2Warning)"
-            )),
-            None if reported && !now => Outcome::Event(format!(
-                "overload ends: W = {:.6} N is back in the stable range ({:.6} N to the capacity {:.6} N)",
-                self.outputs.vertical_load,
-                self.gear.as_ref().map_or(f64::NAN, Gear::full_extension_load),
-                self.outputs.capacity
-            )),
-            _ => Outcome::Ok,
-        }
+        Ok(())
     }
 
     /// What is wrong while the load is outside the stable range.
@@ -525,5 +501,261 @@ impl Model {
     /// dW/dt from the input derivatives, N/s.
     pub fn load_rate_total(&self) -> f64 {
         self.g * self.mass_rate + self.load_rate
+    }
+}
+
+/// Bit 0 of [`Model::conditions`]: `overloaded`.
+const OVERLOADED: u32 = 1;
+const FLAG_GEAR: u32 = 1;
+const FLAG_DIRTY: u32 = 2;
+const FLAG_WARN_ON_OVERLOAD: u32 = 4;
+
+impl Model for GearLoad {
+    type Var = Var;
+    const CONDITIONS: &'static [Var] = &[Var::Overloaded];
+    const STATE_VERSION: u16 = 1;
+
+    fn new() -> GearLoad {
+        GearLoad::new()
+    }
+
+    #[inline(always)]
+    fn get_real(&self, var: Var) -> Option<f64> {
+        GearLoad::get_real(self, var)
+    }
+
+    #[inline(always)]
+    fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {
+        GearLoad::check_real(self, var, value)
+    }
+
+    #[inline(always)]
+    fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
+        GearLoad::set_real(self, var, value)
+    }
+
+    fn get_integer(&self, var: Var) -> Option<i32> {
+        GearLoad::get_integer(self, var)
+    }
+
+    fn set_integer(&mut self, var: Var, value: i32) -> Result<(), ModelError> {
+        GearLoad::set_integer(self, var, value)
+    }
+
+    fn get_boolean(&self, var: Var) -> Option<bool> {
+        GearLoad::get_boolean(self, var)
+    }
+
+    fn set_boolean(&mut self, var: Var, value: bool) -> Result<(), ModelError> {
+        GearLoad::set_boolean(self, var, value)
+    }
+
+    #[inline(always)]
+    fn is_dirty(&self) -> bool {
+        self.dirty
+    }
+
+    fn is_initialized(&self) -> bool {
+        self.gear.is_some()
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        GearLoad::initialize(self)
+    }
+
+    #[inline(always)]
+    fn update(&mut self) -> Result<(), ModelError> {
+        GearLoad::update(self)
+    }
+
+    #[inline(always)]
+    fn advance_inputs(&mut self, h: f64) -> Result<(), ModelError> {
+        GearLoad::advance_inputs(self, h)
+    }
+
+    #[inline(always)]
+    fn conditions(&self) -> u32 {
+        u32::from(self.outputs.overloaded) * OVERLOADED
+    }
+
+    fn condition_message(&self, _index: usize, begins: bool) -> String {
+        match self.overload_message() {
+            Some(message) if begins => format!(
+                "overload begins: {message}; the calls return fmi2OK (set warnOnOverload = true for fmi2Warning)"
+            ),
+            _ => format!(
+                "overload ends: W = {:.6} N is back in the stable range ({:.6} N to the capacity {:.6} N)",
+                self.outputs.vertical_load,
+                self.gear.as_ref().map_or(f64::NAN, Gear::full_extension_load),
+                self.outputs.capacity
+            ),
+        }
+    }
+
+    #[inline(always)]
+    fn warning(&self) -> Option<String> {
+        if self.warn_on_overload && self.outputs.overloaded {
+            self.overload_message().map(|m| format!("overloaded: {m}"))
+        } else {
+            None
+        }
+    }
+
+    /// z0 = capacity - W and z1 = W - W(full extension): both positive on the
+    /// stable range, so a sign change is an overload event.
+    fn event_indicators(&self, z: &mut [f64]) -> Result<(), ModelError> {
+        let gear = self.gear.as_ref().ok_or("the gear is not built")?;
+        let w = self.total_load();
+        if let [z0, z1] = z {
+            *z0 = gear.capacity() - w;
+            *z1 = w - gear.full_extension_load();
+        }
+        Ok(())
+    }
+
+    /// Outputs (and the capacity) with respect to the inputs mass and load and the
+    /// tunable k_s, at the current equilibrium (implicit function theorem on
+    /// W(x) = load).
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[Var],
+        knowns: &[Var],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let (mut d_load, mut d_ks) = (0.0, 0.0);
+        for (&var, &dv) in knowns.iter().zip(seed) {
+            match var {
+                Var::Mass => d_load += self.g * dv,
+                Var::Load => d_load += dv,
+                Var::KS => d_ks += dv,
+                _ => {
+                    return Err(format!(
+                        "{} cannot be a known: derivatives are with respect to mass, load and k_s",
+                        var.name()
+                    ))
+                }
+            }
+        }
+        for (value, &var) in out.iter_mut().zip(unknowns) {
+            let p = self.partials(var).ok_or_else(|| {
+                format!("{} is not an output or calculated parameter", var.name())
+            })?;
+            let d = p.load * d_load + p.k_s * d_ks;
+            if !d.is_finite() {
+                return Err(format!(
+                    "the derivative of {} is unbounded here (alpha = {:.6} rad): the gear is at full extension or at the snap-through peak",
+                    var.name(),
+                    self.outputs.alpha
+                ));
+            }
+            *value = d;
+        }
+        Ok(())
+    }
+
+    fn set_input_derivative(&mut self, var: Var, order: i32, value: f64) -> Result<(), ModelError> {
+        self.set_input_rate(var, order, value)
+    }
+
+    /// dy/dt by the chain rule through dW/dt of the input derivatives.
+    fn output_derivative(&self, var: Var, order: i32) -> Result<f64, ModelError> {
+        if order != 1 {
+            return Err(format!(
+                "order {order} for {}: maxOutputDerivativeOrder is 1",
+                var.name()
+            ));
+        }
+        let p = self
+            .partials(var)
+            .ok_or_else(|| format!("{} is not an output", var.name()))?;
+        let d = p.load * self.load_rate_total();
+        if !d.is_finite() {
+            return Err(format!(
+                "the time derivative of {} is unbounded here",
+                var.name()
+            ));
+        }
+        Ok(d)
+    }
+
+    /// Payload version 1: a, b, L0, k_s, g, mass, load, d(mass)/dt, d(load)/dt;
+    /// forceLaw, flags; the warm start (cos^2, sin^2; NaN: none); the 12 Real
+    /// outputs and `overloaded`.
+    fn write_state(&self, out: &mut Vec<u8>) {
+        for x in [
+            self.a,
+            self.b,
+            self.l0,
+            self.k_s,
+            self.g,
+            self.mass,
+            self.load,
+            self.mass_rate,
+            self.load_rate,
+        ] {
+            out.put_f64(x);
+        }
+        let flags = [
+            (self.gear.is_some(), FLAG_GEAR),
+            (self.dirty, FLAG_DIRTY),
+            (self.warn_on_overload, FLAG_WARN_ON_OVERLOAD),
+        ]
+        .into_iter()
+        .filter_map(|(on, flag)| on.then_some(flag))
+        .sum::<u32>();
+        out.put_u32(self.force_law as u32);
+        out.put_u32(flags);
+        let (c2, s2) = self
+            .last_warm
+            .map_or((f64::NAN, f64::NAN), Warm::trig_squares);
+        out.put_f64(c2);
+        out.put_f64(s2);
+        let o = &self.outputs;
+        for x in o.reals() {
+            out.put_f64(x);
+        }
+        out.put_u32(u32::from(o.overloaded));
+    }
+
+    fn read_state(r: &mut StateReader) -> Result<GearLoad, ModelError> {
+        let mut m = GearLoad::new();
+        let f: [f64; 9] = std::array::from_fn(|_| r.f64());
+        [
+            m.a,
+            m.b,
+            m.l0,
+            m.k_s,
+            m.g,
+            m.mass,
+            m.load,
+            m.mass_rate,
+            m.load_rate,
+        ] = f;
+        m.force_law = r.u32() as i32;
+        let flags = r.u32();
+        m.last_warm = Warm::from_trig_squares(r.f64(), r.f64());
+        m.dirty = flags & FLAG_DIRTY != 0;
+        m.warn_on_overload = flags & FLAG_WARN_ON_OVERLOAD != 0;
+        let reals: [f64; Outputs::REALS] = std::array::from_fn(|_| r.f64());
+        m.outputs = Outputs::from_reals(reals, r.u32() != 0);
+        if flags & FLAG_GEAR != 0 {
+            let params = m.params()?;
+            m.gear = Some(
+                Gear::new(params)
+                    .map_err(|e| format!("the serialized parameters are invalid: {e}"))?,
+            );
+        }
+        for (name, x) in [
+            ("mass", m.mass),
+            ("load", m.load),
+            ("d(mass)/dt", m.mass_rate),
+            ("d(load)/dt", m.load_rate),
+        ] {
+            if !x.is_finite() {
+                return Err(format!("the serialized {name} = {x} is not finite"));
+            }
+        }
+        Ok(m)
     }
 }

@@ -3,9 +3,9 @@
 mod common;
 
 use common::Fmu;
-use landing_gear_fmi::export::*;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::Var;
+use gear_load::export::*;
+use gear_load::types::*;
+use gear_load::vars::Var;
 use std::ptr;
 
 fn get_state(f: &Fmu) -> fmi2FMUstate {
@@ -156,7 +156,7 @@ fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
 }
 
 fn model_exchange() -> Fmu {
-    let f = Fmu::try_new("me", landing_gear_fmi::vars::GUID, fmi2ModelExchange)
+    let f = Fmu::try_new("me", gear_load::vars::GUID, fmi2ModelExchange)
         .0
         .expect("Model Exchange is declared");
     assert_eq!(f.init(), fmi2OK);

@@ -3,10 +3,10 @@
 //! answers checked against the model core.
 mod common;
 
-use common::{vr, Fmu};
-use landing_gear_fmi::export::*;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::{Var, GUID, VARIABLES};
+use common::{vr, Fmu, Overloaded};
+use gear_load::export::*;
+use gear_load::types::*;
+use gear_load::vars::{Var, GUID, VARIABLES};
 use landing_gear_model::{Gear, Params};
 use std::ptr;
 
@@ -76,7 +76,7 @@ fn instantiate_refuses_what_it_cannot_run_and_says_why() {
     }
     .is_null());
     let log = Box::default();
-    let cb = common::callbacks(&log);
+    let cb = common::callbacks(Some(&log));
     assert!(unsafe {
         fmi2Instantiate(name, fmi2CoSimulation, ptr::null(), ptr::null(), &cb, 0, 0)
     }
@@ -115,7 +115,7 @@ fn outputs_are_consistent_right_after_initialization() {
     assert!(!f.overloaded());
     // Parameters read back as their start values.
     for v in VARIABLES {
-        if let landing_gear_fmi::vars::Start::Real(x) = v.start {
+        if let gear_load::vars::Start::Real(x) = v.start {
             assert_eq!(f.get(v.var), x, "{}", v.name);
         }
     }
@@ -273,7 +273,8 @@ fn overload_holds_the_peak_and_is_told_once_per_episode() {
     let log = f.take_log();
     assert_eq!(log.len(), 1, "{log:?}");
     let m = &log[0];
-    assert_eq!((m.status, m.category.as_str()), (fmi2OK, "logEvents"));
+    // Logged as a warning, so hosts that show only warnings show it; the call is fmi2OK.
+    assert_eq!((m.status, m.category.as_str()), (fmi2Warning, "logEvents"));
     assert!(m.raw.contains("overload begins"), "{}", m.raw);
     assert!(m.raw.contains("t = 0.1 s"), "{}", m.raw);
     assert!(m.raw.contains("is at or above the capacity"), "{}", m.raw);
@@ -306,7 +307,10 @@ fn overload_holds_the_peak_and_is_told_once_per_episode() {
     assert_eq!(f.step(0.5, 0.1), fmi2OK);
     let log = f.take_log();
     assert_eq!(log.len(), 1, "{log:?}");
-    assert_eq!(log[0].category, "logEvents");
+    assert_eq!(
+        (log[0].status, log[0].category.as_str()),
+        (fmi2OK, "logEvents")
+    );
     assert!(log[0].raw.contains("overload ends"), "{}", log[0].raw);
     assert!(!f.overloaded());
     assert_eq!(f.step(0.6, 0.1), fmi2OK);

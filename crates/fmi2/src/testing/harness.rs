@@ -1,21 +1,21 @@
-//! Random call sequences through the exported C API, in process: wrong
-//! states, unknown value references, NULL arrays, NaN, inf, huge and tiny
-//! values, invalid geometry, parameters at the wrong time, corrupt state
-//! bytes. For every call: no panic escapes (never fmi2Fatal), the status is
-//! the one the standard requires where it is determined, every error is
-//! explained in the log, outputs stay finite, and after each sequence the
-//! instance still resets and runs.
+//! Random call sequences through the layer's C functions, in process, for any
+//! model: wrong states, unknown value references, NULL arrays, NaN, inf, huge
+//! and tiny values, parameters at the wrong time, corrupt state bytes. For
+//! every call: no panic escapes (never fmi2Fatal), the status is the one the
+//! standard requires where it is determined, every error is explained in the
+//! log, outputs stay finite, and after each sequence the instance still resets
+//! and runs.
 //!
-//! `FMU_FUZZ_SEQUENCES` (default 100000) and `FMU_FUZZ_SEED` set the run;
-//! `cargo test -p landing-gear-fmi --test harness -- --ignored` runs 10^6.
-//! A failure prints the seed, the sequence number and its calls.
-mod common;
+//! `FMU_FUZZ_SEQUENCES` and `FMU_FUZZ_SEED` set the run; a failure prints the
+//! seed, the sequence number and its calls.
 
-use common::{vr, Fmu};
-use landing_gear_fmi::export::*;
-use landing_gear_fmi::types::*;
-use landing_gear_fmi::vars::{Var, GUID, VARIABLES};
+use super::Fmu;
+use crate::export::*;
+use crate::model::Model;
+use crate::types::*;
+use crate::vars::{Start, VarInfo, VarType, Variable};
 use landing_gear_test_support::SplitMix64;
+use std::marker::PhantomData;
 use std::ptr;
 
 /// The standard's state machine written down independently of the FMU's
@@ -40,6 +40,7 @@ enum C {
     SetReal,
     GetReal,
     SetInteger,
+    SetBoolean,
     GetBoolean,
     Terminate,
     Reset,
@@ -60,9 +61,11 @@ enum C {
     Cancel,
     InputDerivatives,
     OutputDerivatives,
+    GetStates,
+    SetStates,
 }
 
-const ALL: [C; 27] = [
+const ALL: [C; 30] = [
     C::Setup,
     C::EnterInit,
     C::ExitInit,
@@ -70,6 +73,7 @@ const ALL: [C; 27] = [
     C::SetReal,
     C::GetReal,
     C::SetInteger,
+    C::SetBoolean,
     C::GetBoolean,
     C::Terminate,
     C::Reset,
@@ -90,10 +94,18 @@ const ALL: [C; 27] = [
     C::Cancel,
     C::InputDerivatives,
     C::OutputDerivatives,
+    C::GetStates,
+    C::SetStates,
 ];
 
 fn allowed(cs: bool, state: S, call: C) -> bool {
     use C::*;
+    // Calls allowed where another one is (FMI 2.0, section 3.2.3).
+    let call = match call {
+        SetBoolean => SetInteger,
+        GetStates => Derivatives,
+        other => other,
+    };
     let me_only = matches!(
         call,
         SetTime
@@ -103,6 +115,7 @@ fn allowed(cs: bool, state: S, call: C) -> bool {
             | EventIndicators
             | Completed
             | Derivatives
+            | SetStates
     );
     let cs_only = matches!(
         call,
@@ -203,6 +216,7 @@ fn allowed(cs: bool, state: S, call: C) -> bool {
                 | EventIndicators
                 | Completed
                 | Derivatives
+                | SetStates
         ),
         S::Terminated => matches!(
             call,
@@ -239,14 +253,26 @@ fn allowed(cs: bool, state: S, call: C) -> bool {
 }
 
 /// The harness's draws beyond the shared generator's.
-trait Hostile {
-    /// Plausible values most of the time, hostile ones often enough.
-    fn value(&mut self, typical: f64) -> f64;
-    /// A value reference of the table, or one it does not have.
-    fn vr(&mut self) -> u32;
+struct Draw<M: Model> {
+    rng: SplitMix64,
+    model: PhantomData<M>,
 }
 
-impl Hostile for SplitMix64 {
+impl<M: Model> Draw<M> {
+    fn below(&mut self, n: usize) -> usize {
+        self.rng.below(n)
+    }
+    fn chance(&mut self, p: f64) -> bool {
+        self.rng.chance(p)
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.rng.uniform(lo, hi)
+    }
+    fn next_u64(&mut self) -> u64 {
+        self.rng.next_u64()
+    }
+
+    /// Plausible values most of the time, hostile ones often enough.
     fn value(&mut self, typical: f64) -> f64 {
         match self.below(12) {
             0 => f64::NAN,
@@ -260,24 +286,26 @@ impl Hostile for SplitMix64 {
         }
     }
 
+    /// A value reference of the table, or one it does not have.
     fn vr(&mut self) -> u32 {
         if self.chance(0.1) {
-            self.below(1000) as u32 + 100
+            self.below(1000) as u32 + 5000
         } else {
-            VARIABLES[self.below(VARIABLES.len())].vr
+            M::Var::TABLE[self.below(M::Var::TABLE.len())].vr
         }
+    }
+
+    /// A variable of type `ty`, if the model has one.
+    fn var_of(&mut self, ty: VarType) -> Option<&'static VarInfo<M::Var>> {
+        let of_type: Vec<_> = M::Var::TABLE.iter().filter(|v| v.ty == ty).collect();
+        (!of_type.is_empty()).then(|| of_type[self.below(of_type.len())])
     }
 }
 
-fn typical(vr: u32) -> f64 {
-    match VARIABLES.iter().find(|v| v.vr == vr).map(|v| v.var) {
-        Some(Var::A) => 0.2,
-        Some(Var::B) => 0.3,
-        Some(Var::L0) => 0.24,
-        Some(Var::KS) => 1e5,
-        Some(Var::G) => 9.81,
-        Some(Var::Mass) => 40.0,
-        Some(Var::Load) => 3000.0,
+/// The size of a value: its start value where it has one (a load, a length).
+fn typical<M: Model>(vr: u32) -> f64 {
+    match M::Var::lookup(VarType::Real, vr).map(|v| v.info().start) {
+        Some(Start::Real(x)) if x != 0.0 => x.abs(),
         _ => 1.0,
     }
 }
@@ -304,12 +332,16 @@ fn is_finite_all(values: &[f64]) -> bool {
 }
 
 /// One random sequence on a fresh instance; returns how many calls it made.
-fn run_sequence(seed: u64, index: u64) -> usize {
-    let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0xd1b5_4a32_d192_ed03));
-    let cs = rng.chance(0.7);
-    let (fmu, _) = Fmu::try_new(
+fn run_sequence<M: Model>(seed: u64, index: u64) -> usize {
+    let mut rng = Draw::<M> {
+        rng: SplitMix64::new(seed ^ index.wrapping_mul(0xd1b5_4a32_d192_ed03)),
+        model: PhantomData,
+    };
+    let caps = M::Var::CAPABILITIES;
+    let cs = !caps.provides_model_exchange || rng.chance(0.7);
+    let (fmu, _) = Fmu::<M>::try_new(
         "fuzz",
-        GUID,
+        M::Var::GUID,
         if cs {
             fmi2CoSimulation
         } else {
@@ -342,14 +374,14 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     note = format!("start={start} stop={stop} defined={stop_defined}");
                     determined_error = !start.is_finite()
                         || (stop_defined && !(stop.is_finite() && stop >= start));
-                    let s = fmi2SetupExperiment(f.c, 0, 0.0, start, stop_defined as i32, stop);
+                    let s = fmi2SetupExperiment::<M>(f.c, 0, 0.0, start, stop_defined as i32, stop);
                     if s <= fmi2Warning {
                         time = start;
                     }
                     s
                 }
-                C::EnterInit => fmi2EnterInitializationMode(f.c),
-                C::ExitInit => fmi2ExitInitializationMode(f.c),
+                C::EnterInit => fmi2EnterInitializationMode::<M>(f.c),
+                C::ExitInit => fmi2ExitInitializationMode::<M>(f.c),
                 C::DoStep => {
                     let t = if rng.chance(0.85) {
                         time
@@ -364,7 +396,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     note = format!("t={t} h={h} (instance time {time})");
                     determined_error = !(h.is_finite() && h > 0.0 && t.is_finite())
                         || (t - time).abs() > 1e-9 * time.abs().max(1.0);
-                    let s = fmi2DoStep(f.c, t, h, 0);
+                    let s = fmi2DoStep::<M>(f.c, t, h, 0);
                     if s <= fmi2Warning {
                         time = t + h;
                     }
@@ -373,20 +405,19 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                 C::SetReal => {
                     let n = rng.below(4);
                     let refs: Vec<u32> = (0..n).map(|_| rng.vr()).collect();
-                    let values: Vec<f64> = refs.iter().map(|&r| rng.value(typical(r))).collect();
+                    let values: Vec<f64> =
+                        refs.iter().map(|&r| rng.value(typical::<M>(r))).collect();
                     note = format!("{refs:?} = {values:?}");
                     determined_error = values.iter().any(|v| !v.is_finite())
-                        || refs.iter().any(|&r| {
-                            !VARIABLES
-                                .iter()
-                                .any(|v| v.vr == r && v.ty == landing_gear_fmi::vars::VarType::Real)
-                        });
+                        || refs
+                            .iter()
+                            .any(|&r| M::Var::lookup(VarType::Real, r).is_none());
                     if rng.chance(0.05) && n > 0 {
                         determined_error = true;
                         note.push_str(" (NULL values)");
-                        fmi2SetReal(f.c, refs.as_ptr(), n, ptr::null())
+                        fmi2SetReal::<M>(f.c, refs.as_ptr(), n, ptr::null())
                     } else {
-                        fmi2SetReal(f.c, refs.as_ptr(), n, values.as_ptr())
+                        fmi2SetReal::<M>(f.c, refs.as_ptr(), n, values.as_ptr())
                     }
                 }
                 C::GetReal => {
@@ -395,7 +426,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     let mut values = vec![0.0; n];
                     note = format!("{refs:?}");
                     let null = rng.chance(0.05) && n > 0;
-                    let s = fmi2GetReal(
+                    let s = fmi2GetReal::<M>(
                         f.c,
                         refs.as_ptr(),
                         n,
@@ -414,24 +445,43 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     s
                 }
                 C::SetInteger => {
+                    let Some(var) = rng.var_of(VarType::Integer) else {
+                        seq.calls
+                            .push("SetInteger skipped (no Integer variable)".into());
+                        continue;
+                    };
                     let value = rng.below(4) as i32;
-                    note = format!("forceLaw = {value}");
-                    determined_error = !(1..=2).contains(&value);
-                    fmi2SetInteger(f.c, &vr(Var::ForceLaw), 1, &value)
+                    note = format!("{} = {value}", var.name);
+                    fmi2SetInteger::<M>(f.c, &var.vr, 1, &value)
+                }
+                C::SetBoolean => {
+                    let Some(var) = rng.var_of(VarType::Boolean) else {
+                        seq.calls
+                            .push("SetBoolean skipped (no Boolean variable)".into());
+                        continue;
+                    };
+                    let value = rng.below(3) as i32;
+                    note = format!("{} = {value}", var.name);
+                    fmi2SetBoolean::<M>(f.c, &var.vr, 1, &value)
                 }
                 C::GetBoolean => {
+                    let Some(var) = rng.var_of(VarType::Boolean) else {
+                        seq.calls
+                            .push("GetBoolean skipped (no Boolean variable)".into());
+                        continue;
+                    };
                     let mut v = 5;
-                    let s = fmi2GetBoolean(f.c, &vr(Var::Overloaded), 1, &mut v);
+                    let s = fmi2GetBoolean::<M>(f.c, &var.vr, 1, &mut v);
                     if s <= fmi2Warning && v != fmi2True && v != fmi2False {
-                        seq.fail(format!("overloaded = {v}"));
+                        seq.fail(format!("{} = {v}", var.name));
                     }
                     s
                 }
-                C::Terminate => fmi2Terminate(f.c),
-                C::Reset => fmi2Reset(f.c),
+                C::Terminate => fmi2Terminate::<M>(f.c),
+                C::Reset => fmi2Reset::<M>(f.c),
                 C::GetState => {
                     let mut p: fmi2FMUstate = ptr::null_mut();
-                    let s = fmi2GetFMUstate(f.c, &mut p);
+                    let s = fmi2GetFMUstate::<M>(f.c, &mut p);
                     if s <= fmi2Warning {
                         snapshots.push((p, state, time));
                     }
@@ -439,7 +489,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                 }
                 C::SetState => {
                     if let Some(&(p, st, t)) = snapshots.get(rng.below(snapshots.len().max(1))) {
-                        let s = fmi2SetFMUstate(f.c, p);
+                        let s = fmi2SetFMUstate::<M>(f.c, p);
                         if s <= fmi2Warning {
                             // Restoring brings back the saved state machine state too.
                             state = st;
@@ -450,7 +500,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         s
                     } else {
                         determined_error = true;
-                        fmi2SetFMUstate(f.c, ptr::null_mut())
+                        fmi2SetFMUstate::<M>(f.c, ptr::null_mut())
                     }
                 }
                 C::Serialize | C::Deserialize => {
@@ -459,12 +509,12 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         continue;
                     };
                     let mut size = 0;
-                    let s = fmi2SerializedFMUstateSize(f.c, p, &mut size);
+                    let s = fmi2SerializedFMUstateSize::<M>(f.c, p, &mut size);
                     if s > fmi2Warning {
                         s
                     } else {
                         let mut bytes = vec![0u8; size];
-                        let s = fmi2SerializeFMUstate(f.c, p, bytes.as_mut_ptr().cast(), size);
+                        let s = fmi2SerializeFMUstate::<M>(f.c, p, bytes.as_mut_ptr().cast(), size);
                         if s > fmi2Warning || call == C::Serialize {
                             s
                         } else {
@@ -487,7 +537,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                             note = format!("corrupt={corrupt} len={}", bytes.len());
                             determined_error = corrupt;
                             must_succeed = !corrupt;
-                            let s = fmi2DeSerializeFMUstate(
+                            let s = fmi2DeSerializeFMUstate::<M>(
                                 f.c,
                                 bytes.as_ptr().cast(),
                                 bytes.len(),
@@ -505,7 +555,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                     let known = [rng.vr()];
                     let seed_value = [rng.value(1.0)];
                     let mut out = [0.0];
-                    let s = fmi2GetDirectionalDerivative(
+                    let s = fmi2GetDirectionalDerivative::<M>(
                         f.c,
                         unknown.as_ptr(),
                         1,
@@ -526,7 +576,7 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         c"no%such".as_ptr(),
                     ];
                     let n = rng.below(4);
-                    fmi2SetDebugLogging(f.c, rng.below(2) as i32, n, names.as_ptr())
+                    fmi2SetDebugLogging::<M>(f.c, rng.below(2) as i32, n, names.as_ptr())
                 }
                 C::SetTime => {
                     let t = if rng.chance(0.9) {
@@ -535,43 +585,73 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         rng.value(1.0)
                     };
                     determined_error = !t.is_finite();
-                    let s = fmi2SetTime(f.c, t);
+                    let s = fmi2SetTime::<M>(f.c, t);
                     if s <= fmi2Warning {
                         time = t;
                     }
                     s
                 }
-                C::EnterEvent => fmi2EnterEventMode(f.c),
+                C::EnterEvent => fmi2EnterEventMode::<M>(f.c),
                 C::NewDiscrete => {
                     let mut info: fmi2EventInfo = std::mem::zeroed();
-                    fmi2NewDiscreteStates(f.c, &mut info)
+                    fmi2NewDiscreteStates::<M>(f.c, &mut info)
                 }
-                C::EnterContinuous => fmi2EnterContinuousTimeMode(f.c),
+                C::EnterContinuous => fmi2EnterContinuousTimeMode::<M>(f.c),
                 C::EventIndicators => {
-                    let ni = if rng.chance(0.8) { 2 } else { rng.below(4) };
-                    let mut z = [0.0; 4];
-                    let s = fmi2GetEventIndicators(f.c, z.as_mut_ptr(), ni);
-                    determined_error = ni != 2;
-                    if s <= fmi2Warning && !is_finite_all(&z[..ni]) {
+                    let declared = caps.number_of_event_indicators;
+                    let ni = if rng.chance(0.8) {
+                        declared
+                    } else {
+                        rng.below(declared + 2)
+                    };
+                    let mut z = vec![0.0; ni];
+                    let s = fmi2GetEventIndicators::<M>(f.c, z.as_mut_ptr(), ni);
+                    determined_error = ni != declared;
+                    if s <= fmi2Warning && !is_finite_all(&z) {
                         seq.fail(format!("non-finite event indicators {z:?}"));
                     }
                     s
                 }
                 C::Completed => {
                     let (mut a, mut b) = (7, 7);
-                    fmi2CompletedIntegratorStep(f.c, 1, &mut a, &mut b)
+                    fmi2CompletedIntegratorStep::<M>(f.c, 1, &mut a, &mut b)
                 }
-                C::Derivatives => {
-                    let nx = if rng.chance(0.8) { 0 } else { 1 + rng.below(3) };
-                    let mut x = [0.0; 4];
-                    determined_error = nx != 0;
-                    fmi2GetDerivatives(f.c, x.as_mut_ptr(), nx)
+                C::Derivatives | C::GetStates => {
+                    let declared = caps.number_of_continuous_states;
+                    let nx = if rng.chance(0.8) {
+                        declared
+                    } else {
+                        rng.below(declared + 3)
+                    };
+                    let mut x = vec![f64::NAN; nx];
+                    determined_error = nx != declared;
+                    let s = if call == C::Derivatives {
+                        fmi2GetDerivatives::<M>(f.c, x.as_mut_ptr(), nx)
+                    } else {
+                        fmi2GetContinuousStates::<M>(f.c, x.as_mut_ptr(), nx)
+                    };
+                    if s <= fmi2Warning && !is_finite_all(&x) {
+                        seq.fail(format!("non-finite {call:?} {x:?}"));
+                    }
+                    s
+                }
+                C::SetStates => {
+                    let declared = caps.number_of_continuous_states;
+                    let nx = if rng.chance(0.8) {
+                        declared
+                    } else {
+                        rng.below(declared + 3)
+                    };
+                    let x: Vec<f64> = (0..nx).map(|_| rng.value(1.0)).collect();
+                    note = format!("{x:?}");
+                    determined_error = nx != declared || !is_finite_all(&x);
+                    fmi2SetContinuousStates::<M>(f.c, x.as_ptr(), nx)
                 }
                 C::Status => {
                     let mut v = 0.0;
-                    fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut v)
+                    fmi2GetRealStatus::<M>(f.c, fmi2LastSuccessfulTime, &mut v)
                 }
-                C::Cancel => fmi2CancelStep(f.c),
+                C::Cancel => fmi2CancelStep::<M>(f.c),
                 C::InputDerivatives => {
                     let r = [rng.vr()];
                     let order = [if rng.chance(0.8) {
@@ -580,13 +660,13 @@ fn run_sequence(seed: u64, index: u64) -> usize {
                         rng.below(4) as i32
                     }];
                     let v = [rng.value(10.0)];
-                    fmi2SetRealInputDerivatives(f.c, r.as_ptr(), 1, order.as_ptr(), v.as_ptr())
+                    fmi2SetRealInputDerivatives::<M>(f.c, r.as_ptr(), 1, order.as_ptr(), v.as_ptr())
                 }
                 C::OutputDerivatives => {
                     let r = [rng.vr()];
                     let order = [1];
                     let mut v = [0.0];
-                    let s = fmi2GetRealOutputDerivatives(
+                    let s = fmi2GetRealOutputDerivatives::<M>(
                         f.c,
                         r.as_ptr(),
                         1,
@@ -685,9 +765,9 @@ fn run_sequence(seed: u64, index: u64) -> usize {
     unsafe {
         for (p, _, _) in snapshots.drain(..) {
             let mut p = p;
-            fmi2FreeFMUstate(f.c, &mut p);
+            fmi2FreeFMUstate::<M>(f.c, &mut p);
         }
-        if fmi2Reset(f.c) != fmi2OK {
+        if fmi2Reset::<M>(f.c) != fmi2OK {
             seq.fail("fmi2Reset after the sequence failed".into());
         }
     }
@@ -697,13 +777,13 @@ fn run_sequence(seed: u64, index: u64) -> usize {
             f.take_log()
         ));
     }
-    let refs: Vec<u32> = VARIABLES
+    let refs: Vec<u32> = M::Var::TABLE
         .iter()
-        .filter(|v| v.ty == landing_gear_fmi::vars::VarType::Real)
+        .filter(|v| v.ty == VarType::Real)
         .map(|v| v.vr)
         .collect();
     let mut values = vec![f64::NAN; refs.len()];
-    if unsafe { fmi2GetReal(f.c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) } != fmi2OK
+    if unsafe { fmi2GetReal::<M>(f.c, refs.as_ptr(), refs.len(), values.as_mut_ptr()) } != fmi2OK
         || !is_finite_all(&values)
     {
         seq.fail(format!("outputs after reset: {values:?}"));
@@ -711,7 +791,9 @@ fn run_sequence(seed: u64, index: u64) -> usize {
     calls
 }
 
-fn run(sequences: u64) {
+/// Runs `sequences` random sequences (or `FMU_FUZZ_SEQUENCES`) on fresh
+/// instances of `M`, on two threads; panics with the seed on the first failure.
+pub fn run<M: Model>(sequences: u64) {
     let seed: u64 = std::env::var("FMU_FUZZ_SEED")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -723,22 +805,11 @@ fn run(sequences: u64) {
     // Two threads: instances are independent, and the run is twice as fast.
     let half = sequences / 2;
     let worker = move |range: std::ops::Range<u64>| {
-        move || range.map(|i| run_sequence(seed, i)).sum::<usize>()
+        move || range.map(|i| run_sequence::<M>(seed, i)).sum::<usize>()
     };
     let a = std::thread::spawn(worker(0..half));
     let b = std::thread::spawn(worker(half..sequences));
     let calls = a.join().expect("harness thread") + b.join().expect("harness thread");
     eprintln!("harness: {sequences} sequences, {calls} calls, seed {seed}");
     assert!(calls as u64 >= 5 * sequences);
-}
-
-#[test]
-fn random_call_sequences_never_crash_and_answer_per_the_standard() {
-    run(100_000);
-}
-
-#[test]
-#[ignore = "long run: cargo test -p landing-gear-fmi --test harness -- --ignored"]
-fn long_random_call_sequences() {
-    run(1_000_000);
 }

@@ -1,0 +1,193 @@
+//! The standard's state machine as one table: each state once, each FMI call
+//! that takes an instance once, with its C name, the states it may be called in
+//! and its interface (FMI 2.0, sections 3.2.3 and 4.2.4), as Reference-FMUs'
+//! `MASK_fmi2*` lines do.
+
+/// Declares the states once: the enum, its names and the exhaustive list that
+/// decoding (FMU states) walks.
+macro_rules! states {
+    ($($state:ident = $bit:literal,)*) => {
+        /// States of the FMI 2.0 state machines, as bits so that each call can
+        /// name the set of states it is allowed in.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum State {
+            $($state = 1 << $bit,)*
+        }
+
+        impl State {
+            /// Every state, in bit order.
+            pub const ALL: &'static [State] = &[$(State::$state,)*];
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(State::$state => stringify!($state),)*
+                }
+            }
+        }
+    };
+}
+
+states! {
+    Instantiated = 0,
+    InitializationMode = 1,
+    StepComplete = 2,
+    StepInProgress = 3,
+    StepFailed = 4,
+    StepCanceled = 5,
+    Terminated = 6,
+    Error = 7,
+    Fatal = 8,
+    EventMode = 9,
+    ContinuousTimeMode = 10,
+}
+
+impl State {
+    /// The state whose bit is `code`, if any.
+    pub fn from_code(code: u32) -> Option<State> {
+        State::ALL.iter().copied().find(|&s| s as u32 == code)
+    }
+}
+
+const INSTANTIATED: u32 = State::Instantiated as u32;
+const INIT: u32 = State::InitializationMode as u32;
+const STEP_COMPLETE: u32 = State::StepComplete as u32;
+const STEP_IN_PROGRESS: u32 = State::StepInProgress as u32;
+const STEP_FAILED: u32 = State::StepFailed as u32;
+const STEP_CANCELED: u32 = State::StepCanceled as u32;
+const TERMINATED: u32 = State::Terminated as u32;
+const ERROR: u32 = State::Error as u32;
+const EVENT: u32 = State::EventMode as u32;
+const CONTINUOUS: u32 = State::ContinuousTimeMode as u32;
+
+const ANY_BUT_FATAL: u32 = INSTANTIATED
+    | INIT
+    | EVENT
+    | CONTINUOUS
+    | STEP_COMPLETE
+    | STEP_IN_PROGRESS
+    | STEP_FAILED
+    | STEP_CANCELED
+    | TERMINATED
+    | ERROR;
+const AFTER_INIT: u32 =
+    INIT | EVENT | CONTINUOUS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+const SETTABLE: u32 = INSTANTIATED | INIT | EVENT | CONTINUOUS | STEP_COMPLETE;
+const FMU_STATE: u32 = ANY_BUT_FATAL & !STEP_IN_PROGRESS;
+const ME_READ: u32 = INIT | EVENT | CONTINUOUS | TERMINATED | ERROR;
+const CS_STATUS: u32 = STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | STEP_CANCELED | TERMINATED;
+const CS_AFTER_STEP: u32 = STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
+
+/// Which interface a call belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    Both,
+    ModelExchange,
+    CoSimulation,
+}
+
+macro_rules! calls {
+    ($($call:ident $c_name:literal $allowed:expr, $interface:ident;)*) => {
+        /// The FMI functions that take an instance.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Call {
+            $($call,)*
+        }
+
+        impl Call {
+            pub const ALL: &'static [Call] = &[$(Call::$call,)*];
+
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(Call::$call => $c_name,)*
+                }
+            }
+
+            /// The states the call is allowed in, as a mask of [`State`] bits.
+            pub const fn allowed(self) -> u32 {
+                match self {
+                    $(Call::$call => $allowed,)*
+                }
+            }
+
+            pub const fn interface(self) -> Interface {
+                match self {
+                    $(Call::$call => Interface::$interface,)*
+                }
+            }
+        }
+    };
+}
+
+calls! {
+    SetDebugLogging "fmi2SetDebugLogging" ANY_BUT_FATAL, Both;
+    SetupExperiment "fmi2SetupExperiment" INSTANTIATED, Both;
+    EnterInitializationMode "fmi2EnterInitializationMode" INSTANTIATED, Both;
+    ExitInitializationMode "fmi2ExitInitializationMode" INIT, Both;
+    Terminate "fmi2Terminate" EVENT | CONTINUOUS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED, Both;
+    Reset "fmi2Reset" ANY_BUT_FATAL & !STEP_IN_PROGRESS, Both;
+    GetReal "fmi2GetReal" AFTER_INIT, Both;
+    GetInteger "fmi2GetInteger" AFTER_INIT, Both;
+    GetBoolean "fmi2GetBoolean" AFTER_INIT, Both;
+    GetString "fmi2GetString" AFTER_INIT, Both;
+    SetReal "fmi2SetReal" SETTABLE, Both;
+    SetInteger "fmi2SetInteger" SETTABLE, Both;
+    SetBoolean "fmi2SetBoolean" SETTABLE, Both;
+    SetString "fmi2SetString" SETTABLE, Both;
+    GetFMUstate "fmi2GetFMUstate" FMU_STATE, Both;
+    SetFMUstate "fmi2SetFMUstate" FMU_STATE, Both;
+    FreeFMUstate "fmi2FreeFMUstate" FMU_STATE, Both;
+    SerializedFMUstateSize "fmi2SerializedFMUstateSize" FMU_STATE, Both;
+    SerializeFMUstate "fmi2SerializeFMUstate" FMU_STATE, Both;
+    DeSerializeFMUstate "fmi2DeSerializeFMUstate" FMU_STATE, Both;
+    GetDirectionalDerivative "fmi2GetDirectionalDerivative" AFTER_INIT, Both;
+    SetRealInputDerivatives "fmi2SetRealInputDerivatives" INSTANTIATED | INIT | STEP_COMPLETE, CoSimulation;
+    GetRealOutputDerivatives "fmi2GetRealOutputDerivatives" CS_AFTER_STEP, CoSimulation;
+    DoStep "fmi2DoStep" STEP_COMPLETE, CoSimulation;
+    CancelStep "fmi2CancelStep" STEP_IN_PROGRESS, CoSimulation;
+    GetStatus "fmi2GetStatus" CS_STATUS, CoSimulation;
+    GetRealStatus "fmi2GetRealStatus" CS_STATUS, CoSimulation;
+    GetIntegerStatus "fmi2GetIntegerStatus" CS_STATUS, CoSimulation;
+    GetBooleanStatus "fmi2GetBooleanStatus" CS_STATUS, CoSimulation;
+    GetStringStatus "fmi2GetStringStatus" CS_STATUS, CoSimulation;
+    EnterEventMode "fmi2EnterEventMode" EVENT | CONTINUOUS, ModelExchange;
+    NewDiscreteStates "fmi2NewDiscreteStates" EVENT, ModelExchange;
+    EnterContinuousTimeMode "fmi2EnterContinuousTimeMode" EVENT, ModelExchange;
+    CompletedIntegratorStep "fmi2CompletedIntegratorStep" CONTINUOUS, ModelExchange;
+    SetTime "fmi2SetTime" EVENT | CONTINUOUS, ModelExchange;
+    SetContinuousStates "fmi2SetContinuousStates" CONTINUOUS, ModelExchange;
+    GetDerivatives "fmi2GetDerivatives" ME_READ, ModelExchange;
+    GetEventIndicators "fmi2GetEventIndicators" ME_READ, ModelExchange;
+    GetContinuousStates "fmi2GetContinuousStates" ME_READ, ModelExchange;
+    GetNominalsOfContinuousStates "fmi2GetNominalsOfContinuousStates" ME_READ, ModelExchange;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_state_decodes_from_its_code() {
+        assert_eq!(State::ALL.len(), 11);
+        for &s in State::ALL {
+            assert_eq!(State::from_code(s as u32), Some(s), "{}", s.name());
+        }
+        assert_eq!(State::from_code(3), None);
+    }
+
+    #[test]
+    fn every_call_that_takes_an_instance_is_declared_once() {
+        // 44 functions, less the four that take no instance: fmi2GetTypesPlatform,
+        // fmi2GetVersion, fmi2Instantiate, fmi2FreeInstance.
+        assert_eq!(Call::ALL.len(), 40);
+        for (i, a) in Call::ALL.iter().enumerate() {
+            assert!(a.name().starts_with("fmi2"));
+            assert!(
+                a.allowed() != 0 && a.allowed() & State::Fatal as u32 == 0,
+                "{a:?}"
+            );
+            for b in &Call::ALL[i + 1..] {
+                assert_ne!(a.name(), b.name());
+            }
+        }
+    }
+}

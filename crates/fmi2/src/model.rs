@@ -1,0 +1,190 @@
+//! What a model supplies to the FMI layer: the `Model` trait, in the spirit of
+//! Reference-FMUs' `model.h`. Everything here is safe code over Rust values; the
+//! layer owns the state machine, the logging, the argument checks, the FMU-state
+//! frame and the 44 exports.
+//!
+//! Defaults refuse or do nothing, so a model implements only what its
+//! modelDescription declares.
+
+use crate::fmustate::StateReader;
+use crate::vars::Variable;
+
+/// An error the host must hear about; the model's values are unchanged. The
+/// layer prefixes the function's name and logs it.
+pub type ModelError = String;
+
+/// What an operation tells the host besides its values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    Ok,
+    /// The call did its job (fmi2OK) and has news for the log, category logEvents:
+    /// a condition ended.
+    Event(String),
+    /// The call did its job (fmi2OK) and has news that the log shows as a warning,
+    /// category logEvents: a condition began. Hosts that show only warnings and
+    /// errors (OMSimulator's release builds) show it; the status stays fmi2OK, so
+    /// no master stops.
+    Alert(String),
+    /// The call did its job but something is not quite right.
+    Warning(String),
+}
+
+/// One model behind the FMI layer.
+pub trait Model: Clone + Send + Sized + 'static {
+    /// The variable table generated from the modelDescription.
+    type Var: Variable;
+
+    /// Boolean outputs that the host hears of once where they begin and once where
+    /// they end, never through a status: a master must not stop because the physics
+    /// reached a limit. Bit i of [`Model::conditions`] is `CONDITIONS[i]`. In Model
+    /// Exchange their values change only at events.
+    const CONDITIONS: &'static [Self::Var] = &[];
+
+    /// Version of the model's FMU-state payload ([`Model::write_state`]).
+    const STATE_VERSION: u16;
+
+    /// The instantiated defaults: the modelDescription's start values.
+    fn new() -> Self;
+
+    // ---- values ------------------------------------------------------------
+
+    /// The value of a Real variable (outputs as of the last update).
+    fn get_real(&self, var: Self::Var) -> Option<f64>;
+
+    /// Checks a Real value without storing it, so that a vector of values is
+    /// applied all or nothing. The layer has checked that `var` may be set now.
+    fn check_real(&self, var: Self::Var, value: f64) -> Result<(), ModelError> {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("{} = {value} is not a finite number", var.name()))
+        }
+    }
+
+    /// Stores a Real value (checking it as [`Model::check_real`] does).
+    fn set_real(&mut self, var: Self::Var, value: f64) -> Result<(), ModelError>;
+
+    fn get_integer(&self, _var: Self::Var) -> Option<i32> {
+        None
+    }
+
+    fn set_integer(&mut self, var: Self::Var, _value: i32) -> Result<(), ModelError> {
+        Err(format!("{} cannot be set", var.name()))
+    }
+
+    fn get_boolean(&self, _var: Self::Var) -> Option<bool> {
+        None
+    }
+
+    fn set_boolean(&mut self, var: Self::Var, _value: bool) -> Result<(), ModelError> {
+        Err(format!("{} cannot be set", var.name()))
+    }
+
+    // ---- life cycle --------------------------------------------------------
+
+    /// Inputs or parameters changed since the outputs were computed.
+    fn is_dirty(&self) -> bool;
+
+    /// The parameters have been checked and the outputs computed at least once.
+    fn is_initialized(&self) -> bool;
+
+    /// fmi2ExitInitializationMode: checks the parameters (fixed from here on)
+    /// and computes the outputs.
+    fn initialize(&mut self) -> Result<(), ModelError>;
+
+    /// Recomputes the outputs from the current inputs and states, if they changed.
+    fn update(&mut self) -> Result<(), ModelError>;
+
+    /// Co-Simulation: advances from `t` by `h` (checked by the layer). By default
+    /// the inputs are extrapolated with their derivatives and the outputs updated;
+    /// a model with states integrates them here.
+    fn do_step(&mut self, _t: f64, h: f64) -> Result<(), ModelError> {
+        self.advance_inputs(h)?;
+        self.update()
+    }
+
+    /// Inputs at the end of a step of `h` seconds (canInterpolateInputs).
+    fn advance_inputs(&mut self, _h: f64) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    // ---- conditions (see CONDITIONS) ----------------------------------------
+
+    fn conditions(&self) -> u32 {
+        0
+    }
+
+    /// The message where condition `index` begins (`begins`) or ends.
+    fn condition_message(&self, _index: usize, _begins: bool) -> String {
+        String::new()
+    }
+
+    /// A warning for every reporting call (fmi2DoStep, initialization, events)
+    /// while it is `Some`: for users who asked to be stopped.
+    fn warning(&self) -> Option<String> {
+        None
+    }
+
+    // ---- Model Exchange ------------------------------------------------------
+
+    /// The event indicators; `z` has the declared length.
+    fn event_indicators(&self, _z: &mut [f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// The continuous states; `x` has the declared length.
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    fn derivatives(&self, _dx: &mut [f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    fn nominals(&self, x: &mut [f64]) {
+        x.fill(1.0);
+    }
+
+    /// The independent variable moved (fmi2SetTime; and the end of each step in CS).
+    fn set_time(&mut self, _t: f64) {}
+
+    // ---- derivatives -------------------------------------------------------
+
+    /// d(unknowns)/d(knowns) · seed at the current point.
+    fn directional_derivative(
+        &mut self,
+        _unknowns: &[Self::Var],
+        _knowns: &[Self::Var],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        Err("this model provides no directional derivatives".into())
+    }
+
+    /// fmi2SetRealInputDerivatives for one input.
+    fn set_input_derivative(
+        &mut self,
+        var: Self::Var,
+        _order: i32,
+        _value: f64,
+    ) -> Result<(), ModelError> {
+        Err(format!("{} has no input derivative here", var.name()))
+    }
+
+    /// fmi2GetRealOutputDerivatives for one output.
+    fn output_derivative(&self, var: Self::Var, _order: i32) -> Result<f64, ModelError> {
+        Err(format!("{} has no output derivative here", var.name()))
+    }
+
+    // ---- FMU state -----------------------------------------------------------
+
+    /// The model's part of an FMU state; the layer frames it (magic, versions,
+    /// GUID, interface, checksum).
+    fn write_state(&self, out: &mut Vec<u8>);
+
+    /// Reads what [`Model::write_state`] wrote, checking every value as if it
+    /// had come through the API.
+    fn read_state(r: &mut StateReader) -> Result<Self, ModelError>;
+}

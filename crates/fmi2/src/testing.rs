@@ -1,0 +1,192 @@
+//! For tests: an in-process host of any model through the
+//! layer's functions, with a logger that records what the FMU says, and the
+//! random call-sequence harness ([`harness`]) that every FMU's tests run.
+
+use crate::export::*;
+use crate::model::Model;
+use crate::types::*;
+use crate::vars::Variable;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::marker::PhantomData;
+use std::sync::Mutex;
+
+pub mod harness;
+
+#[derive(Debug, Clone)]
+pub struct Message {
+    pub status: fmi2Status,
+    pub category: String,
+    /// As received: the format string, where '%' arrives as "%%".
+    pub raw: String,
+}
+
+/// Our logger takes no variadic tail: the FMU never passes variadic arguments,
+/// and on the C ABIs we build for that call is sound.
+unsafe extern "C" fn record(
+    env: *mut c_void,
+    _name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+) {
+    if env.is_null() {
+        return;
+    }
+    let log = unsafe { &*(env as *const Mutex<Vec<Message>>) };
+    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    if let Ok(mut log) = log.lock() {
+        log.push(Message {
+            status,
+            category: text(category),
+            raw: text(message),
+        });
+    }
+}
+
+/// Callbacks whose logger records into `log`, or drops every message (`None`).
+pub fn callbacks(log: Option<&Mutex<Vec<Message>>>) -> fmi2CallbackFunctions {
+    type Plain = unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
+    type Variadic =
+        unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+    fmi2CallbackFunctions {
+        logger: Some(unsafe { std::mem::transmute::<Plain, Variadic>(record) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log.map_or(std::ptr::null_mut(), |l| {
+            l as *const Mutex<Vec<Message>> as *mut c_void
+        }),
+    }
+}
+
+/// An instance of `M`, freed on drop.
+pub struct Fmu<M: Model> {
+    pub c: fmi2Component,
+    pub log: Box<Mutex<Vec<Message>>>,
+    model: PhantomData<M>,
+}
+
+impl<M: Model> Default for Fmu<M> {
+    fn default() -> Self {
+        Fmu::new()
+    }
+}
+
+impl<M: Model> Fmu<M> {
+    /// A Co-Simulation instance.
+    pub fn new() -> Fmu<M> {
+        Fmu::try_new("test", M::Var::GUID, fmi2CoSimulation)
+            .0
+            .expect("instantiate")
+    }
+
+    /// A Model Exchange instance, initialized with the defaults.
+    pub fn model_exchange() -> Fmu<M> {
+        let f = Fmu::try_new("me", M::Var::GUID, fmi2ModelExchange)
+            .0
+            .expect("Model Exchange is declared");
+        assert_eq!(f.init(), fmi2OK, "{:?}", f.take_log());
+        f
+    }
+
+    pub fn try_new(name: &str, guid: &str, fmu_type: fmi2Type) -> (Option<Fmu<M>>, Vec<Message>) {
+        let log: Box<Mutex<Vec<Message>>> = Box::default();
+        let cb = callbacks(Some(&log));
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(guid).unwrap();
+        let c = unsafe {
+            fmi2Instantiate::<M>(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            )
+        };
+        let messages = log.lock().unwrap().clone();
+        if c.is_null() {
+            (None, messages)
+        } else {
+            let model = PhantomData;
+            (Some(Fmu { c, log, model }), messages)
+        }
+    }
+
+    /// Instantiated, set up and initialized with the defaults.
+    pub fn initialized() -> Fmu<M> {
+        let f = Fmu::new();
+        assert_eq!(f.init(), fmi2OK, "{:?}", f.take_log());
+        f
+    }
+
+    pub fn init(&self) -> fmi2Status {
+        unsafe {
+            let s1 = fmi2SetupExperiment::<M>(self.c, 0, 0.0, 0.0, 0, 0.0);
+            let s2 = fmi2EnterInitializationMode::<M>(self.c);
+            let s3 = fmi2ExitInitializationMode::<M>(self.c);
+            s1.max(s2).max(s3)
+        }
+    }
+
+    pub fn take_log(&self) -> Vec<Message> {
+        std::mem::take(&mut *self.log.lock().unwrap())
+    }
+
+    /// The last message, which must exist.
+    pub fn last(&self) -> Message {
+        self.take_log().pop().expect("a message was logged")
+    }
+
+    /// The messages of one category, emptying the log.
+    pub fn take_category(&self, category: &str) -> Vec<Message> {
+        self.take_log()
+            .into_iter()
+            .filter(|m| m.category == category)
+            .collect()
+    }
+
+    pub fn set(&self, var: M::Var, value: f64) -> fmi2Status {
+        unsafe { fmi2SetReal::<M>(self.c, &var.info().vr, 1, &value) }
+    }
+
+    pub fn set_int(&self, var: M::Var, value: i32) -> fmi2Status {
+        unsafe { fmi2SetInteger::<M>(self.c, &var.info().vr, 1, &value) }
+    }
+
+    pub fn set_bool(&self, var: M::Var, value: bool) -> fmi2Status {
+        let value = if value { fmi2True } else { fmi2False };
+        unsafe { fmi2SetBoolean::<M>(self.c, &var.info().vr, 1, &value) }
+    }
+
+    /// A Real value, which must be readable.
+    pub fn get(&self, var: M::Var) -> f64 {
+        let mut v = f64::NAN;
+        let s = unsafe { fmi2GetReal::<M>(self.c, &var.info().vr, 1, &mut v) };
+        assert!(
+            s <= fmi2Warning,
+            "fmi2GetReal({var:?}) returned {s}: {:?}",
+            self.take_log()
+        );
+        v
+    }
+
+    /// A Boolean value, which must be readable.
+    pub fn boolean(&self, var: M::Var) -> bool {
+        let mut v = -1;
+        let s = unsafe { fmi2GetBoolean::<M>(self.c, &var.info().vr, 1, &mut v) };
+        assert!(s <= fmi2Warning, "fmi2GetBoolean({var:?}) returned {s}");
+        v == fmi2True
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        unsafe { fmi2DoStep::<M>(self.c, t, h, 1) }
+    }
+}
+
+impl<M: Model> Drop for Fmu<M> {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance::<M>(self.c) };
+    }
+}

@@ -1,0 +1,135 @@
+//! What a variable table is. Each model crate generates its own from its
+//! modelDescription source (`landing_gear_md::generate_rust`): an enum with one
+//! variant per variable and an `impl Variable` that carries the table, the GUID
+//! and the capability flags, so code and XML cannot disagree.
+
+use std::fmt::Debug;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+impl Causality {
+    /// As a modeller reads it in a message: "a parameter", "an output".
+    pub fn phrase(self) -> &'static str {
+        match self {
+            Causality::Parameter => "a parameter",
+            Causality::CalculatedParameter => "a calculated parameter",
+            Causality::Input => "an input",
+            Causality::Output => "an output",
+            Causality::Local => "a local variable",
+            Causality::Independent => "the independent variable",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    None,
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(&'static str),
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct VarInfo<V: 'static> {
+    pub var: V,
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub start: Start,
+}
+
+/// The capability flags and counts of a modelDescription.
+#[derive(Clone, Copy, Debug)]
+pub struct Capabilities {
+    pub provides_model_exchange: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+    pub can_interpolate_inputs: bool,
+    pub can_handle_variable_communication_step_size: bool,
+    pub max_output_derivative_order: u32,
+    pub number_of_event_indicators: usize,
+    pub number_of_continuous_states: usize,
+}
+
+/// A model's variable table, implemented by the generated code.
+pub trait Variable: Copy + Eq + Debug + Send + 'static {
+    const GUID: &'static str;
+    const MODEL_IDENTIFIER: &'static str;
+    const CAPABILITIES: Capabilities;
+    const LOG_CATEGORIES: &'static [&'static str];
+    /// Every variable, in declaration order: `index()` is its position.
+    const TABLE: &'static [VarInfo<Self>];
+
+    fn index(self) -> usize;
+
+    /// The variable of type `ty` with value reference `vr`, if there is one.
+    fn lookup(ty: VarType, vr: u32) -> Option<Self>;
+
+    #[inline]
+    fn info(self) -> &'static VarInfo<Self> {
+        &Self::TABLE[self.index()]
+    }
+
+    fn name(self) -> &'static str {
+        self.info().name
+    }
+
+    /// The start value of a Real variable (NaN where there is none).
+    fn start_real(self) -> f64 {
+        match self.info().start {
+            Start::Real(x) => x,
+            _ => f64::NAN,
+        }
+    }
+
+    fn start_integer(self) -> i32 {
+        match self.info().start {
+            Start::Integer(x) => x,
+            _ => 0,
+        }
+    }
+
+    fn start_boolean(self) -> bool {
+        matches!(self.info().start, Start::Boolean(true))
+    }
+}

@@ -1,0 +1,25 @@
+//! The in-process host of the layer (`fmi2::testing`) on this FMU, and what the
+//! gear's tests add to it.
+#![allow(dead_code)]
+
+use gear_load::vars::{Var, Variable};
+use gear_load::GearLoad;
+
+#[allow(unused_imports)]
+pub use fmi2::testing::{callbacks, Message};
+
+pub type Fmu = fmi2::testing::Fmu<GearLoad>;
+
+pub fn vr(var: Var) -> u32 {
+    var.info().vr
+}
+
+pub trait Overloaded {
+    fn overloaded(&self) -> bool;
+}
+
+impl Overloaded for Fmu {
+    fn overloaded(&self) -> bool {
+        self.boolean(Var::Overloaded)
+    }
+}
