@@ -6,6 +6,10 @@
 //! stretches the spring and lowers the gear until the snap-through peak, past which there is no
 //! stable equilibrium. See `docs/model.md` for the derivation.
 //!
+//! [`Gear`] is driven by the load (it returns the deflection); [`StrokeGear`] is the same linkage
+//! driven by the stroke (it returns the force, for an airframe model), and [`DropRig`] is the
+//! smallest airframe for it, a mass in a drop test.
+//!
 //! Pure safe Rust, no panics: invalid parameters and non-finite loads are errors.
 
 #![forbid(unsafe_code)]
@@ -14,9 +18,16 @@ mod gear;
 mod geometry;
 mod params;
 mod predictor;
+mod rig;
 mod sensitivity;
+mod stroke;
 
 pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
 pub use params::{ForceLaw, ParamError, Params};
+pub use rig::{DropRig, RigDerivatives, RigOutputs, RigParams, RigState};
 pub use sensitivity::{Partial, Rates, Sensitivities};
+pub use stroke::{
+    Regime, StrokeGear, StrokeIndicators, StrokeOutputs, StrokeParams, StrokePartial,
+    StrokePartials,
+};

@@ -67,6 +67,48 @@ impl Params {
 
     /// Checks every rule under which [`crate::Gear::new`] can build a gear.
     pub fn validate(&self) -> Result<(), ParamError> {
+        self.check_linkage()?;
+        let (a, b, l0) = (self.a, self.b, self.l0);
+        let (lower, upper) = (b - a / 2.0, b + a / 2.0);
+        // The peak exists iff k_t < 0 with the links flat (alpha = 0); k_t is monotone below alpha0.
+        let geo = Geometry::new(self);
+        let kt_flat = geo.eval_trig(1.0, 0.0, 0.0).kt;
+        if kt_flat.is_nan() || kt_flat >= 0.0 {
+            let message = match self.law {
+                ForceLaw::Exact => {
+                    let q = 1.5 * a - b;
+                    let limit = 3.0 * upper.powi(3) / (q * q + 3.0 * upper * upper);
+                    format!(
+                        "L0 = {} m must be less than 3 (b + a/2)^3 / ((3a/2 - b)^2 + 3 (b + a/2)^2) = {} m for the exact law: no snap-through peak before the links lie flat",
+                        num(l0),
+                        bound(limit)
+                    )
+                }
+                ForceLaw::Paper => format!(
+                    "L0 = {} m must be less than b + a/2 = {} m for the paper law: no snap-through peak before the links lie flat",
+                    num(l0),
+                    bound(upper)
+                ),
+            };
+            return Err(ParamError::new("L0", message));
+        }
+        // The largest |W| on the branch is bounded by k_s times this length.
+        let load_scale = self.k_s * (1.5 * a + b) * (1.0 + l0 / lower.max(f64::MIN_POSITIVE));
+        if !load_scale.is_finite() {
+            return Err(ParamError::new(
+                "k_s",
+                format!(
+                    "k_s = {} N/m is too large for this geometry: the loads overflow",
+                    num(self.k_s)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The rules every gear shares, load- or stroke-driven: positive finite lengths and k_s,
+    /// a computable geometry, and an unloaded state `b - a/2 <= L0 <= b + a/2`.
+    pub(crate) fn check_linkage(&self) -> Result<(), ParamError> {
         positive_finite("a", self.a, "m")?;
         positive_finite("b", self.b, "m")?;
         positive_finite("L0", self.l0, "m")?;
@@ -117,39 +159,6 @@ impl Params {
                 ),
             ));
         }
-        // The peak exists iff k_t < 0 with the links flat (alpha = 0); k_t is monotone below alpha0.
-        let geo = Geometry::new(self);
-        let kt_flat = geo.eval_trig(1.0, 0.0, 0.0).kt;
-        if kt_flat.is_nan() || kt_flat >= 0.0 {
-            let message = match self.law {
-                ForceLaw::Exact => {
-                    let q = 1.5 * a - b;
-                    let limit = 3.0 * upper.powi(3) / (q * q + 3.0 * upper * upper);
-                    format!(
-                        "L0 = {} m must be less than 3 (b + a/2)^3 / ((3a/2 - b)^2 + 3 (b + a/2)^2) = {} m for the exact law: no snap-through peak before the links lie flat",
-                        num(l0),
-                        bound(limit)
-                    )
-                }
-                ForceLaw::Paper => format!(
-                    "L0 = {} m must be less than b + a/2 = {} m for the paper law: no snap-through peak before the links lie flat",
-                    num(l0),
-                    bound(upper)
-                ),
-            };
-            return Err(ParamError::new("L0", message));
-        }
-        // The largest |W| on the branch is bounded by k_s times this length.
-        let load_scale = self.k_s * (1.5 * a + b) * (1.0 + l0 / lower.max(f64::MIN_POSITIVE));
-        if !load_scale.is_finite() {
-            return Err(ParamError::new(
-                "k_s",
-                format!(
-                    "k_s = {} N/m is too large for this geometry: the loads overflow",
-                    num(self.k_s)
-                ),
-            ));
-        }
         Ok(())
     }
 }
@@ -157,7 +166,9 @@ impl Params {
 /// A rejected parameter set: which parameter, and why, in words a modeller understands.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParamError {
-    /// Name of the offending parameter: `a`, `b`, `L0` or `k_s`.
+    /// Name of the offending parameter as the FMUs spell it: `a`, `b`, `L0`, `k_s` (every
+    /// gear), `c_d`, `k_stop` (the stroke-driven gear), `mass`, `g`, `liftFactor`, `sinkSpeed`,
+    /// `dropHeight` (the drop-test rig).
     pub parameter: &'static str,
     /// Full sentence naming the parameter, its value and the bound it breaks.
     pub message: String,
