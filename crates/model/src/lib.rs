@@ -14,6 +14,7 @@
 
 #![forbid(unsafe_code)]
 
+mod atan;
 mod gear;
 mod geometry;
 mod params;

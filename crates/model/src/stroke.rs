@@ -15,11 +15,13 @@
 //!
 //! With `r = H/L` every output and derivative is a rational function of r, L and x:
 //! `r' = -(1 + kappa_l r^2)/L`, `r'' = -3 kappa_l r r'/L`. One evaluation is one square root
-//! for L, two for sin and cos of alpha and two `atan2` for the angles; no iteration.
+//! for L, two for sin and cos of alpha and two arctangents for the angles (`atan.rs`: a
+//! rational approximation, a third of the cost of libm's); no iteration.
 //! See `docs/model.md`, "Stroke-driven gear".
 
 use std::f64::consts::PI;
 
+use crate::atan::atan2_first_quadrant;
 use crate::geometry::Geometry;
 use crate::params::{bound, num, positive_finite, ForceLaw, ParamError, Params};
 
@@ -287,8 +289,8 @@ impl StrokeGear {
         let height0 = (law.d0 * law.d0 + law.den * s2_0).sqrt();
         let (s0, c0) = (s2_0.sqrt(), c2_0.sqrt());
         let (bp, bm) = (b + a / 2.0, b - a / 2.0);
-        let alpha0 = s0.atan2(c0);
-        let theta3_0 = (bm * s0).atan2(bp * c0);
+        let alpha0 = atan2_first_quadrant(s0, c0);
+        let theta3_0 = atan2_first_quadrant(bm * s0, bp * c0);
         let mut gear = StrokeGear {
             params,
             law,
@@ -539,8 +541,8 @@ impl StrokeGear {
                 c_d * kappa_g * kappa_l * k.r * k.r,
             )
         };
-        let alpha = k.sin.atan2(k.cos);
-        let theta3 = (self.bm * k.sin).atan2(self.bp * k.cos);
+        let alpha = atan2_first_quadrant(k.sin, k.cos);
+        let theta3 = atan2_first_quadrant(self.bm * k.sin, self.bp * k.cos);
         StrokeOutputs {
             force,
             stiffness,
