@@ -330,12 +330,22 @@ impl StrokeGear {
                 bottomed: false,
             },
         };
+        // A guard: L0 < b + a/2 leaves some travel, unless rounding takes it.
+        if gear.travel <= 0.0 || gear.travel.is_nan() {
+            return Err(ParamError::new(
+                "L0",
+                format!(
+                    "L0 = {} m is too close to b + a/2 = {} m: the links lie flat unloaded, leaving no travel",
+                    num(params.l0),
+                    bound(bp)
+                ),
+            ));
+        }
         gear.end = gear.linkage_at(gear.travel);
         gear.find_capacity();
-        let sane = [gear.height0, gear.travel, gear.capacity(), gear.end.length]
+        let sane = [gear.height0, gear.capacity(), gear.end.length]
             .iter()
-            .all(|v| v.is_finite())
-            && gear.travel > 0.0;
+            .all(|v| v.is_finite());
         if sane {
             Ok(gear)
         } else {

@@ -580,6 +580,38 @@ fn partials_match_central_differences() {
 }
 
 #[test]
+fn partials_match_central_differences_on_random_gears() {
+    let mut rng = SplitMix64::new(42);
+    for _ in 0..150 {
+        let a = rng.uniform(0.05, 1.0);
+        let b = rng.uniform(a / 2.0 * 1.1, 4.0 * a);
+        // Away from the two ends of the L0 range, where alpha0 = 90 deg (alpha ~ sqrt(x)) or
+        // the travel vanishes.
+        let (lo, hi) = (b - a / 2.0, b + a / 2.0);
+        let l0 = rng.uniform(lo + 0.05 * a, hi - 0.05 * a);
+        let law = if rng.chance(0.5) {
+            ForceLaw::Exact
+        } else {
+            ForceLaw::Paper
+        };
+        let gear = StrokeGear::new(StrokeParams {
+            a,
+            b,
+            l0,
+            k_s: 10f64.powf(rng.uniform(3.0, 6.0)),
+            c_d: rng.uniform(1.0, 5000.0),
+            k_stop: 1e7,
+            law,
+        })
+        .unwrap();
+        for _ in 0..5 {
+            let x = rng.uniform(0.02, 0.95) * gear.travel();
+            check_partials(&gear, x, rng.uniform(0.0, 3.0));
+        }
+    }
+}
+
+#[test]
 fn partials_at_the_end_of_travel() {
     // b = 1.5a: every derivative stays finite at the flat links, and agrees with a backward
     // difference (the linkage side).
@@ -689,6 +721,22 @@ fn invalid_parameters_name_the_parameter() {
     assert_eq!(e.parameter, "L0");
     assert!(e.message.contains("no travel"), "{}", e.message);
     assert_eq!(with(|p| p.l0 = 0.05).parameter, "L0");
+    // An ulp below b + a/2 the travel is tiny (about 10 nm), and still computes.
+    let tiny = StrokeGear::new(StrokeParams {
+        l0: 0.4 - 5e-17,
+        ..StrokeParams::NOMINAL
+    })
+    .unwrap();
+    assert!(
+        tiny.travel() > 0.0 && tiny.travel() < 1e-7,
+        "{}",
+        tiny.travel()
+    );
+    for x in [0.5, 1.0, 2.0].map(|f| f * tiny.travel()) {
+        let out = tiny.evaluate(x, 0.1);
+        assert!(out.force.is_finite() && out.stiffness.is_finite() && out.alpha.is_finite());
+        assert!(tiny.partials(x, 0.1).force.stroke.is_finite());
+    }
     assert_eq!(with(|p| p.c_d = -1.0).parameter, "c_d");
     assert_eq!(with(|p| p.c_d = f64::NAN).parameter, "c_d");
     assert_eq!(with(|p| p.k_stop = 0.0).parameter, "k_stop");
