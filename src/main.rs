@@ -6,6 +6,11 @@
 //! reads total loads W (N), one per line, from standard input and prints
 //! the model core's cold-solved equilibrium for each as CSV: the reference
 //! the Python tests compare the FMU against.
+//!
+//! `fourbar-landing-gear cross-check [--out DIR] [FMU]` writes the FMI Cross-Check packages of
+//! the FMU (see `cross_check.rs`; `scripts/cross-check` runs it).
+mod cross_check;
+
 use fourbar_landing_gear::host::{self, Fmu};
 use landing_gear_model::{ForceLaw, Gear, Params};
 use std::io::BufRead;
@@ -29,9 +34,10 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("reference") => reference(&args[1..]),
+        Some("cross-check") => cross_check::run(&args[1..]),
         None => main_job(Path::new(fourbar_landing_gear::FMU_PATH)),
         Some(path) if !path.starts_with('-') => main_job(Path::new(path)),
-        Some(other) => Err(format!("unknown argument {other}; usage: fourbar-landing-gear [FMU] | reference [--a A] [--b B] [--L0 L0] [--k_s K] [--forceLaw N]")),
+        Some(other) => Err(format!("unknown argument {other}; usage: fourbar-landing-gear [FMU] | reference [--a A] [--b B] [--L0 L0] [--k_s K] [--forceLaw N] | cross-check [--out DIR] [FMU]")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
