@@ -8,6 +8,8 @@ vendor's submission, with fmpy's own functions:
   `fmpy.cross_check.validate_result` finds the result within the reference's
   band; beyond that loose band, the result equals `_ref.csv` to 1e-9 at the
   reference's time points;
+- the FMU Compliance Checker (rule 9.1.2) runs each folder with its `_in.csv`
+  without an error, and its result agrees with the reference too;
 - controls: the same checks reject a perturbed reference, a late result and
   malformed files.
 
@@ -16,9 +18,12 @@ these tests compare the packaged FMU against it. The packages are written into
 a temporary folder by the release binary.
 """
 
+import os
+import re
 import shutil
 import subprocess
 import tomllib
+from pathlib import Path
 
 import fmpy
 import numpy as np
@@ -275,3 +280,41 @@ def test_validate_test_fmu_rejects_malformed_files(packages, tmp_path):
     problems = validate_test_fmu(str(folder))
     assert len(problems) == 2, problems
     assert "Missing element 'RelTol'" in problems[0] and "Variable 'stifness' does not exist" in problems[1]
+
+
+def fmu_check():
+    """The FMU Compliance Checker: $FMUCHECK, or fmuCheck.linux64 on PATH
+    (.ci/run points FMUCHECK at ../shared/tools/). Absent: skipped, or failed
+    when CI=true."""
+    path = os.environ.get("FMUCHECK") or shutil.which("fmuCheck.linux64") or shutil.which("fmuCheck")
+    if path and Path(path).is_file():
+        return path
+    reason = "the FMU Compliance Checker is not found: set FMUCHECK or put fmuCheck.linux64 on PATH"
+    if os.environ.get("CI") == "true":
+        pytest.fail(reason, pytrace=False)
+    pytest.skip(reason)
+
+
+@pytest.mark.parametrize("interface", INTERFACES)
+def test_fmu_compliance_checker_runs_each_folder_with_its_input(packages, interface, tmp_path):
+    """Rule 9.1.2 of the cross-check: every submitted FMU goes through the FMU
+    Compliance Checker with its _in.csv, without an error. Its result agrees
+    with the reference like fmpy's."""
+    folder = packages.folder(interface)
+    opt, _, ref = read_folder(folder)
+    out, log = tmp_path / "out.csv", tmp_path / "log.txt"
+    # fmuCheck takes the step (-h) and the stop time (-s); it starts at the DefaultExperiment's start.
+    args = [fmu_check(), "-k", interface, "-h", repr(opt["StepSize"]), "-s", repr(opt["StopTime"])]
+    args += ["-i", str(folder / f"{MODEL}_in.csv"), "-o", str(out), "-e", str(log), str(folder / f"{MODEL}.fmu")]
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=120)
+    text = log.read_text()
+    assert proc.returncode == 0, f"{' '.join(args)}: exit {proc.returncode}\n{text[-2000:]}"
+    assert re.search(r"Checker reported:\s+\d+ Warning\(s\)\s+0 Error\(s\)", text), text[-2000:]
+    result = read_csv(out)
+    assert validate_result(result, ref, opt["StartTime"], opt["StopTime"]) is None
+    # fmuCheck adds up its steps (t = 0.38000000000000017 for 0.38): the rows, not the times, pair up.
+    assert len(result) == len(ref) and np.allclose(result["time"], ref["time"], rtol=0, atol=1e-12)
+    if interface == "me":
+        assert_equal_to_reference(result, ref, "fmuCheck ME")
+    else:  # like fmpy, it holds the input over each step
+        assert_equal_to_reference(result[1:], ref[:-1], "fmuCheck CS, one step late")
