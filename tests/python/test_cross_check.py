@@ -33,7 +33,7 @@ from fmpy.cross_check.validate_vendor_repo import validate_repo, validate_test_f
 from fmpy.fmi2 import FMU2Slave
 from fmpy.util import read_csv, read_ref_opt_file
 
-from conftest import FMU_PATH, REPO, RTOL
+from conftest import REPO, RTOL
 
 # fmpy's validate_result imports scipy.ndimage.filters, a namespace that SciPy deprecates.
 pytestmark = pytest.mark.filterwarnings("ignore:Please import .* from the `scipy.ndimage` namespace")
@@ -68,9 +68,12 @@ class Packages:
 def packages(request, reference_bin, tmp_path_factory):
     """Runs the cross-check command on the host FMU and, when it has been built
     (scripts/dist), on the all-platform FMU."""
-    fmu = FMU_PATH if request.param == "target/fmu" else DIST_FMU
-    if not fmu.is_file():
-        pytest.skip(f"{fmu.relative_to(REPO)} is not built (run scripts/dist)")
+    if request.param == "target/fmu":
+        fmu = Path(request.getfixturevalue("fmu_path"))  # fails when the FMU is not built
+    elif DIST_FMU.is_file():
+        fmu = DIST_FMU
+    else:
+        pytest.skip(f"{DIST_FMU.relative_to(REPO)} is not built (run scripts/dist)")
     root = tmp_path_factory.mktemp("cross-check")
     proc = subprocess.run(
         [reference_bin, "cross-check", "--out", str(root), str(fmu)], capture_output=True, text=True, timeout=120
@@ -298,8 +301,9 @@ def fmu_check():
 @pytest.mark.parametrize("interface", INTERFACES)
 def test_fmu_compliance_checker_runs_each_folder_with_its_input(packages, interface, tmp_path):
     """Rule 9.1.2 of the cross-check: every submitted FMU goes through the FMU
-    Compliance Checker with its _in.csv, without an error. Its result agrees
-    with the reference like fmpy's."""
+    Compliance Checker with its _in.csv, without an error (and, through the
+    overload, without a warning). Its result agrees with the reference like
+    fmpy's."""
     folder = packages.folder(interface)
     opt, _, ref = read_folder(folder)
     out, log = tmp_path / "out.csv", tmp_path / "log.txt"
@@ -310,6 +314,8 @@ def test_fmu_compliance_checker_runs_each_folder_with_its_input(packages, interf
     text = log.read_text()
     assert proc.returncode == 0, f"{' '.join(args)}: exit {proc.returncode}\n{text[-2000:]}"
     assert re.search(r"Checker reported:\s+\d+ Warning\(s\)\s+0 Error\(s\)", text), text[-2000:]
+    # By default an overload is not a warning (overloaded is the signal): the FMU reports none.
+    assert re.search(r"FMU reported:\s+0 warning\(s\) and error\(s\)", text), text[-2000:]
     result = read_csv(out)
     assert validate_result(result, ref, opt["StartTime"], opt["StopTime"]) is None
     # fmuCheck adds up its steps (t = 0.38000000000000017 for 0.38): the rows, not the times, pair up.
