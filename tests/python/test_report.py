@@ -1,9 +1,11 @@
-"""The report (scripts/report.py): the paper's tables and figures computed by
-driving the packaged FMU through fmpy, checked against the printed values and
-the closed forms of physics.md."""
+"""The report (scripts/report.py and its package scripts/fourbar_report): the
+paper's tables and figures computed by driving the packaged FMU through fmpy,
+checked against the printed values, the closed forms of docs/model.md and the
+claims its prose makes."""
 
 import importlib.util
 import math
+import sys
 import time
 
 import numpy as np
@@ -11,12 +13,16 @@ import pytest
 
 from conftest import REPO
 
+sys.path.insert(0, str(REPO / "scripts"))
+from fourbar_report import figures, geometry, markdown, tables  # noqa: E402
+from fourbar_report.fmu import Session, Unreachable  # noqa: E402
+
 SCALES = (0.5, 0.75, 1.0, 1.25, 1.5)
 REL = 1e-9
 
 
 def _load_report():
-    spec = importlib.util.spec_from_file_location("fourbar_report", REPO / "scripts" / "report.py")
+    spec = importlib.util.spec_from_file_location("fourbar_report_main", REPO / "scripts" / "report.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -40,8 +46,8 @@ def run(report, fmu_path, fmu_log, tmp_path_factory):
 
 
 @pytest.fixture
-def session(report, fmu_path, fmu_log):
-    with report.Session(fmu_path) as s:
+def session(fmu_path, fmu_log):
+    with Session(fmu_path) as s:
         yield s
     fmu_log.reinstall()
 
@@ -54,35 +60,59 @@ def _half_unit(text):
 # files
 
 
-def test_every_figure_written_with_one_progress_line(run, report):
-    figures = run["docs"] / "figures"
-    for name in report.FIGURES:
-        path = figures / name
+def test_every_figure_written_with_one_progress_line(run):
+    written = run["docs"] / "figures"
+    for name in figures.FIGURES:
+        path = written / name
         assert path.is_file(), f"{name} not written"
         data = path.read_bytes()
         assert data.startswith(b"\x89PNG\r\n\x1a\n"), f"{name} is not a PNG"
         assert len(data) > 20_000, f"{name} is only {len(data)} bytes"
-    for name in report.FIGURES:
+    for name in figures.FIGURES + (figures.FMU_FIGURE,):
         assert sum(name in line for line in run["lines"]) == 1, f"progress lines for {name}: {run['lines']}"
     assert run["elapsed"] < 45, f"report took {run['elapsed']:.1f} s"
 
 
-def test_validation_md_embeds_figures_with_relative_links(run, report):
+def test_validation_md_embeds_figures_with_relative_links(run):
     text = (run["docs"] / "validation.md").read_text()
-    for name in report.FIGURES:
+    for name in figures.FIGURES:
         assert f"](figures/{name})" in text, f"validation.md does not embed {name}"
     for needle in ("Table 3", "Table 4", "3425.8", "569.72", "0.314", "141.6586", "112.5178"):
         assert needle in text, f"validation.md lacks {needle!r}"
     assert str(REPO) not in text, "validation.md contains an absolute path of this machine"
+    # it stands alone: no design documents outside the repository, no issue's wording
+    for needle in ("physics.md", "the issue"):
+        assert needle not in text.lower(), f"validation.md cites {needle!r}"
+
+
+def test_fmu_figure_is_readable_and_small(run):
+    """The FMU's documentation figure: the packaged .fmu must stay below
+    300 kB and the binary takes most of that."""
+    from PIL import Image
+
+    path = run["docs"] / "figures" / figures.FMU_FIGURE
+    assert path.stat().st_size <= 40_000, f"{path.name} is {path.stat().st_size} bytes"
+    with Image.open(path) as im:
+        assert im.size[0] >= 750, im.size
+    # 9 pt legend text at the saved resolution
+    assert 9 / 72 * figures.FMU_FIGURE_DPI >= 11
+
+
+def test_template_fields_and_values_must_match():
+    assert markdown.fill("W = {w40:.1f} N", {"w40": 392.4}) == "W = 392.4 N"
+    with pytest.raises(KeyError, match="no_such_number"):
+        markdown.fill("{w40:.1f} and {no_such_number}", {"w40": 392.4})
+    with pytest.raises(KeyError, match="left_over"):
+        markdown.fill("{w40:.1f}", {"w40": 392.4, "left_over": 1.0})
 
 
 # --------------------------------------------------------------------------
 # Table 4
 
 
-def test_table4_within_printed_rounding(run, report):
+def test_table4_within_printed_rounding(run):
     for i, row in run["r"]["table4"].items():
-        xm, dx = report.PRINTED_TABLE4[i]
+        xm, dx = tables.PRINTED_TABLE4[i]
         assert abs(row["xm_max"] - float(xm)) <= _half_unit(xm), (i, row["xm_max"], xm)
         assert abs(row["deflection"] - float(dx)) <= _half_unit(dx), (i, row["deflection"], dx)
 
@@ -101,11 +131,11 @@ def test_table4_matches_closed_form(run):
         assert row["height120_law1"] == pytest.approx(row["xm_max"], rel=REL), f"model {i}"
 
 
-def test_beyond_snap_through_is_unreachable(session, report):
+def test_beyond_snap_through_is_unreachable(session):
     for law in (1, 2):
         gear = session.gear(law=law)
         for beta in (150.0, 160.0, 110.0):
-            with pytest.raises(report.Unreachable):
+            with pytest.raises(Unreachable):
                 gear.at_beta(math.radians(beta))
     # Probing the peak loads W = capacity, which the FMU flags as the limit (a
     # warning); nothing else may be logged.
@@ -151,21 +181,22 @@ def test_table3_laws_differ_by_two(run):
         assert t3[(1, i)]["intercept"] == pytest.approx(2 * t3[(2, i)]["intercept"], rel=REL)
 
 
-def test_table3_fit_matches_closed_form(run, report):
-    """The FMU fit against the same fit of physics.md's closed forms."""
+def test_table3_fit_matches_closed_form(run):
+    """The FMU fit against the same fit of docs/model.md's closed forms."""
     p = report_params()
     for law in (1, 2):
-        al = [math.pi - math.radians(b) for b in report.FIT_BETAS_DEG]
-        x = [report.x_m(al[0], p["a"], p["b"]) - report.x_m(a, p["a"], p["b"]) for a in al]
-        W = [report.load_closed_form(a, p["a"], p["b"], p["L0"], p["k_s"], law) for a in al]
+        al = [math.pi - math.radians(b) for b in tables.FIT_BETAS_DEG]
+        x = [geometry.x_m(al[0], p["a"], p["b"]) - geometry.x_m(a, p["a"], p["b"]) for a in al]
+        W = [geometry.load_closed_form(a, p["a"], p["b"], p["L0"], p["k_s"], law) for a in al]
         slope, intercept = np.polyfit(x, W, 1)
         row = run["r"]["table3"][(law, 3)]
         assert row["slope"] == pytest.approx(slope, rel=1e-8)
         assert row["intercept"] == pytest.approx(intercept, rel=1e-8)
 
 
-def test_physics_md_reading_numbers(run):
-    slope, intercept = run["r"]["physics_md"]
+def test_full_range_fit_numbers(run):
+    """The fit over the whole printed 120-150 deg range (geometric past the peak)."""
+    slope, intercept = run["r"]["full_range_fit"]
     assert slope == pytest.approx(3643, abs=0.5)
     assert intercept == pytest.approx(1171, abs=0.5)
 
@@ -199,6 +230,44 @@ def test_joints_agree_with_fmu_outputs(run):
     assert {"|DB| - springLength", "|EF| - height", "E_y - F_y - height", "theta3 - eq. 5"} <= set(kin)
     bad = {k: v for k, v in kin.items() if not v < 1e-12}
     assert not bad, bad
+
+
+def _deflection_closed_form(W, s, law=1):
+    """x at load W of Model s from docs/model.md's closed forms, by bisection
+    on alpha over the stable branch (independent of the FMU)."""
+    p = geometry.model_params(s)
+    a, b, L0, k_s = p["a"], p["b"], p["L0"], p["k_s"]
+    alpha0 = math.acos(math.sqrt((L0 ** 2 - (b - a / 2) ** 2) / (2 * a * b)))
+    lo, hi = alpha0, math.radians(38.0)  # W rises from 0 at alpha0; the peak is at 38.34 deg
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if geometry.load_closed_form(mid, a, b, L0, k_s, law) < W:
+            lo = mid
+        else:
+            hi = mid
+    return geometry.x_m(alpha0, a, b) - geometry.x_m(0.5 * (lo + hi), a, b)
+
+
+def test_figure3_caption_larger_models_deflect_less_at_40kg(run):
+    m40 = run["r"]["models_40kg"]
+    for law in (1, 2):
+        x = [m40[(law, i)]["deflection"] for i in range(1, 6)]
+        assert all(x1 > x2 for x1, x2 in zip(x, x[1:])), (law, x)
+        k0 = [m40[(law, i)]["k_t0"] for i in range(1, 6)]
+        np.testing.assert_allclose(k0, k0[2], rtol=REL, atol=0)
+    for i, s in ((1, 0.5), (3, 1.0), (5, 1.5)):
+        assert m40[(1, i)]["deflection"] == pytest.approx(_deflection_closed_form(392.4, s), rel=1e-9)
+    assert m40[(1, 3)]["deflection"] * 1e3 == pytest.approx(6.973, abs=5e-4)  # docs/model.md
+
+
+def test_figure5_caption_stiff_at_the_working_point(run):
+    for law in (1, 2):
+        soft = run["r"]["softening"][law]
+        assert soft["k_t40"] / soft["k_t0"] > 0.8, soft
+        assert soft["half_stiffness"] == pytest.approx(0.5 * soft["k_t0"], rel=1e-6)
+        assert 0.5 < soft["half_load"] / soft["capacity"] < 0.6, soft
+    soft = run["r"]["softening"][1]
+    assert soft["k_t40"] == pytest.approx(53.4e3, rel=1e-3) and soft["k_t0"] == pytest.approx(59.26e3, rel=1e-3)
 
 
 def test_ks_scaling_and_fixed_l0_models(run):
