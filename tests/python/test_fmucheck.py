@@ -81,13 +81,15 @@ def read_output(path):
 def test_fmucheck_through_two_overloads(kind, fmucheck, tmp_path, fmu_path, reference):
     proc, log = run_fmucheck(fmucheck, tmp_path, fmu_path, kind)
     assert proc.returncode == 0, f"fmuCheck exit code {proc.returncode}: {proc.stderr}\n{log[-3000:]}"
-    fmu_reported, checker_warnings, checker_errors = summary(log)
-    failures = [line for line in log.splitlines() if re.search(r"FMU status:(Error|Fatal|Discard)|\[(ERROR|FATAL)\]", line)]
-    assert checker_errors == 0 and failures == [], f"fmuCheck -k {kind}: {checker_errors} errors:\n" + "\n".join(failures)
+    fmu_reported, _, checker_errors = summary(log)
+    failures = [line for line in log.splitlines()
+                if re.search(r"FMU status:(Error|Fatal|Discard)|\[(ERROR|FATAL)\]", line)]
+    assert checker_errors == 0 and failures == [], (
+        f"fmuCheck -k {kind}: {checker_errors} errors:\n" + "\n".join(failures))
     assert fmu_reported == 0, (
         f"fmuCheck -k {kind}: the FMU reported {fmu_reported} warning(s) and error(s); an overload "
         f"warns only with warnOnOverload = true:\n" + "\n".join(m[3] for m in fmu_messages(log)))
-    assert f"Simulation finished successfully at time 1" in log, log[-3000:]
+    assert "Simulation finished successfully at time 1" in log, log[-3000:]
 
     # The outputs, row by row, are the reference's for the W of that row.
     out = read_output(tmp_path / "output.csv")

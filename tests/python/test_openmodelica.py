@@ -14,7 +14,9 @@ are read in Lua with oms_getReal and printed with %.17g, every digit of a
 double: the result file keeps only 12 significant digits, too few for 1e-12.
 
 OMSimulator is found through OMSIMULATOR or PATH (fmi_tools.py); without it
-these tests skip, or fail under CI=true.
+these tests skip, or fail under CI=true. It needs nothing beside its binary
+for FMUs: the schema/ folder next to it (looked up from the binary's real
+path, so a symbolic link on PATH works too) serves only to validate SSP files.
 """
 
 import csv
@@ -414,17 +416,41 @@ def test_one_log_message_per_overload_episode_model_exchange(schedule_name, fmu_
 
 
 def test_warn_on_overload_stops_an_omsimulator_co_simulation(omsimulator, tmp_path, fmu_path, model_description):
+    """fmi2DoStep returns fmi2Warning, so OMSimulator's oms_stepUntil fails
+    (3, oms_status_error) at the first overloaded step. Its clock stays
+    there: each later oms_stepUntil makes one more step and fails again,
+    as long as the overload lasts; once the load is gone it runs on."""
     schedule = SCHEDULES["overload and back"]
     variables = compared_variables(model_description)
     run = oms_run(omsimulator, tmp_path, fmu_path, "cs", schedule, variables, {"warnOnOverload": True})
-    failed = run.failed_calls()
-    # Before the overload, everything is fine; the first stepUntil into it fails.
-    first_failure = next((i for i, (_, s) in enumerate(run.statuses) if s != 0), None)
-    assert first_failure is not None, f"no call failed with warnOnOverload = true\n{run.describe()}"
-    assert run.statuses[first_failure][0] == "stepUntil(0.4)", f"failed calls: {failed}\n{run.describe()}"
-    complaints = "\n".join(run.complaints())
-    assert re.search(r"warning: \[fmi2Warning\] gear/logStatusWarning: fmi2DoStep: overloaded", complaints), complaints
-    assert 'fmi2_doStep failed for FMU "m.root.gear"' in complaints, complaints
+    assert run.returncode == 0, run.describe()
+    overloaded_calls = ["stepUntil(0.4)", "stepUntil(0.5)", "stepUntil(0.6)"]  # the load is on from 0.3 to 0.6
+    assert run.failed_calls() == [(call, 3) for call in overloaded_calls], run.describe()
+    complaints = run.complaints()
+    warnings = [c for c in complaints
+                if re.match(r"warning: \[fmi2Warning\] gear/logStatusWarning: fmi2DoStep: overloaded: W = ", c)]
+    errors = [c for c in complaints if c.startswith('error:   [stepUntil] fmi2_doStep failed for FMU "m.root.gear"')]
+    assert len(warnings) == len(errors) == len(overloaded_calls), "\n".join(complaints)
+    assert len(complaints) == len(warnings) + len(errors), "\n".join(complaints)
+    assert run.values[(0.4, "overloaded")] == 1 and run.values[(0.7, "overloaded")] == 0, run.describe()
+
+
+def test_warn_on_overload_in_an_omsimulator_model_exchange(omsimulator, tmp_path, fmu_path, model_description,
+                                                           reference):
+    """In Model Exchange the warning comes from fmi2NewDiscreteStates at the
+    event where the overload starts: OMSimulator logs it as an error of its
+    event iteration, but goes on (every oms_* call returns 0), and the
+    values are right."""
+    schedule = SCHEDULES["overload and back"]
+    variables = compared_variables(model_description)
+    run = oms_run(omsimulator, tmp_path, fmu_path, "me", schedule, variables, {"warnOnOverload": True})
+    assert run.returncode == 0 and run.failed_calls() == [], run.describe()
+    complaints = run.complaints()
+    assert len(complaints) == 2, "\n".join(complaints)
+    assert re.match(r"warning: \[fmi2Warning\] gear/logStatusWarning: fmi2NewDiscreteStates: overloaded: W = ",
+                    complaints[0]), complaints
+    assert complaints[1].startswith("error:   [doEventIteration] fmi2_import_new_discrete_states failed"), complaints
+    reference_check(run.values, schedule, reference, "OMSimulator me, warnOnOverload = true")
 
 
 # --------------------------------------------------------------------------
