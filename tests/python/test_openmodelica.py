@@ -375,8 +375,8 @@ def assert_fmi2ok_in_declared_categories(messages, model_description, shown):
 @pytest.mark.parametrize("schedule_name", list(SCHEDULES))
 def test_one_log_message_per_overload_episode_co_simulation(schedule_name, model_description, unzipped, fmu_log):
     """The FMU's log through an overload, in the call sequence of
-    OMSimulator's co-simulation (OMSimulator itself shows no fmi2OK message:
-    its release builds drop them). One message when the episode starts, at
+    OMSimulator's co-simulation (OMSimulator itself passes on only an FMU's
+    warnings and errors, not its fmi2OK messages). One message when the episode starts, at
     most one when it ends, never one per step, and all of status fmi2OK."""
     schedule = SCHEDULES[schedule_name]
     _, messages = fmpy_co_simulation(unzipped, model_description, fmu_log, schedule,
