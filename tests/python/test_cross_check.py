@@ -314,8 +314,9 @@ def test_fmu_compliance_checker_runs_each_folder_with_its_input(packages, interf
     text = log.read_text()
     assert proc.returncode == 0, f"{' '.join(args)}: exit {proc.returncode}\n{text[-2000:]}"
     assert re.search(r"Checker reported:\s+\d+ Warning\(s\)\s+0 Error\(s\)", text), text[-2000:]
-    # By default an overload is not a warning (overloaded is the signal): the FMU reports none.
-    assert re.search(r"FMU reported:\s+0 warning\(s\) and error\(s\)", text), text[-2000:]
+    # By default an overload returns no warning status (overloaded is the signal): the FMU's
+    # one warning is its message where the overload begins.
+    assert re.search(r"FMU reported:\s+1 warning\(s\) and error\(s\)", text), text[-2000:]
     result = read_csv(out)
     assert validate_result(result, ref, opt["StartTime"], opt["StopTime"]) is None
     # fmuCheck adds up its steps (t = 0.38000000000000017 for 0.38): the rows, not the times, pair up.

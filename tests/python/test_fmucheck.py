@@ -3,11 +3,12 @@
 input file whose load ramps past the capacity, back, and on to a pull beyond
 full extension: two overload episodes.
 
-It must report 0 errors, and, since an overload is no warning by default,
-the FMU must report neither warnings nor errors. The checker's log (-e, at
-log level 5, which also switches the FMU's logging on) shows every FMU
-message between the checker's time stamps: one message when an episode
-starts, at most one when it ends. The output file is checked against the
+It must report 0 errors. An overload returns no warning status by default:
+the FMU's only warnings are its one message where each episode starts
+(logged as a warning under logEvents, so hosts that show only warnings show
+it). The checker's log (-e, at log level 5, which also switches the FMU's
+logging on) shows every FMU message between the checker's time stamps: one
+message when an episode starts, at most one when it ends. The output file is checked against the
 reference binary.
 
 fmuCheck is found through FMUCHECK or PATH (fmi_tools.py); without it these
@@ -86,9 +87,10 @@ def test_fmucheck_through_two_overloads(kind, fmucheck, tmp_path, fmu_path, refe
                 if re.search(r"FMU status:(Error|Fatal|Discard)|\[(ERROR|FATAL)\]", line)]
     assert checker_errors == 0 and failures == [], (
         f"fmuCheck -k {kind}: {checker_errors} errors:\n" + "\n".join(failures))
-    assert fmu_reported == 0, (
-        f"fmuCheck -k {kind}: the FMU reported {fmu_reported} warning(s) and error(s); an overload "
-        f"warns only with warnOnOverload = true:\n" + "\n".join(m[3] for m in fmu_messages(log)))
+    begins = [m for m in fmu_messages(log) if "overload begins" in m[3]]
+    assert fmu_reported == len(begins) == 2, (
+        f"fmuCheck -k {kind}: the FMU reported {fmu_reported} warning(s) and error(s); expected only "
+        f"its message where each of the two overloads begins:\n" + "\n".join(m[3] for m in fmu_messages(log)))
     assert "Simulation finished successfully at time 1" in log, log[-3000:]
 
     # The outputs, row by row, are the reference's for the W of that row.
@@ -101,11 +103,12 @@ def test_fmucheck_through_two_overloads(kind, fmucheck, tmp_path, fmu_path, refe
     flags = expected["overloaded"].astype(bool)
     assert flags.any() and not flags[-1 - round(0.3 / STEP)], "test data: the input must overload and recover"
 
-    # One message at each episode's start, at most one at its end, all
-    # of status OK, and nothing in between (not one per step or call).
+    # One message at each episode's start (a warning), at most one at its end
+    # (OK), and nothing in between (not one per step or call).
     messages = fmu_messages(log)
     shown = "\n".join(f"  t = {t:g}: [{c}] {s}: {m}" for (t, s, c, m) in messages)
-    assert all(s == "OK" for (_, s, _, _) in messages), f"FMU messages not of status OK:\n{shown}"
+    assert all(s == ("Warning" if "overload begins" in m else "OK") for (_, s, _, m) in messages), (
+        f"FMU messages of an unexpected status:\n{shown}")
     changes = np.nonzero(np.diff(flags.astype(int)))[0] + 1  # rows where overloaded flips
     starts = [out["time"][i] for i in changes if flags[i]]
     ends = [out["time"][i] for i in changes if not flags[i]]

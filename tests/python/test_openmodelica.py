@@ -48,7 +48,9 @@ SCHEDULES = {
     "overloaded from initialization": ((0.0, OVERLOAD), (0.3, 0.0)),
 }
 
-FMI2_OK = 0
+FMI2_OK, FMI2_WARNING = 0, 1
+# The FMU's one message where an overload episode begins, as OMSimulator shows it.
+EPISODE_START = re.compile(r"warning: \[fmi2Warning\] \w+/logEvents: fmi2\w+: t = [0-9.e+-]+ s: overload begins: ")
 RELATIVE = 1e-12  # agreement asked of OMSimulator and fmpy
 
 
@@ -170,8 +172,15 @@ class OmsRun:
                 self.values[(round(float(t), 10), name)] = float(value)
 
     def complaints(self):
-        """OMSimulator's warning and error lines (its own and the FMU's)."""
-        return [line for line in self.log.splitlines() if re.match(r"(warning|error):", line)]
+        """OMSimulator's warning and error lines (its own and the FMU's), but
+        for the FMU's news that an overload begins (see `episode_starts`)."""
+        return [line for line in self.log.splitlines()
+                if re.match(r"(warning|error):", line) and not EPISODE_START.match(line)]
+
+    def episode_starts(self):
+        """The FMU's one message where an overload begins: logged as a warning
+        (category logEvents), so OMSimulator shows it; the call returns fmi2OK."""
+        return [line for line in self.log.splitlines() if EPISODE_START.match(line)]
 
     def failed_calls(self):
         return [(what, status) for (what, status) in self.statuses if status != 0]
@@ -194,10 +203,12 @@ def oms_run(omsimulator, tmp_path, fmu_path, system, schedule, variables, parame
     return OmsRun(omsimulator, tmp_path, lua_script(system, schedule, variables, parameters), fmu_path)
 
 
-def assert_clean(run):
+def assert_clean(run, episodes=1):
     assert run.returncode == 0, run.describe()
     assert run.failed_calls() == [], f"OMSimulator calls failed: {run.failed_calls()}\n{run.describe()}"
     assert run.complaints() == [], f"OMSimulator logged warnings or errors:\n{run.describe()}"
+    assert len(run.episode_starts()) == episodes, (
+        f"expected the FMU's overload-begins message {episodes} time(s):\n{run.describe()}")
 
 
 # --------------------------------------------------------------------------
@@ -367,7 +378,10 @@ def test_omsimulator_runs_through_an_overload(
 
 
 def assert_fmi2ok_in_declared_categories(messages, model_description, shown):
-    assert all(status == FMI2_OK for (status, _, _) in messages), f"messages other than fmi2OK:\n{shown}"
+    """fmi2OK messages, but for where an overload begins: that one is logged as
+    a warning (category logEvents) so that hosts which show only warnings show it."""
+    assert all(status == FMI2_OK or (status == FMI2_WARNING and c == "logEvents" and "overload begins" in m)
+               for (status, c, m) in messages), f"messages other than fmi2OK:\n{shown}"
     declared = {c.name for c in model_description.logCategories}
     assert all(c in declared for (_, c, _) in messages), f"undeclared log categories:\n{shown}"
 
@@ -376,8 +390,9 @@ def assert_fmi2ok_in_declared_categories(messages, model_description, shown):
 def test_one_log_message_per_overload_episode_co_simulation(schedule_name, model_description, unzipped, fmu_log):
     """The FMU's log through an overload, in the call sequence of
     OMSimulator's co-simulation (OMSimulator itself passes on only an FMU's
-    warnings and errors, not its fmi2OK messages). One message when the episode starts, at
-    most one when it ends, never one per step, and all of status fmi2OK."""
+    warnings and errors, not its fmi2OK messages). One message when the episode starts
+    (logged as a warning, so OMSimulator shows it), at most one when it ends (fmi2OK),
+    never one per step; every call returns fmi2OK."""
     schedule = SCHEDULES[schedule_name]
     _, messages = fmpy_co_simulation(unzipped, model_description, fmu_log, schedule,
                                      compared_variables(model_description))
@@ -487,7 +502,8 @@ def test_readme_lua_example(system, omsimulator, tmp_path, fmu_path):
                           stderr=subprocess.STDOUT, text=True, timeout=120)
     log = proc.stdout
     assert proc.returncode == 0, log
-    assert [line for line in log.splitlines() if re.match(r"(warning|error):", line)] == [], log
+    complaints = [line for line in log.splitlines() if re.match(r"(warning|error):", line)]
+    assert len(complaints) == 1 and EPISODE_START.match(complaints[0]), log
     printed = [line for line in log.splitlines() if line.startswith("until ")]
     assert printed == shown, f"the README shows\n{chr(10).join(shown)}\nbut OMSimulator printed\n{log}"
     result = tmp_path / "target" / "omsimulator" / "overload.csv"
