@@ -11,6 +11,9 @@ use std::process::Command;
 pub struct Callgrind {
     pub instructions_per_step: f64,
     pub allocations_per_step: f64,
+    /// Calls to the allocator in the extra steps of the longer run, and how many steps those are.
+    pub allocations: u64,
+    pub steps: usize,
     /// Inclusive instructions per step of each of the three calls.
     pub per_call: Vec<(String, f64)>,
 }
@@ -167,6 +170,8 @@ pub fn callgrind(
     Ok(Callgrind {
         instructions_per_step: (b.instructions as f64 - a.instructions as f64) / dn,
         allocations_per_step: (b.allocations as f64 - a.allocations as f64) / dn,
+        allocations: b.allocations.saturating_sub(a.allocations),
+        steps: n2 - n1,
         per_call,
     })
 }

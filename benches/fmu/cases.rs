@@ -50,6 +50,8 @@ pub struct Targets {
     pub fmu_bytes: Option<u64>,
     /// Largest relative deviation of an output from the model core's reference.
     pub deviation: f64,
+    /// No heap allocation in any step of the measured sequences.
+    pub no_allocations: bool,
 }
 
 /// How the outputs of a step are checked against code run in this process.
@@ -93,6 +95,7 @@ pub const LOAD: StepBench = StepBench {
         initialization_us: Some(50.0),
         fmu_bytes: Some(300 * 1000),
         deviation: 1e-12,
+        no_allocations: true,
     },
     criterion: &[
         (
@@ -132,6 +135,9 @@ pub const STROKE: StepBench = StepBench {
         initialization_us: None,
         fmu_bytes: None,
         deviation: 1e-12,
+        // Not asked for: the sweep starts and ends episodes (past the peak, beyond the
+        // travel), each with a log message.
+        no_allocations: false,
     },
     criterion: &[],
 };

@@ -223,18 +223,20 @@ fn full_run(opts: &Options) -> Result<(), String> {
                 bench.file,
                 opts.fmu_dir.display()
             );
-            sections.push(Section::Missing(bench));
+            sections.push(Section {
+                bench,
+                measured: None,
+            });
             continue;
         }
-        sections.push(Section::Measured(measure(bench, &path, opts)?));
+        sections.push(Section {
+            bench,
+            measured: Some(measure(bench, &path, opts)?),
+        });
     }
 
     for s in &sections {
-        let file = match s {
-            Section::Measured(m) => m.bench.file,
-            Section::Missing(b) => b.file,
-        };
-        println!("{file}\n\n{}", report::section(s));
+        println!("{}\n\n{}", s.bench.file, report::section(s));
     }
     let machine = report::machine();
     println!("{machine}");

@@ -49,10 +49,10 @@ pub struct CounterCheck {
     pub callgrind: Option<Callgrind>,
 }
 
-/// One FMU's section: its figures, or why there are none.
-pub enum Section {
-    Measured(Measured),
-    Missing(&'static StepBench),
+/// One FMU's section: its figures, or none when its file is missing.
+pub struct Section {
+    pub bench: &'static StepBench,
+    pub measured: Option<Measured>,
 }
 
 fn yes(ok: bool) -> &'static str {
@@ -71,10 +71,24 @@ fn allocations(c: &Option<Callgrind>) -> String {
     c.as_ref()
         .map_or("n/a".into(), |c| match c.allocations_per_step {
             0.0 => "0".to_string(),
+            x if x >= 0.1 => format!("{x:.2}"),
             // A few allocations over thousands of steps must not round to a zero.
-            x if x < 0.005 => format!("{x:.1e}"),
-            x => format!("{x:.2}"),
+            x => format!("{x:.4} ({} in {} steps)", c.allocations, grouped(c.steps)),
         })
+}
+
+/// One markdown table row; an empty cell as `| |`.
+fn table_row(cells: impl IntoIterator<Item = String>) -> String {
+    let mut row = String::from("|");
+    for c in cells {
+        if c.is_empty() {
+            row.push_str(" |");
+        } else {
+            let _ = write!(row, " {c} |");
+        }
+    }
+    row.push('\n');
+    row
 }
 
 fn deviation(d: f64) -> String {
@@ -126,17 +140,7 @@ impl<'a> StepTable<'a> {
         let mut cells = vec![label.to_string()];
         cells.extend(self.figures.iter().map(cell));
         cells.extend([target.to_string(), verdict.to_string()]);
-        self.text.push('|');
-        for c in cells {
-            // An empty cell as `| |`.
-            match c.as_str() {
-                "" => self.text.push_str(" |"),
-                c => {
-                    let _ = write!(self.text, " {c} |");
-                }
-            }
-        }
-        self.text.push('\n');
+        self.text.push_str(&table_row(cells));
     }
 }
 
@@ -199,18 +203,23 @@ fn step_table(m: &Measured) -> String {
             "",
         );
     }
-    let all_allocations_zero = m
-        .sequences
-        .iter()
-        .map(|f| f.callgrind.as_ref().map(|c| c.allocations_per_step == 0.0))
-        .collect::<Option<Vec<bool>>>()
-        .map_or("not measured", |zero| yes(zero.iter().all(|&z| z)));
+    let (allocations_target, allocations_verdict) = if b.targets.no_allocations {
+        let verdict = m
+            .sequences
+            .iter()
+            .map(|f| f.callgrind.as_ref().map(|c| c.allocations_per_step == 0.0))
+            .collect::<Option<Vec<bool>>>()
+            .map_or("not measured", |zero| yes(zero.iter().all(|&z| z)));
+        ("0", verdict)
+    } else {
+        ("", "")
+    };
     let packaged_allocations = |t: &mut StepTable| {
         t.row(
             "heap allocations, packaged FMU (callgrind: calls to malloc & co.)",
             |f| allocations(&f.callgrind),
-            "0",
-            all_allocations_zero,
+            allocations_target,
+            allocations_verdict,
         )
     };
     let max_deviation = m
@@ -332,34 +341,37 @@ fn once_table(m: &Measured) -> String {
         .map_or((String::new(), ""), |max| {
             (format!("< {max}"), yes(init_us < max))
         });
-    let _ = writeln!(
-        t,
-        "| instantiate + initialization, median of {INSTANTIATIONS} (min), us | {init_us:.2} ({init_min_us:.2}) | {target} | {verdict} |"
-    );
+    t.push_str(&table_row([
+        format!("instantiate + initialization, median of {INSTANTIATIONS} (min), us"),
+        format!("{init_us:.2} ({init_min_us:.2})"),
+        target,
+        verdict.into(),
+    ]));
     let (target, verdict) = b.targets.fmu_bytes.map_or((String::new(), ""), |max| {
         (
             format!("< {} KB", max as f64 / 1000.0),
             yes(m.fmu_bytes < max),
         )
     });
-    let _ = writeln!(
-        t,
-        "| {}, bytes | {} ({:.1} KB) | {target} | {verdict} |",
-        b.file,
-        m.fmu_bytes,
-        m.fmu_bytes as f64 / 1000.0
-    );
-    let _ = writeln!(
-        t,
-        "| its shared object, uncompressed, bytes | {} | | |",
-        m.so_bytes
-    );
+    t.push_str(&table_row([
+        format!("{}, bytes", b.file),
+        format!("{} ({:.1} KB)", m.fmu_bytes, m.fmu_bytes as f64 / 1000.0),
+        target,
+        verdict.into(),
+    ]));
+    t.push_str(&table_row([
+        "its shared object, uncompressed, bytes".into(),
+        m.so_bytes.to_string(),
+        String::new(),
+        String::new(),
+    ]));
     for (id, what, median) in &m.criterion {
-        let _ = writeln!(
-            t,
-            "| criterion `{id}`: {what}, median ns | {} | | |",
-            median.map_or("not run".into(), f1)
-        );
+        t.push_str(&table_row([
+            format!("criterion `{id}`: {what}, median ns"),
+            median.map_or("not run".into(), f1),
+            String::new(),
+            String::new(),
+        ]));
     }
     t
 }
@@ -378,13 +390,13 @@ fn counter_check_text(c: &CounterCheck) -> String {
 
 /// One FMU's tables, as printed and as written into the page.
 pub fn section(s: &Section) -> String {
-    match s {
-        Section::Missing(b) => format!(
+    match &s.measured {
+        None => format!(
             "Not measured: `target/fmu/{}` was not there when this was written \
              (`cargo build --release` packages it).\n",
-            b.file
+            s.bench.file
         ),
-        Section::Measured(m) => {
+        Some(m) => {
             let mut text = format!("{}\n{}", step_table(m), once_table(m));
             if let Some(c) = &m.counter_check {
                 text.push('\n');
@@ -429,10 +441,7 @@ pub fn page(sections: &[Section], machine: &str) -> Result<String, String> {
         Ok(())
     };
     for s in sections {
-        let b = match s {
-            Section::Measured(m) => m.bench,
-            Section::Missing(b) => b,
-        };
+        let b = s.bench;
         set(format!("{}_step", b.key), b.step_text())?;
         set(
             format!("{}_results", b.key),
