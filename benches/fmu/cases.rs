@@ -139,7 +139,16 @@ pub const STROKE: StepBench = StepBench {
         // travel), each with a log message.
         no_allocations: false,
     },
-    criterion: &[],
+    criterion: &[
+        (
+            "stroke_evaluate",
+            "one closed-form evaluation (`StrokeGear::evaluate`)",
+        ),
+        (
+            "stroke_partials",
+            "all partial derivatives (`StrokeGear::partials`)",
+        ),
+    ],
 };
 
 /// Every FMU the benchmark knows, in the order of the page.
