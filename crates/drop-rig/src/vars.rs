@@ -1,0 +1,43 @@
+//! The variable table, generated from `modelDescription/DropTestRig.xml` by
+//! `build.rs`: adding a variable there adds a `Var` variant here, and the
+//! exhaustive matches in `model.rs` stop compiling until the model handles it.
+
+pub use fmi2::vars::{Causality, Start, VarInfo, VarType, Variability, Variable};
+
+include!(concat!(env!("OUT_DIR"), "/variables.rs"));
+
+/// The GUID of this FMU's interface (a hash of the variable table).
+pub const GUID: &str = <Var as Variable>::GUID;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn discriminants_index_the_table() {
+        for (i, v) in VARIABLES.iter().enumerate() {
+            assert_eq!(v.var as usize, i, "{}", v.name);
+            assert_eq!(v.var.info().name, v.name);
+            assert_eq!(Var::lookup(v.ty, v.vr), Some(v.var));
+        }
+        assert!(Var::lookup(VarType::Real, 9999).is_none());
+        assert!(Var::lookup(VarType::Integer, Var::Mass.info().vr).is_none());
+    }
+
+    #[test]
+    fn log_categories_are_the_layers() {
+        let mut declared = Var::LOG_CATEGORIES.to_vec();
+        let mut names = fmi2::logging::Category::names();
+        declared.sort();
+        names.sort();
+        assert_eq!(declared, names);
+    }
+
+    #[test]
+    fn two_continuous_states_and_no_event_indicators() {
+        let caps = Var::CAPABILITIES;
+        assert_eq!(caps.number_of_continuous_states, 2);
+        assert_eq!(caps.number_of_event_indicators, 0);
+        assert!(caps.provides_model_exchange && caps.can_interpolate_inputs);
+    }
+}

@@ -1,0 +1,130 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Source of DropTestRig.fmu's modelDescription.xml. crates/drop-rig generates its
+  variable table (value references, types, start values, capability flags) from
+  this file, and the packaging step replaces the guid placeholder with a hash of
+  the variable table, so the code and the XML cannot disagree.
+
+  The rig is the smallest airframe for the stroke-driven gear: a rigid mass that
+  moves vertically, the classic landing-gear drop test (no tyre). Connect
+  stroke -> gear.stroke, strokeRate -> gear.strokeRate and gear.force -> gearForce.
+  stroke and strokeRate depend on the states only (no direct feedthrough from
+  gearForce), so the loop through the gear is not an algebraic loop.
+-->
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="DropTestRig"
+  guid="{@GUID@}"
+  description="Drop-test rig: a rigid mass on the landing gear moving vertically, m dv/dt = gearForce - m g (1 - liftFactor), released at dropHeight with sinkSpeed"
+  author="fourbar-landing-gear developers"
+  version="0.1.0"
+  generationTool="fourbar-landing-gear packaging (build.rs)"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+
+  <!-- Two continuous states, z and v. In Co-Simulation the FMU integrates them
+       itself over each step, exactly for a gear force that is constant or linear
+       over the step (the input derivative of gearForce, when the master gives one). -->
+  <ModelExchange
+    modelIdentifier="DropTestRig"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="true"/>
+
+  <CoSimulation
+    modelIdentifier="DropTestRig"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="true"
+    maxOutputDerivativeOrder="1"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="true"/>
+
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="1"/>
+  </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logEvents" description="Events (the rig has none: it has no conditions and no event indicators)"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusError" description="Errors: invalid parameters or inputs, a step that overflows, illegal call sequences, bad arguments"/>
+    <Category name="logStatusFatal" description="Fatal errors: an internal failure (a caught panic); the instance is unusable"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logAll" description="Everything above"/>
+  </LogCategories>
+
+  <!-- A 40 kg drop at 2 m/s on the nominal gear reaches its largest stroke at
+       about 0.05 s and leaves the ground at about 0.1 s. The gear's 1e7 N/m stop
+       needs steps of about 1e-4 s or less. -->
+  <DefaultExperiment startTime="0" stopTime="0.3" stepSize="1e-4"/>
+
+  <ModelVariables>
+    <!-- 1 --><ScalarVariable name="mass" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="The rigid mass on the gear (must be positive)">
+      <Real unit="kg" start="40"/></ScalarVariable>
+    <!-- 2 --><ScalarVariable name="g" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration (must be positive)">
+      <Real unit="m/s2" start="9.81"/></ScalarVariable>
+    <!-- 3 --><ScalarVariable name="liftFactor" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Fraction lambda of the weight that the wing carries: gravity acts as g (1 - lambda)">
+      <Real unit="1" start="0"/></ScalarVariable>
+    <!-- 4 --><ScalarVariable name="sinkSpeed" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Downward speed at t = 0: v(0) = -sinkSpeed">
+      <Real unit="m/s" start="2"/></ScalarVariable>
+    <!-- 5 --><ScalarVariable name="dropHeight" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Height of the unloaded wheel's contact point above the ground at t = 0: z(0) = dropHeight (0: touchdown at t = 0; must not be negative)">
+      <Real unit="m" min="0" start="0"/></ScalarVariable>
+    <!-- 6 --><ScalarVariable name="gearForce" valueReference="6" causality="input" variability="continuous" description="Vertical force of the gear on the mass, up positive (the stroke-driven gear's output force)">
+      <Real unit="N" start="0"/></ScalarVariable>
+    <!-- 7 --><ScalarVariable name="z" valueReference="7" causality="local" variability="continuous" initial="calculated" description="Height of the unloaded wheel's contact point above the ground (negative: the gear is compressed)">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 8 --><ScalarVariable name="der(z)" valueReference="8" causality="local" variability="continuous" initial="calculated" description="dz/dt = v">
+      <Real unit="m/s" derivative="7"/></ScalarVariable>
+    <!-- 9 --><ScalarVariable name="v" valueReference="9" causality="local" variability="continuous" initial="calculated" description="Vertical velocity dz/dt, up positive">
+      <Real unit="m/s"/></ScalarVariable>
+    <!-- 10 --><ScalarVariable name="der(v)" valueReference="10" causality="local" variability="continuous" initial="calculated" description="dv/dt = gearForce / mass - g (1 - liftFactor)">
+      <Real unit="m/s2" derivative="9"/></ScalarVariable>
+    <!-- 11 --><ScalarVariable name="stroke" valueReference="11" causality="output" variability="continuous" initial="calculated" description="Gear stroke -z, compression positive: connect to the gear's stroke">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 12 --><ScalarVariable name="strokeRate" valueReference="12" causality="output" variability="continuous" initial="calculated" description="Stroke rate -v, compressing positive: connect to the gear's strokeRate">
+      <Real unit="m/s"/></ScalarVariable>
+    <!-- 13 --><ScalarVariable name="loadFactor" valueReference="13" causality="output" variability="continuous" initial="calculated" description="gearForce / (mass g): the gear force in weights">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 14 --><ScalarVariable name="energy" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Kinetic plus potential energy of the mass, mass v^2 / 2 + mass g (1 - liftFactor) z; with an undamped gear, it plus the gear's stored energy is constant">
+      <Real unit="J"/></ScalarVariable>
+  </ModelVariables>
+
+  <!-- Knowns of Outputs and Derivatives are the input gearForce (6) and the states
+       z (7) and v (9); of InitialUnknowns, the parameters and gearForce. -->
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="11" dependencies="7" dependenciesKind="constant"/>
+      <Unknown index="12" dependencies="9" dependenciesKind="constant"/>
+      <Unknown index="13" dependencies="6" dependenciesKind="fixed"/>
+      <Unknown index="14" dependencies="7 9" dependenciesKind="fixed dependent"/>
+    </Outputs>
+    <Derivatives>
+      <Unknown index="8" dependencies="9" dependenciesKind="constant"/>
+      <Unknown index="10" dependencies="6" dependenciesKind="fixed"/>
+    </Derivatives>
+    <InitialUnknowns>
+      <Unknown index="7" dependencies="5"/>
+      <Unknown index="8" dependencies="4"/>
+      <Unknown index="9" dependencies="4"/>
+      <Unknown index="10" dependencies="1 2 3 6"/>
+      <Unknown index="11" dependencies="5"/>
+      <Unknown index="12" dependencies="4"/>
+      <Unknown index="13" dependencies="1 2 6"/>
+      <Unknown index="14" dependencies="1 2 3 4 5"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
