@@ -67,9 +67,8 @@
     <Category name="logAll" description="Everything above"/>
   </LogCategories>
 
-  <!-- A 40 kg drop at 2 m/s on the nominal gear reaches its largest stroke at
-       about 0.05 s and leaves the ground at about 0.1 s. The gear's 1e7 N/m stop
-       needs steps of about 1e-4 s or less. -->
+  <!-- A 40 kg drop at 2 m/s on the nominal undamped gear reaches its largest
+       stroke, 70.6 mm, at 0.055 s and leaves the ground at 0.11 s. -->
   <DefaultExperiment startTime="0" stopTime="0.3" stepSize="1e-4"/>
 
   <ModelVariables>

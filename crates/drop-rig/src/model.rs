@@ -30,6 +30,17 @@ pub struct DropTestRig {
     gear_force_rate: f64,
 }
 
+/// A value as a modeller reads it: the shortest round-trip form, with an exponent
+/// when very large or small (1e300, not three hundred digits).
+fn num(x: f64) -> String {
+    let m = x.abs();
+    if !x.is_finite() || m == 0.0 || (1e-4..1e9).contains(&m) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 impl Default for DropTestRig {
     fn default() -> Self {
         DropTestRig::new()
@@ -127,7 +138,8 @@ impl DropTestRig {
         }
         if let Some((what, x)) = next.out_of_range() {
             return Err(format!(
-                "{name} = {value} is out of range: it would make {what} = {x}, not a finite number"
+                "{name} = {} is out of range: it would make {what} = {x}, not a finite number",
+                num(value)
             ));
         }
         Ok(next)
@@ -180,7 +192,8 @@ impl DropTestRig {
             Some((what, x)) => Err(format!(
                 "the step from t = {t} s by {h} s overflows: {what} would be {x} \
                  (gearForce = {} N, d(gearForce)/dt = {} N/s); states unchanged",
-                self.gear_force, self.gear_force_rate
+                num(self.gear_force),
+                num(self.gear_force_rate)
             )),
         }
     }
@@ -304,7 +317,9 @@ impl Model for DropTestRig {
         };
         if let Some((what, value)) = next.out_of_range() {
             return Err(format!(
-                "the states z = {z} m, v = {v} m/s are out of range: they would make {what} = {value}, not a finite number"
+                "the states z = {} m, v = {} m/s are out of range: they would make {what} = {value}, not a finite number",
+                num(z),
+                num(v)
             ));
         }
         *self = next;
@@ -392,7 +407,9 @@ impl Model for DropTestRig {
         if rate.is_finite() {
             Ok(rate)
         } else {
-            Err(format!("the time derivative of {name} = {rate} is not finite here"))
+            Err(format!(
+                "the time derivative of {name} = {rate} is not finite here"
+            ))
         }
     }
 

@@ -1,0 +1,182 @@
+//! FMU states through the C API: a rolled-back step repeats exactly, serialized
+//! states restore in another instance, and bytes whose payload breaks a rule
+//! are refused with the rule, even with a valid checksum.
+mod common;
+
+use common::{rig_with, set_force_rate, set_states, states, Fmu};
+use drop_rig::export::*;
+use drop_rig::types::*;
+use drop_rig::vars::{Var, GUID};
+use std::ptr;
+
+fn get_state(f: &Fmu) -> fmi2FMUstate {
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    assert!(!s.is_null());
+    s
+}
+
+fn free_state(f: &Fmu, s: fmi2FMUstate) {
+    let mut s = s;
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut s) }, fmi2OK);
+}
+
+fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
+    let mut size = 0;
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
+        fmi2OK
+    );
+    let mut bytes = vec![0u8; size];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
+        fmi2OK
+    );
+    bytes
+}
+
+fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    let s = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut out) };
+    (s, out)
+}
+
+const READ: [Var; 7] = [
+    Var::Z,
+    Var::V,
+    Var::GearForce,
+    Var::Stroke,
+    Var::StrokeRate,
+    Var::LoadFactor,
+    Var::Energy,
+];
+
+fn values(f: &Fmu) -> Vec<f64> {
+    READ.iter().map(|&v| f.get(v)).collect()
+}
+
+/// A few steps under a force with a slope, then `n` more; returns the values after each.
+fn run(f: &Fmu, t0: f64, n: u32) -> Vec<Vec<f64>> {
+    (0..n)
+        .map(|k| {
+            assert_eq!(f.step(t0 + f64::from(k) * 1e-3, 1e-3), fmi2OK);
+            values(f)
+        })
+        .collect()
+}
+
+#[test]
+fn a_rolled_back_run_repeats_exactly() {
+    let f = rig_with(&[(Var::DropHeight, 0.01)]);
+    assert_eq!(f.set(Var::GearForce, 300.0), fmi2OK);
+    assert_eq!(set_force_rate(&f, 4000.0), fmi2OK);
+    run(&f, 0.0, 5);
+    let saved = get_state(&f);
+    let first = run(&f, 5e-3, 20);
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, saved) }, fmi2OK);
+    assert_eq!(
+        f.get(Var::GearForce),
+        300.0 + 4000.0 * 5e-3,
+        "the input and its slope too"
+    );
+    let again = run(&f, 5e-3, 20);
+    assert_eq!(first, again, "bit for bit, with the clock rolled back");
+    free_state(&f, saved);
+}
+
+#[test]
+fn serialized_states_restore_in_another_instance() {
+    let a = rig_with(&[
+        (Var::Mass, 55.0),
+        (Var::LiftFactor, 0.3),
+        (Var::SinkSpeed, 1.7),
+    ]);
+    assert_eq!(a.set(Var::GearForce, 900.0), fmi2OK);
+    assert_eq!(set_force_rate(&a, -2500.0), fmi2OK);
+    run(&a, 0.0, 7);
+    let s = get_state(&a);
+    let bytes = serialize(&a, s);
+    let b = Fmu::new();
+    let (status, restored) = deserialize(&b, &bytes);
+    assert_eq!(status, fmi2OK, "{:?}", b.take_log());
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+    assert_eq!(values(&b), values(&a));
+    for var in [Var::Mass, Var::LiftFactor, Var::SinkSpeed] {
+        assert_eq!(b.get(var), a.get(var), "{var:?}");
+    }
+    assert_eq!(run(&b, 7e-3, 10), run(&a, 7e-3, 10), "the same future");
+    free_state(&a, s);
+    free_state(&b, restored);
+}
+
+#[test]
+fn model_exchange_states_round_trip() {
+    let f = Fmu::try_new("me", GUID, fmi2ModelExchange).0.unwrap();
+    assert_eq!(f.init(), fmi2OK);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
+    assert_eq!(set_states(&f, [-0.02, 0.6]), fmi2OK);
+    let saved = get_state(&f);
+    let bytes = serialize(&f, saved);
+    free_state(&f, saved);
+    assert_eq!(set_states(&f, [0.5, 0.5]), fmi2OK);
+    let (status, restored) = deserialize(&f, &bytes);
+    assert_eq!(status, fmi2OK);
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, restored) }, fmi2OK);
+    assert_eq!(states(&f), [-0.02, 0.6]);
+    // A Model Exchange state means nothing to a Co-Simulation instance.
+    let cs = Fmu::initialized();
+    let (status, other) = deserialize(&cs, &bytes);
+    assert_eq!(status, fmi2OK, "the bytes are sound");
+    assert_eq!(unsafe { fmi2SetFMUstate(cs.c, other) }, fmi2Error);
+    assert!(cs.last().raw.contains("Model Exchange instance"));
+    free_state(&f, restored);
+    free_state(&cs, other);
+}
+
+/// Overwrites payload field `field` (0 mass, 1 g, 2 liftFactor, 3 sinkSpeed, 4 dropHeight, 5 z,
+/// 6 v, 7 gearForce, 8 its rate) and re-seals the frame's checksum, as a forger would.
+fn forge(bytes: &[u8], field: usize, value: f64) -> Vec<u8> {
+    let mut out = bytes.to_vec();
+    let payload = out.len() - 8 - 9 * 8;
+    out[payload + 8 * field..payload + 8 * field + 8].copy_from_slice(&value.to_le_bytes());
+    let body = out.len() - 8;
+    let sum = fmi2::fmustate::checksum(&out[..body]);
+    out[body..].copy_from_slice(&sum.to_le_bytes());
+    out
+}
+
+#[test]
+fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
+    let f = Fmu::initialized();
+    let s = get_state(&f);
+    let bytes = serialize(&f, s);
+    // The forge itself is sound: an untouched field gives back an accepted state.
+    let same = forge(&bytes, 0, 40.0);
+    assert_eq!(same, bytes);
+    let cases = [
+        (0, -1.0, "mass = -1 kg must be positive and finite"),
+        (4, -0.5, "dropHeight = -0.5 m must not be negative"),
+        (5, f64::NAN, "the serialized z = NaN is not finite"),
+        (
+            8,
+            f64::INFINITY,
+            "the serialized d(gearForce)/dt = inf is not finite",
+        ),
+        (6, 1e200, "energy = inf is not a finite number"),
+    ];
+    for (field, value, words) in cases {
+        let g = Fmu::initialized();
+        let (status, out) = deserialize(&g, &forge(&bytes, field, value));
+        assert_eq!(status, fmi2Error, "field {field} = {value}");
+        assert!(out.is_null());
+        let m = g.last();
+        assert!(m.raw.contains(words), "{words}: {}", m.raw);
+    }
+    // Another payload version: refused before any value is read.
+    let mut newer = bytes.clone();
+    newer[10] = 2;
+    let g = Fmu::initialized();
+    assert_eq!(deserialize(&g, &newer).0, fmi2Error);
+    assert!(g.last().raw.contains("version 1.2 is not supported"));
+    free_state(&f, s);
+}
