@@ -199,6 +199,7 @@ fn check(
                 bench,
                 params,
                 d.real("travel")?,
+                d.real("strokeRate")?,
                 &recording.inputs,
                 &recording.outputs,
             )?;

@@ -273,13 +273,14 @@ pub struct StrokeReplay {
     pub travel: f64,
 }
 
-/// The model core at the strokes of `sequence` (stroke rate 0, as the benchmark leaves
+/// The model core at the strokes `inputs` and the FMU's `stroke_rate` (the benchmark leaves
 /// `strokeRate` at its start value), compared with the outputs `fmu_outputs` of the packaged
 /// FMU's steps (`bench.outputs` after each step, one row a step).
 pub fn replay_stroke(
     bench: &StepBench,
     params: StrokeParams,
     fmu_travel: f64,
+    stroke_rate: f64,
     inputs: &[f64],
     fmu_outputs: &[Vec<f64>],
 ) -> Result<StrokeReplay, String> {
@@ -294,7 +295,7 @@ pub fn replay_stroke(
     let core: Vec<(StrokeOutputs, Vec<f64>)> = inputs
         .iter()
         .map(|&x| {
-            let o = gear.evaluate(x, 0.0);
+            let o = gear.evaluate(x, stroke_rate);
             (o, readers.iter().map(|read| read(&o)).collect())
         })
         .collect();
