@@ -1,0 +1,171 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Source of the stroke-driven FMU's modelDescription.xml. crates/gear-stroke
+  generates its variable table (value references, types, start values,
+  capability flags) from this file, and the packaging step replaces the guid
+  placeholder with a hash of the variable table, so the code and the XML
+  cannot disagree.
+-->
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="FourBarLandingGearStroke"
+  guid="{@GUID@}"
+  description="The four-bar UAV landing gear of Son, Adipta and Bur (Int. J. Technology 10(8), 2019) as a force element for an airframe model: the stroke and its rate go in, the vertical force, its partial derivatives and the linkage configuration come out, in closed form; with a viscous damper on the spring axis and a stop beyond the end of travel"
+  author="fourbar-landing-gear developers"
+  version="0.1.0"
+  generationTool="fourbar-landing-gear packaging (build.rs)"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="3">
+
+  <!-- No continuous states: the outputs are algebraic in the inputs. The three
+       event indicators are stroke (contact), stroke - strokeAtCapacity
+       (snapThrough; -1 for a gear without a peak) and stroke - travel
+       (bottomed): each is positive exactly when its flag is set. -->
+  <ModelExchange
+    modelIdentifier="FourBarLandingGearStroke"
+    needsExecutionTool="false"
+    completedIntegratorStepNotNeeded="true"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="true"/>
+
+  <CoSimulation
+    modelIdentifier="FourBarLandingGearStroke"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="true"
+    maxOutputDerivativeOrder="1"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="true"/>
+
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
+    <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+  </UnitDefinitions>
+
+  <TypeDefinitions>
+    <SimpleType name="ForceLaw" description="Which load law relates the spring tension to the vertical load">
+      <Enumeration>
+        <Item name="exact" value="1" description="Virtual work: W = T h / (3 L), h = |EF| (default)"/>
+        <Item name="paper" value="2" description="The paper's eq. 8: W = T a sin(alpha) / (2 L), half the exact load for b = 1.5 a"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+
+  <LogCategories>
+    <Category name="logEvents" description="Where a contact, snap-through or bottoming episode begins and where it ends (one message each; a beginning is logged with warning status, the call still returns fmi2OK)"/>
+    <Category name="logStatusWarning" description="Warnings of the FMI layer (e.g. an unknown log category); the physics never warns: contact, snapThrough and bottomed are flags"/>
+    <Category name="logStatusError" description="Errors: invalid parameters or inputs, illegal call sequences, bad arguments, unbounded derivatives"/>
+    <Category name="logStatusFatal" description="Fatal errors: an internal failure (a caught panic); the instance is unusable"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logAll" description="Everything above"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+
+  <ModelVariables>
+    <!-- 1 --><ScalarVariable name="a" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Length of links DE and BF">
+      <Real unit="m" start="0.2"/></ScalarVariable>
+    <!-- 2 --><ScalarVariable name="b" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Length of links BC and AD (must exceed a/2)">
+      <Real unit="m" start="0.3"/></ScalarVariable>
+    <!-- 3 --><ScalarVariable name="L0" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Free length of the coil spring DB (at least b - a/2, less than b + a/2 so that the gear has some travel)">
+      <Real unit="m" start="0.24"/></ScalarVariable>
+    <!-- 4 --><ScalarVariable name="k_s" valueReference="4" causality="parameter" variability="tunable" initial="exact" description="Spring constant of the coil spring (positive)">
+      <Real unit="N/m" start="100000"/></ScalarVariable>
+    <!-- 5 --><ScalarVariable name="c_d" valueReference="5" causality="parameter" variability="tunable" initial="exact" description="Viscous damper on the spring axis DB (coil-over): damper force c_d dL/dt along DB; 0 (default): no damper, as in the paper">
+      <Real unit="N.s/m" min="0" start="0"/></ScalarVariable>
+    <!-- 6 --><ScalarVariable name="k_stop" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Stiffness of the stop beyond the end of travel: the force grows by k_stop (stroke - travel) on it (positive). With the airframe mass m it sets the period 2 pi sqrt(m / k_stop) that a coupled master's communication step must resolve, so it is fixed for a run">
+      <Real unit="N/m" start="1e7"/></ScalarVariable>
+    <!-- 7 --><ScalarVariable name="forceLaw" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Load law: 1 exact (virtual work, default), 2 the paper's eq. 8 (half the exact load for b = 1.5 a)">
+      <Enumeration declaredType="ForceLaw" start="1"/></ScalarVariable>
+    <!-- 8 --><ScalarVariable name="stroke" valueReference="8" causality="input" variability="continuous" description="Stroke of the gear, compression positive: the unloaded height minus the law's height (|EF| for forceLaw 1, X_m for forceLaw 2); 0 or less: the wheel is off the ground">
+      <Real unit="m" start="0"/></ScalarVariable>
+    <!-- 9 --><ScalarVariable name="strokeRate" valueReference="9" causality="input" variability="continuous" description="Rate of the stroke, compression positive (drives the damper)">
+      <Real unit="m/s" start="0"/></ScalarVariable>
+    <!-- 10 --><ScalarVariable name="force" valueReference="10" causality="output" variability="continuous" initial="calculated" description="Vertical force of the gear on the airframe, up positive: max(0, W), the ground pushes and never pulls; the spring, the damper and, beyond the travel, the stop">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 11 --><ScalarVariable name="stiffness" valueReference="11" causality="output" variability="continuous" initial="calculated" description="d force / d stroke at the current stroke and rate: negative past the snap-through peak, k_stop on the stop, 0 off the ground">
+      <Real unit="N/m"/></ScalarVariable>
+    <!-- 12 --><ScalarVariable name="damping" valueReference="12" causality="output" variability="continuous" initial="calculated" description="d force / d strokeRate: c_d (dL/d stroke) (dW/dT), which is c_d (dL/d stroke)^2 under the exact law, while the ground pushes; 0 off the ground, at lift-off and on the stop">
+      <Real unit="N.s/m"/></ScalarVariable>
+    <!-- 13 --><ScalarVariable name="alpha" valueReference="13" causality="output" variability="continuous" initial="calculated" description="Angle of links DE and BF to the horizontal (the unloaded angle off the ground, 0 on the stop)">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 14 --><ScalarVariable name="beta" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Angle of links BC and AD: 180 deg - alpha">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 15 --><ScalarVariable name="theta3" valueReference="15" causality="output" variability="continuous" initial="calculated" description="Inclination of the spring DB: alpha - theta4 (eq. 5)">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 16 --><ScalarVariable name="theta4" valueReference="16" causality="output" variability="continuous" initial="calculated" description="Angle DBC between the spring and link BC (eq. 4)">
+      <Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 17 --><ScalarVariable name="height" valueReference="17" causality="output" variability="continuous" initial="calculated" description="The law's height: the pin distance |EF| (forceLaw 1) or X_m of eq. 6 (forceLaw 2); unloaded height - stroke inside the travel">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 18 --><ScalarVariable name="springLength" valueReference="18" causality="output" variability="continuous" initial="calculated" description="Spring length L = |DB| (eq. 2)">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 19 --><ScalarVariable name="springForce" valueReference="19" causality="output" variability="continuous" initial="calculated" description="Spring tension k_s (L - L0)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 20 --><ScalarVariable name="damperForce" valueReference="20" causality="output" variability="continuous" initial="calculated" description="Damper force along DB, c_d dL/dt, tension positive (0 off the ground and on the stop)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 21 --><ScalarVariable name="contact" valueReference="21" causality="output" variability="discrete" initial="calculated" description="True while the wheel touches the ground: stroke > 0 (in Model Exchange it changes only at events)">
+      <Boolean/></ScalarVariable>
+    <!-- 22 --><ScalarVariable name="snapThrough" valueReference="22" causality="output" variability="discrete" initial="calculated" description="True past the snap-through peak, stroke > strokeAtCapacity: the force falls as the stroke grows; never set on a gear without an interior peak">
+      <Boolean/></ScalarVariable>
+    <!-- 23 --><ScalarVariable name="bottomed" valueReference="23" causality="output" variability="discrete" initial="calculated" description="True beyond the end of travel, stroke > travel: the linkage is frozen with the links flat and the stop carries the rest">
+      <Boolean/></ScalarVariable>
+    <!-- 24 --><ScalarVariable name="capacity" valueReference="24" causality="calculatedParameter" variability="tunable" initial="calculated" description="Load capacity: the largest static force (c_d = 0) over the travel, at the snap-through peak, or at the end of travel for a gear without a peak">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="strokeAtCapacity" valueReference="25" causality="calculatedParameter" variability="fixed" initial="calculated" description="Stroke of the capacity: the snap-through peak, or the travel for a gear without a peak">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 26 --><ScalarVariable name="travel" valueReference="26" causality="calculatedParameter" variability="fixed" initial="calculated" description="Stroke at the end of travel, where the links lie flat (alpha = 0): unloaded height - |3a/2 - b| (forceLaw 1), X_m unloaded (forceLaw 2)">
+      <Real unit="m"/></ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="10" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="11" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="12" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="13" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="14" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="15" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="16" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="17" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="18" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="19" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="20" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="21" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="22" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="23" dependencies="8" dependenciesKind="dependent"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
