@@ -52,8 +52,23 @@ fn reals(o: &StrokeOutputs) -> [f64; REALS] {
 /// Every value finite, in one compare: `0 x` is 0 for a finite x and NaN for
 /// an infinite or NaN one, and a sum of zeros cannot overflow.
 #[inline(always)]
-fn all_finite(o: &StrokeOutputs) -> bool {
-    reals(o).iter().fold(0.0, |sum, &x| sum + 0.0 * x) == 0.0
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(0.0, |sum, &x| sum + 0.0 * x) == 0.0
+}
+
+/// The outputs that can overflow for finite inputs and valid parameters: the
+/// forces and their derivatives, products of k_s, c_d, k_stop with the stroke
+/// and its rate. The angles, the height and the spring length are bounded by
+/// the geometry, which `StrokeGear::new` checked.
+#[inline(always)]
+fn forces_finite(o: &StrokeOutputs) -> bool {
+    all_finite(&[
+        o.force,
+        o.stiffness,
+        o.damping,
+        o.spring_force,
+        o.damper_force,
+    ])
 }
 
 /// Bits of [`Model::conditions`], in the order of `GearStroke::CONDITIONS`.
@@ -111,6 +126,24 @@ impl Seeds {
     }
 }
 
+/// capacity (N), strokeAtCapacity (m) and travel (m) of a gear.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Limits {
+    capacity: f64,
+    stroke_at_capacity: f64,
+    travel: f64,
+}
+
+impl Limits {
+    fn of(gear: Option<&StrokeGear>) -> Limits {
+        gear.map_or(Limits::default(), |g| Limits {
+            capacity: g.capacity(),
+            stroke_at_capacity: g.stroke_at_capacity(),
+            travel: g.travel(),
+        })
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct GearStroke {
     pub a: f64,
@@ -128,6 +161,9 @@ pub struct GearStroke {
     pub stroke_derivative: f64,
     pub stroke_rate_derivative: f64,
     pub(crate) gear: Option<StrokeGear>,
+    /// The calculated parameters of `gear` (0 while there is none), cached
+    /// so that reading the outputs is a load each.
+    pub(crate) limits: Limits,
     pub(crate) outputs: StrokeOutputs,
     /// Inputs or tunable parameters changed since the outputs were computed.
     pub(crate) dirty: bool,
@@ -163,6 +199,7 @@ impl GearStroke {
             stroke_derivative: 0.0,
             stroke_rate_derivative: 0.0,
             gear: None,
+            limits: Limits::default(),
             outputs: UNSET,
             dirty: true,
         }
@@ -199,7 +236,6 @@ impl GearStroke {
     #[inline(always)]
     pub fn get_real(&self, var: Var) -> Option<f64> {
         let o = &self.outputs;
-        let gear = self.gear.as_ref();
         Some(match var {
             Var::A => self.a,
             Var::B => self.b,
@@ -220,9 +256,9 @@ impl GearStroke {
             Var::SpringLength => o.spring_length,
             Var::SpringForce => o.spring_force,
             Var::DamperForce => o.damper_force,
-            Var::Capacity => gear.map_or(0.0, StrokeGear::capacity),
-            Var::StrokeAtCapacity => gear.map_or(0.0, StrokeGear::stroke_at_capacity),
-            Var::Travel => gear.map_or(0.0, StrokeGear::travel),
+            Var::Capacity => self.limits.capacity,
+            Var::StrokeAtCapacity => self.limits.stroke_at_capacity,
+            Var::Travel => self.limits.travel,
             Var::ForceLaw | Var::Contact | Var::SnapThrough | Var::Bottomed => return None,
         })
     }
@@ -263,10 +299,11 @@ impl GearStroke {
         match var {
             Var::Stroke => (self.stroke, self.stroke_derivative) = (value, 0.0),
             Var::StrokeRate => (self.stroke_rate, self.stroke_rate_derivative) = (value, 0.0),
-            Var::A => (self.a, self.gear) = (value, None),
-            Var::B => (self.b, self.gear) = (value, None),
-            Var::L0 => (self.l0, self.gear) = (value, None),
-            Var::KStop => (self.k_stop, self.gear) = (value, None),
+            // The geometry and the stop are fixed: settable before initialization only.
+            Var::A => (self.a, self.gear, self.limits) = (value, None, Limits::default()),
+            Var::B => (self.b, self.gear, self.limits) = (value, None, Limits::default()),
+            Var::L0 => (self.l0, self.gear, self.limits) = (value, None, Limits::default()),
+            Var::KStop => (self.k_stop, self.gear, self.limits) = (value, None, Limits::default()),
             Var::KS => self.tune_spring(value)?,
             Var::CD => self.tune_damper(value)?,
             Var::Force
@@ -292,11 +329,19 @@ impl GearStroke {
         Ok(())
     }
 
+    /// The gear and its calculated parameters, which change together.
+    fn set_gear(&mut self, gear: Option<StrokeGear>) {
+        self.limits = Limits::of(gear.as_ref());
+        self.gear = gear;
+    }
+
     /// Out of line: retuning copies the gear, which the input path must not pay for.
     #[inline(never)]
     fn tune_spring(&mut self, k_s: f64) -> Result<(), ModelError> {
         if let Some(gear) = &self.gear {
-            self.gear = Some(gear.with_spring_constant(k_s).map_err(|e| e.to_string())?);
+            self.set_gear(Some(
+                gear.with_spring_constant(k_s).map_err(|e| e.to_string())?,
+            ));
         }
         self.k_s = k_s;
         Ok(())
@@ -305,7 +350,7 @@ impl GearStroke {
     #[inline(never)]
     fn tune_damper(&mut self, c_d: f64) -> Result<(), ModelError> {
         if let Some(gear) = &self.gear {
-            self.gear = Some(gear.with_damping(c_d).map_err(|e| e.to_string())?);
+            self.set_gear(Some(gear.with_damping(c_d).map_err(|e| e.to_string())?));
         }
         self.c_d = c_d;
         Ok(())
@@ -322,7 +367,7 @@ impl GearStroke {
         match var {
             Var::ForceLaw if ForceLaw::from_code(value).is_some() => {
                 self.force_law = value;
-                self.gear = None;
+                self.set_gear(None);
                 self.dirty = true;
                 Ok(())
             }
@@ -347,7 +392,7 @@ impl GearStroke {
     /// the outputs for the current inputs.
     pub fn initialize(&mut self) -> Result<(), ModelError> {
         let gear = StrokeGear::new(self.params()?).map_err(|e| e.to_string())?;
-        self.gear = Some(gear);
+        self.set_gear(Some(gear));
         self.dirty = true;
         self.update()
     }
@@ -363,7 +408,7 @@ impl GearStroke {
             return Ok(());
         }
         let outputs = gear.evaluate(self.stroke, self.stroke_rate);
-        if !all_finite(&outputs) {
+        if !forces_finite(&outputs) {
             return Err(self.overflow(&outputs));
         }
         self.outputs = outputs;
@@ -728,6 +773,9 @@ impl Model for GearStroke {
         let flags = r.u32();
         let reals: [f64; REALS] = std::array::from_fn(|_| r.f64());
         let bits = r.u32();
+        if !all_finite(&reals) {
+            return Err("the serialized outputs are not finite".into());
+        }
         if flags & !(FLAG_GEAR | FLAG_DIRTY) != 0
             || bits & !(CONTACT | SNAP_THROUGH | BOTTOMED) != 0
         {
@@ -773,9 +821,6 @@ impl Model for GearStroke {
             snap_through: bits & SNAP_THROUGH != 0,
             bottomed: bits & BOTTOMED != 0,
         };
-        if !all_finite(&m.outputs) {
-            return Err("the serialized outputs are not finite".into());
-        }
         m.dirty = flags & FLAG_DIRTY != 0;
         let params = m.params().map_err(serialized)?;
         if flags & FLAG_GEAR != 0 {
@@ -787,7 +832,7 @@ impl Model for GearStroke {
                         .into(),
                 );
             }
-            m.gear = Some(gear);
+            m.set_gear(Some(gear));
         }
         Ok(m)
     }
