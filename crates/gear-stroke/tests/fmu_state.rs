@@ -1,0 +1,259 @@
+//! FMU states through the C API: roll back, serialize, restore in another instance, and refuse
+//! bytes that are not a state this FMU could have reached, even with a valid checksum.
+mod common;
+
+use common::{flags, Fmu, Shape};
+use gear_stroke::export::*;
+use gear_stroke::types::*;
+use gear_stroke::vars::Var;
+use std::ptr;
+
+fn get_state(f: &Fmu) -> fmi2FMUstate {
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
+    assert!(!s.is_null());
+    s
+}
+
+fn free_state(f: &Fmu, s: fmi2FMUstate) {
+    let mut slot = s;
+    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut slot) }, fmi2OK);
+}
+
+fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
+    let mut size = 0;
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
+        fmi2OK
+    );
+    let mut bytes = vec![0u8; size];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
+        fmi2OK
+    );
+    bytes
+}
+
+fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+    let mut out: fmi2FMUstate = ptr::null_mut();
+    let s = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut out) };
+    (s, out)
+}
+
+const OUTPUTS: [Var; 11] = [
+    Var::Force,
+    Var::Stiffness,
+    Var::Damping,
+    Var::Alpha,
+    Var::Beta,
+    Var::Theta3,
+    Var::Theta4,
+    Var::Height,
+    Var::SpringLength,
+    Var::SpringForce,
+    Var::DamperForce,
+];
+
+/// The frame around the payload (fmi2's `fmustate.rs`): magic, versions, GUID, four u32, time and
+/// stopTime, the payload length; the payload; the checksum.
+const HEADER: usize = 8 + 2 + 2 + 38 + 4 * 4 + 8 * 2 + 4;
+
+/// `bytes` with the f64 at byte `at` of the payload replaced, and the checksum made valid again:
+/// bytes a master could not have produced through the API, but whose frame is sound.
+fn forged(bytes: &[u8], at: usize, value: f64) -> Vec<u8> {
+    let mut out = bytes.to_vec();
+    out[HEADER + at..HEADER + at + 8].copy_from_slice(&value.to_le_bytes());
+    let n = out.len() - 8;
+    let sum = fmi2::fmustate::checksum(&out[..n]);
+    out[n..].copy_from_slice(&sum.to_le_bytes());
+    out
+}
+
+#[test]
+fn a_rolled_back_step_is_repeated_exactly() {
+    let f = Shape {
+        c_d: 1000.0,
+        ..Shape::NOMINAL
+    }
+    .cs();
+    f.set(Var::Stroke, 0.1);
+    f.set(Var::StrokeRate, 0.5);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
+    f.take_log();
+    let saved = get_state(&f);
+    let before: Vec<f64> = OUTPUTS.iter().map(|&v| f.get(v)).collect();
+    f.set(Var::Stroke, 0.3);
+    assert_eq!(f.step(0.1, 0.1), fmi2OK);
+    assert!(f.last().raw.contains("snap-through begins"));
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, saved) }, fmi2OK);
+    let after: Vec<f64> = OUTPUTS.iter().map(|&v| f.get(v)).collect();
+    assert_eq!(after, before);
+    assert_eq!(flags(&f), [true, false, false]);
+    assert_eq!(f.step(0.1, 0.1), fmi2OK, "the clock is rolled back too");
+    assert!(
+        f.take_log().is_empty(),
+        "the host heard of contact before the save"
+    );
+    // The snap-through is told again when the rolled-back run reaches it again.
+    f.set(Var::Stroke, 0.3);
+    assert_eq!(f.step(0.2, 0.1), fmi2OK);
+    assert!(f.last().raw.contains("snap-through begins"));
+    free_state(&f, saved);
+}
+
+#[test]
+fn serialized_states_restore_in_another_instance_byte_for_byte() {
+    let shape = Shape {
+        c_d: 2500.0,
+        ..Shape::NOMINAL
+    };
+    let refs = [common::vr(Var::Stroke)];
+    let a = shape.cs();
+    a.set(Var::KS, 1.5e5);
+    a.set(Var::Stroke, 0.25);
+    a.set(Var::StrokeRate, -0.3);
+    assert_eq!(
+        unsafe { fmi2SetRealInputDerivatives(a.c, refs.as_ptr(), 1, [1].as_ptr(), [0.2].as_ptr()) },
+        fmi2OK
+    );
+    assert_eq!(a.step(0.0, 0.5), fmi2OK);
+    let s = get_state(&a);
+    let bytes = serialize(&a, s);
+    let b = Fmu::new();
+    let (status, restored) = deserialize(&b, &bytes);
+    assert_eq!(status, fmi2OK, "{:?}", b.take_log());
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+    for var in OUTPUTS.into_iter().chain([
+        Var::KS,
+        Var::CD,
+        Var::Stroke,
+        Var::StrokeRate,
+        Var::Capacity,
+        Var::StrokeAtCapacity,
+        Var::Travel,
+    ]) {
+        assert_eq!(b.get(var), a.get(var), "{var:?}");
+    }
+    assert_eq!(flags(&b), flags(&a));
+    assert_eq!(
+        serialize(&b, restored),
+        bytes,
+        "the round trip keeps every byte"
+    );
+    // The input derivative came along: both continue alike.
+    assert_eq!(a.step(0.5, 0.5), fmi2OK);
+    assert_eq!(b.step(0.5, 0.5), fmi2OK);
+    assert_eq!(b.get(Var::Stroke), a.get(Var::Stroke));
+    assert_eq!(b.get(Var::Force), a.get(Var::Force));
+    free_state(&a, s);
+    free_state(&b, restored);
+}
+
+#[test]
+fn corrupt_truncated_foreign_or_empty_bytes_are_refused_with_a_reason() {
+    let f = Fmu::initialized();
+    let s = get_state(&f);
+    let bytes = serialize(&f, s);
+    let mut flipped = bytes.clone();
+    flipped[HEADER + 20] ^= 0x10;
+    let cases: [(&[u8], &str); 4] = [
+        (&bytes[..bytes.len() - 1], "truncated"),
+        (&flipped, "checksum"),
+        (b"PK\x03\x04not a state at all", "wrong magic"),
+        (&[], "empty"),
+    ];
+    for (input, words) in cases {
+        let g = Fmu::initialized();
+        let (status, out) = deserialize(&g, input);
+        assert_eq!(status, fmi2Error);
+        assert!(out.is_null());
+        let m = g.last();
+        assert!(m.raw.contains(words), "{words}: {}", m.raw);
+    }
+    free_state(&f, s);
+}
+
+#[test]
+fn a_forged_payload_with_a_valid_checksum_is_refused() {
+    let f = Fmu::initialized();
+    f.set(Var::Stroke, 0.1);
+    assert_eq!(f.step(0.0, 0.1), fmi2OK);
+    let s = get_state(&f);
+    let bytes = serialize(&f, s);
+    // The untouched bytes, re-checksummed, are fine: the forgery itself is sound.
+    let same = forged(&bytes, 8 * 6, 0.1);
+    assert_eq!(same, bytes);
+    // Payload: a, b, L0, k_s, c_d, k_stop, stroke, strokeRate, their derivatives (10 f64), forceLaw
+    // and flags (2 u32), then the outputs (force first).
+    let force = 10 * 8 + 2 * 4;
+    for (at, value, words) in [
+        (3 * 8, -1.0, "k_s = -1 N/m must be positive"),
+        (4 * 8, f64::NAN, "c_d = NaN is not a finite number"),
+        (6 * 8, f64::INFINITY, "stroke = inf is not a finite number"),
+        (2 * 8, 0.4, "L0 = 0.4 m must be less than b + a/2"),
+        (8 * 8, f64::NAN, "d(stroke)/dt = NaN is not finite"),
+        (force, f64::INFINITY, "outputs are not finite"),
+        (force, 1234.5, "not the gear's at the serialized stroke"),
+        (
+            force + 8 * 3,
+            0.7,
+            "not the gear's at the serialized stroke",
+        ),
+    ] {
+        let g = Fmu::initialized();
+        let (status, out) = deserialize(&g, &forged(&bytes, at, value));
+        assert_eq!(status, fmi2Error, "{words}");
+        assert!(out.is_null());
+        let m = g.last();
+        assert!(m.raw.contains(words), "{words}: {}", m.raw);
+    }
+    free_state(&f, s);
+}
+
+#[test]
+fn model_exchange_states_round_trip_and_the_other_interface_is_refused() {
+    let a = Shape::NOMINAL.me();
+    a.set(Var::Stroke, 0.2);
+    assert!(
+        a.get(Var::Force) > 0.0,
+        "in event mode: contact and snap-through are told"
+    );
+    let in_event_mode = get_state(&a);
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(a.c) }, fmi2OK);
+    a.set(Var::Stroke, 0.6);
+    assert!(
+        a.get(Var::Force) > 0.0,
+        "computed in continuous time, not yet told"
+    );
+    let in_continuous_time = get_state(&a);
+    for (saved, stroke) in [(in_event_mode, 0.2), (in_continuous_time, 0.6)] {
+        let bytes = serialize(&a, saved);
+        let b = Shape::NOMINAL.me();
+        let (s, restored) = deserialize(&b, &bytes);
+        assert_eq!(s, fmi2OK, "{:?}", b.take_log());
+        assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+        assert_eq!(b.get(Var::Stroke), stroke);
+        assert_eq!(serialize(&b, restored), bytes);
+        free_state(&b, restored);
+    }
+    // The latched flags come along: in continuous time the host still reads those of the event.
+    let b = Shape::NOMINAL.me();
+    let (_, restored) = deserialize(&b, &serialize(&a, in_continuous_time));
+    assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
+    assert_eq!(flags(&b), [true, true, false]);
+    assert_eq!(unsafe { fmi2EnterEventMode(b.c) }, fmi2OK);
+    assert_eq!(common::new_discrete_states(&b), fmi2OK);
+    assert_eq!(flags(&b), [true, true, true]);
+    let cs = Fmu::initialized();
+    let (s, foreign) = deserialize(&cs, &serialize(&a, in_event_mode));
+    assert_eq!(s, fmi2OK, "the bytes themselves are sound");
+    assert_eq!(unsafe { fmi2SetFMUstate(cs.c, foreign) }, fmi2Error);
+    assert!(cs
+        .last()
+        .raw
+        .contains("taken from a Model Exchange instance"));
+    free_state(&cs, foreign);
+    free_state(&b, restored);
+    free_state(&a, in_event_mode);
+    free_state(&a, in_continuous_time);
+}
