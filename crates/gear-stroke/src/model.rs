@@ -440,12 +440,12 @@ impl GearStroke {
             .collect();
         format!(
             "at stroke = {} m and strokeRate = {} m/s the outputs {} overflow (k_s = {} N/m, c_d = {} N.s/m, k_stop = {} N/m); outputs unchanged",
-            self.stroke,
-            self.stroke_rate,
+            num(self.stroke),
+            num(self.stroke_rate),
             bad.join(", "),
-            self.k_s,
-            self.c_d,
-            self.k_stop
+            num(self.k_s),
+            num(self.c_d),
+            num(self.k_stop)
         )
     }
 
@@ -513,8 +513,8 @@ impl GearStroke {
                 let at = self.gear.as_ref().map_or(String::new(), |gear| {
                     format!(
                         " at stroke = {} m (travel = {} m, alpha = {:.6} deg)",
-                        self.stroke,
-                        gear.travel(),
+                        num(self.stroke),
+                        num(gear.travel()),
                         self.outputs.alpha.to_degrees()
                     )
                 });
@@ -529,6 +529,17 @@ impl GearStroke {
                 var.name()
             ),
         })
+    }
+}
+
+/// A value as a modeller reads it in a message: in full (a stroke an ulp past a limit shows
+/// it), with an exponent only when very large or small.
+fn num(x: f64) -> String {
+    let m = x.abs();
+    if !x.is_finite() || m == 0.0 || (1e-4..1e9).contains(&m) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 
@@ -639,27 +650,27 @@ impl Model for GearStroke {
     }
 
     fn condition_message(&self, index: usize, begins: bool) -> String {
-        let x = self.stroke;
+        let x = num(self.stroke);
         let Some(gear) = &self.gear else {
             return format!("stroke = {x} m");
         };
         let (peak, travel, capacity) = (gear.stroke_at_capacity(), gear.travel(), gear.capacity());
         match (index, begins) {
-            (0, true) => format!("contact begins: the wheel touches the ground (stroke = {x:.6} m)"),
-            (0, false) => format!("contact ends: the wheel is off the ground (stroke = {x:.6} m); force = 0"),
+            (0, true) => format!("contact begins: the wheel touches the ground (stroke = {x} m)"),
+            (0, false) => {
+                format!("contact ends: the wheel is off the ground (stroke = {x} m); force = 0")
+            }
             (1, true) => format!(
-                "snap-through begins: stroke = {x:.6} m is past the peak at strokeAtCapacity = {peak:.6} m (capacity {capacity:.6} N): the force falls as the stroke grows"
+                "snap-through begins: stroke = {x} m is past the peak at strokeAtCapacity = {peak:.6} m (capacity {capacity:.6} N): the force falls as the stroke grows"
             ),
             (1, false) => format!(
-                "snap-through ends: stroke = {x:.6} m is back before the peak at strokeAtCapacity = {peak:.6} m"
+                "snap-through ends: stroke = {x} m is back before the peak at strokeAtCapacity = {peak:.6} m"
             ),
             (2, true) => format!(
-                "bottomed begins: stroke = {x:.6} m is beyond the end of travel at {travel:.6} m: the links lie flat and the stop (k_stop = {} N/m) carries the rest",
-                self.k_stop
+                "bottomed begins: stroke = {x} m is beyond the end of travel at {travel:.6} m: the links lie flat and the stop (k_stop = {} N/m) carries the rest",
+                num(self.k_stop)
             ),
-            _ => format!(
-                "bottomed ends: stroke = {x:.6} m is back within the travel of {travel:.6} m"
-            ),
+            _ => format!("bottomed ends: stroke = {x} m is back within the travel of {travel:.6} m"),
         }
     }
 
