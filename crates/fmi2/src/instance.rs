@@ -77,7 +77,7 @@ pub struct Instance<M: Model> {
     pub last_step_status: fmi2Status,
     /// The model's conditions as the host last heard of them: at the last
     /// fmi2DoStep or initialization (Co-Simulation), at the last event (Model
-    /// Exchange, where they are also the values read in continuous-time mode).
+    /// Exchange, where they are also the values the host reads).
     pub reported: u32,
 }
 
@@ -232,7 +232,10 @@ impl<M: Model> Instance<M> {
     /// while the model asks for one, otherwise one event message for each
     /// condition that began or ended since the host last heard.
     fn report_conditions(&mut self) -> Outcome {
-        let now = self.model.conditions();
+        let now = match self.kind {
+            Kind::ModelExchange => self.model.event_conditions(self.reported),
+            Kind::CoSimulation => self.model.conditions(),
+        };
         let was = std::mem::replace(&mut self.reported, now);
         if let Some(message) = self.model.warning() {
             return Outcome::Warning(message);
@@ -346,8 +349,8 @@ impl<M: Model> Instance<M> {
             let var = Self::variable(VarType::Boolean, r)?;
             let condition = M::CONDITIONS.iter().position(|&c| c == var);
             *value = match condition {
-                // Model Exchange: a condition changes only at events.
-                Some(i) if self.state == State::ContinuousTimeMode => self.reported & (1 << i) != 0,
+                // Model Exchange: a condition is what the host was told at the last event.
+                Some(i) if self.kind == Kind::ModelExchange => self.reported & (1 << i) != 0,
                 _ => self.model.get_boolean(var).ok_or_else(|| {
                     Failure::Error(format!("{} has no Boolean value", var.name()))
                 })?,
@@ -581,7 +584,7 @@ impl<M: Model> Instance<M> {
                 "the model is not initialized: parameters are checked in fmi2ExitInitializationMode"
             ));
         }
-        self.model.event_indicators(z)?;
+        self.model.latched_event_indicators(z, self.reported)?;
         Ok(outcome)
     }
 

@@ -132,6 +132,23 @@ pub trait Model: Clone + Send + Sized + 'static {
         Ok(())
     }
 
+    /// The event indicators while the conditions are `latched` (those of the last
+    /// event, the bits of [`Model::conditions`]); by default [`Model::event_indicators`].
+    /// With [`Model::event_conditions`], for conditions with hysteresis.
+    fn latched_event_indicators(&self, z: &mut [f64], _latched: u32) -> Result<(), ModelError> {
+        self.event_indicators(z)
+    }
+
+    /// The conditions at a Model Exchange event, given those of the last event
+    /// (`latched`); by default [`Model::conditions`]. A condition that is the sign of
+    /// an indicator needs hysteresis here: a root finder lands on the zero of an
+    /// indicator that is linear in time to the bit, and no sign change follows, so
+    /// the condition must flip at the zero itself, and the indicator then move away
+    /// from it (see the stroke-driven gear).
+    fn event_conditions(&self, _latched: u32) -> u32 {
+        self.conditions()
+    }
+
     /// The continuous states; `x` has the declared length.
     fn continuous_states(&self, _x: &mut [f64]) {}
 
