@@ -76,6 +76,26 @@ const CONTACT: u32 = 1;
 const SNAP_THROUGH: u32 = 2;
 const BOTTOMED: u32 = 4;
 
+/// Half-width of the band around each limit (stroke 0, strokeAtCapacity, travel) in which a
+/// Model Exchange flag keeps the value of the last event, m. A root finder lands on the zero of
+/// an indicator that is linear in time (a stroke ramp) to the bit; with the flag the plain sign
+/// of `stroke - limit`, an event there would change nothing and no sign change would follow. So
+/// in Model Exchange a flag turns on a picometre past its limit and off a picometre before it,
+/// exactly where its indicator is zero, and the indicator then moves away from zero.
+pub const FLAG_HYSTERESIS: f64 = 1e-12;
+
+/// The Model Exchange indicators while the flags are `latched`: each plain indicator moved by
+/// the hysteresis, so that it crosses zero where its flag flips.
+fn with_hysteresis(plain: [f64; 3], latched: u32) -> [f64; 3] {
+    std::array::from_fn(|i| {
+        if latched & (1 << i) != 0 {
+            plain[i] + FLAG_HYSTERESIS
+        } else {
+            plain[i] - FLAG_HYSTERESIS
+        }
+    })
+}
+
 /// Flags of the FMU-state payload.
 const FLAG_GEAR: u32 = 1;
 const FLAG_DIRTY: u32 = 2;
@@ -675,12 +695,37 @@ impl Model for GearStroke {
     }
 
     /// z0 = stroke (contact), z1 = stroke - strokeAtCapacity (snapThrough; the
-    /// constant -1 without a peak), z2 = stroke - travel (bottomed): each is
-    /// positive exactly when its flag is set, so the flags change at events.
+    /// constant -1 without a peak), z2 = stroke - travel (bottomed), each moved by
+    /// [`FLAG_HYSTERESIS`] toward the side its flag would flip to: positive while the
+    /// flag is set, negative while not, zero where it flips.
     fn event_indicators(&self, z: &mut [f64]) -> Result<(), ModelError> {
+        self.latched_event_indicators(z, self.conditions())
+    }
+
+    fn latched_event_indicators(&self, z: &mut [f64], latched: u32) -> Result<(), ModelError> {
         let gear = self.gear.as_ref().ok_or_else(not_built)?;
-        z.copy_from_slice(&gear.indicators(self.stroke).to_array());
+        let plain = gear.indicators(self.stroke).to_array();
+        z.copy_from_slice(&with_hysteresis(plain, latched));
         Ok(())
+    }
+
+    /// A flag turns on where its indicator reaches zero from below and off where it
+    /// reaches zero from above: the boundary belongs to the side it flips to.
+    fn event_conditions(&self, latched: u32) -> u32 {
+        let Some(gear) = &self.gear else {
+            return self.conditions();
+        };
+        let z = with_hysteresis(gear.indicators(self.stroke).to_array(), latched);
+        (0..3)
+            .filter(|&i| {
+                if latched & (1 << i) != 0 {
+                    z[i] > 0.0
+                } else {
+                    z[i] >= 0.0
+                }
+            })
+            .map(|i| 1 << i)
+            .sum()
     }
 
     /// Outputs and calculated parameters with respect to the inputs stroke and

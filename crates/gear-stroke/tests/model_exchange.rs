@@ -8,6 +8,7 @@ mod common;
 
 use common::{event_indicators, flags, new_discrete_states, Fmu, Shape};
 use gear_stroke::export::*;
+use gear_stroke::model::FLAG_HYSTERESIS;
 use gear_stroke::types::*;
 use gear_stroke::vars::Var;
 use landing_gear_model::ForceLaw;
@@ -153,4 +154,106 @@ fn without_states_the_model_exchange_calls_take_nx_zero() {
         fmi2Error,
         "fmi2DoStep is Co-Simulation only"
     );
+}
+
+/// The flags of a sweep in event mode, where each stroke is an event: each flag set exactly
+/// where its indicator is positive, the indicator never left at zero, and within a picometre
+/// of a limit the flag of the side the stroke came from.
+#[test]
+fn each_flag_is_the_sign_of_its_indicator_with_a_picometre_of_hysteresis() {
+    let h = FLAG_HYSTERESIS;
+    for law in [ForceLaw::Exact, ForceLaw::Paper] {
+        let f = Shape {
+            law,
+            ..Shape::NOMINAL
+        }
+        .me();
+        let (peak, travel) = (f.get(Var::StrokeAtCapacity), f.get(Var::Travel));
+        let up = [
+            -0.1,
+            -h,
+            0.0,
+            h / 2.0,
+            h,
+            0.1,
+            peak + h / 2.0,
+            peak + 2.0 * h,
+            0.4,
+            travel,
+            travel + h / 2.0,
+            travel + 2.0 * h,
+            1.0,
+        ];
+        // Going up, a flag turns on at limit + h; coming down, off at limit - h.
+        let limits = [0.0, peak, travel];
+        let expect = |x: f64, rising: bool| {
+            limits.map(|limit| {
+                if rising {
+                    x - limit - h >= 0.0
+                } else {
+                    x - limit + h > 0.0
+                }
+            })
+        };
+        let down: Vec<f64> = up.iter().rev().copied().collect();
+        for (strokes, rising) in [(&up[..], true), (&down[..], false)] {
+            for &x in strokes {
+                assert_eq!(f.set(Var::Stroke, x), fmi2OK);
+                let z = event_indicators(&f);
+                let now = flags(&f);
+                assert_eq!(now, expect(x, rising), "{law:?} x = {x} rising {rising}");
+                assert_eq!(now, z.map(|z| z > 0.0), "{law:?} x = {x}: {z:?}");
+                assert!(z.iter().all(|&z| z != 0.0), "{z:?}");
+                f.take_log();
+            }
+        }
+        // In the band around contact the flag depends on where the stroke came from.
+        assert!(expect(0.0, false)[0] && !expect(0.0, true)[0]);
+    }
+}
+
+/// A root finder lands on the zero of an indicator that is linear in time to the bit (fmpy's
+/// CVode does on a stroke ramp); the event there flips the flag all the same, and the
+/// indicator moves away from zero, so the way back is an event too.
+#[test]
+fn an_event_located_exactly_at_the_zero_of_an_indicator_flips_its_flag() {
+    let h = FLAG_HYSTERESIS;
+    let f = Shape::NOMINAL.me();
+    assert_eq!(new_discrete_states(&f), fmi2OK);
+    let travel = f.get(Var::Travel);
+    for (x, contact) in [(h, true), (-h, false), (h, true)] {
+        assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
+        assert_eq!(f.set(Var::Stroke, x), fmi2OK);
+        assert_eq!(event_indicators(&f)[0], 0.0, "the root: x = {x}");
+        assert_eq!(unsafe { fmi2EnterEventMode(f.c) }, fmi2OK);
+        assert_eq!(new_discrete_states(&f), fmi2OK);
+        assert_eq!(flags(&f)[0], contact, "x = {x}");
+        assert_eq!(
+            event_indicators(&f)[0],
+            if contact { 2.0 * h } else { -2.0 * h }
+        );
+        let m = f.last();
+        assert!(m.raw.contains(if contact {
+            "contact begins"
+        } else {
+            "contact ends"
+        }));
+    }
+    // The same at the end of travel: the first stroke (in ulps from below) where the
+    // indicator is not negative, as a root finder's bracket ends there.
+    assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
+    let mut x = travel + 0.5 * h;
+    loop {
+        f.set(Var::Stroke, x);
+        if event_indicators(&f)[2] >= 0.0 {
+            break;
+        }
+        x = f64::from_bits(x.to_bits() + 1);
+    }
+    assert!(x < travel + 1.01 * h, "{x}");
+    assert!(!flags(&f)[2], "continuous time: not yet");
+    assert_eq!(unsafe { fmi2EnterEventMode(f.c) }, fmi2OK);
+    assert_eq!(new_discrete_states(&f), fmi2OK);
+    assert!(flags(&f)[2], "bottomed at x = {x}");
+    assert!(event_indicators(&f)[2] > h);
 }
