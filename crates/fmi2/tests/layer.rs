@@ -118,6 +118,10 @@ fn model_exchange_latches_conditions_between_events_and_reports_at_them() {
     );
     assert!(f.take_log().is_empty());
     assert_eq!(unsafe { fmi2EnterEventMode(f.c) }, fmi2OK);
+    assert!(
+        !f.boolean(Var::High),
+        "event mode: the flag waits for fmi2NewDiscreteStates"
+    );
     let mut info: fmi2EventInfo = unsafe { std::mem::zeroed() };
     assert_eq!(unsafe { fmi2NewDiscreteStates(f.c, &mut info) }, fmi2OK);
     assert!(f.boolean(Var::High));

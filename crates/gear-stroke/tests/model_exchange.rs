@@ -1,8 +1,6 @@
 //! Model Exchange as an integrator drives it: a stroke ramp that crosses contact, the peak and
-//! the end of travel and comes back. In continuous-time mode the flags hold the values of the
-//! last event while the Real outputs follow the stroke; a sign change of an event indicator
-//! leads to event mode, where the flags take their new values (as a Modelica tool's relations
-//! do during event iteration) and fmi2NewDiscreteStates tells the host, one message per
+//! the end of travel and comes back. The Real outputs follow the stroke; the flags hold the
+//! values of the last event until fmi2NewDiscreteStates, which tells the host, one message per
 //! change; no call returns a warning.
 mod common;
 
@@ -65,6 +63,7 @@ fn run(f: &Fmu, steps: u32) -> (Vec<[bool; 3]>, Vec<common::Message>) {
         }
         // The integrator has found a state event (here: at the end of the step).
         assert_eq!(unsafe { fmi2EnterEventMode(f.c) }, fmi2OK);
+        assert_eq!(flags(f), latched, "t = {t}: entering event mode changes nothing yet");
         assert!(f.take_log().is_empty(), "told at fmi2NewDiscreteStates");
         assert_eq!(new_discrete_states(f), fmi2OK, "never a warning");
         assert_ne!(flags(f), latched, "t = {t}");
