@@ -110,12 +110,7 @@ struct Seeds {
     c_d: f64,
 }
 
-const KNOWNS: [(&str, &str); 4] = [
-    ("stroke", "m"),
-    ("strokeRate", "m/s"),
-    ("k_s", "N/m"),
-    ("c_d", "N.s/m"),
-];
+const KNOWNS: [&str; 4] = ["stroke", "strokeRate", "k_s", "c_d"];
 
 impl Seeds {
     /// `p . seeds`, or the known whose partial is unbounded. A zero seed adds
@@ -541,7 +536,7 @@ impl GearStroke {
                 format!(
                     "d {} / d {} is unbounded{at}: an angle moves infinitely fast where the links lie flat at the end of travel (exact law with b != 1.5 a) or stand at alpha = 90 deg",
                     var.name(),
-                    KNOWNS[i].0
+                    KNOWNS[i]
                 )
             }
             None => format!(

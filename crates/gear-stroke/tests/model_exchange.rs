@@ -63,7 +63,11 @@ fn run(f: &Fmu, steps: u32) -> (Vec<[bool; 3]>, Vec<common::Message>) {
         }
         // The integrator has found a state event (here: at the end of the step).
         assert_eq!(unsafe { fmi2EnterEventMode(f.c) }, fmi2OK);
-        assert_eq!(flags(f), latched, "t = {t}: entering event mode changes nothing yet");
+        assert_eq!(
+            flags(f),
+            latched,
+            "t = {t}: entering event mode changes nothing yet"
+        );
         assert!(f.take_log().is_empty(), "told at fmi2NewDiscreteStates");
         assert_eq!(new_discrete_states(f), fmi2OK, "never a warning");
         assert_ne!(flags(f), latched, "t = {t}");
