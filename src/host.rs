@@ -1,13 +1,98 @@
 //! A minimal FMI 2.0 Co-Simulation importer: unzips a `.fmu`, loads its
-//! shared object with `dlopen` and calls it through the C API, the way
-//! fmpy or a co-simulation master does. Used by the main job, the tests of
-//! the packaged binary and the benchmarks.
+//! binary for this platform (`dlopen`; `LoadLibraryW` on Windows) and calls
+//! it through the C API, the way fmpy or a co-simulation master does. Used
+//! by the main job, the tests of the packaged binary, the benchmarks and the
+//! cross-platform C-API trace (`src/bin/fmu-trace.rs`).
 #![allow(non_snake_case, non_camel_case_types)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+
+use crate::packaging::{binary_entry, Platform};
+
+/// The FMI platform this importer runs on: the binary it loads from a `.fmu`.
+#[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+const PLATFORM: Platform = Platform::Linux64;
+#[cfg(all(windows, target_arch = "x86_64"))]
+const PLATFORM: Platform = Platform::Win64;
+#[cfg(target_os = "macos")]
+const PLATFORM: Platform = Platform::Darwin64;
+
+/// The platform's dynamic loader: dlopen on Unix, LoadLibrary on Windows
+/// (the win64 test driver runs this importer under wine).
+mod library {
+    use std::ffi::{c_void, CStr};
+    use std::path::Path;
+
+    #[cfg(unix)]
+    pub unsafe fn open(path: &Path) -> Result<*mut c_void, String> {
+        use std::os::unix::ffi::OsStrExt;
+        let c_path = std::ffi::CString::new(path.as_os_str().as_bytes())
+            .map_err(|_| "the path contains a NUL byte".to_string())?;
+        // RTLD_LOCAL: two FMUs with the same symbol names can live side by side.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            return Err(unsafe { CStr::from_ptr(libc::dlerror()) }
+                .to_string_lossy()
+                .into_owned());
+        }
+        Ok(handle)
+    }
+
+    #[cfg(unix)]
+    pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
+        unsafe { libc::dlsym(handle, name.as_ptr()) }
+    }
+
+    #[cfg(unix)]
+    pub unsafe fn close(handle: *mut c_void) {
+        unsafe { libc::dlclose(handle) };
+    }
+
+    #[cfg(windows)]
+    #[link(name = "kernel32")]
+    extern "system" {
+        fn LoadLibraryW(name: *const u16) -> *mut c_void;
+        fn GetProcAddress(module: *mut c_void, name: *const std::ffi::c_char) -> *mut c_void;
+        fn FreeLibrary(module: *mut c_void) -> i32;
+        fn GetLastError() -> u32;
+    }
+
+    #[cfg(windows)]
+    pub unsafe fn open(path: &Path) -> Result<*mut c_void, String> {
+        use std::os::windows::ffi::OsStrExt;
+        let wide: Vec<u16> = path.as_os_str().encode_wide().chain([0]).collect();
+        let handle = unsafe { LoadLibraryW(wide.as_ptr()) };
+        if handle.is_null() {
+            return Err(format!("LoadLibraryW failed with error {}", unsafe {
+                GetLastError()
+            }));
+        }
+        Ok(handle)
+    }
+
+    #[cfg(windows)]
+    pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
+        unsafe { GetProcAddress(handle, name.as_ptr()) }
+    }
+
+    #[cfg(windows)]
+    pub unsafe fn close(handle: *mut c_void) {
+        unsafe { FreeLibrary(handle) };
+    }
+}
+
+/// A file:// URI of a local folder (fmi2Instantiate's fmuResourceLocation).
+fn file_uri(path: &Path) -> String {
+    let path = path.to_string_lossy().replace('\\', "/");
+    if path.starts_with('/') {
+        format!("file://{path}")
+    } else {
+        format!("file:///{path}") // C:/...
+    }
+}
 
 pub type Status = c_uint;
 pub const OK: Status = 0;
@@ -106,7 +191,7 @@ macro_rules! functions {
             unsafe fn load(handle: *mut c_void) -> Result<Functions, String> {
                 Ok(Functions { $($name: {
                     let symbol = CString::new(stringify!($name)).expect("no NUL in a symbol name");
-                    let p = unsafe { libc::dlsym(handle, symbol.as_ptr()) };
+                    let p = unsafe { library::symbol(handle, &symbol) };
                     if p.is_null() { return Err(format!("the FMU does not export {}", stringify!($name))); }
                     unsafe { std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($arg),*) $(-> $ret)?>(p) }
                 },)* })
@@ -181,18 +266,9 @@ impl Fmu {
         let md = landing_gear_md::ModelDescription::parse(&model_description)
             .map_err(|e| format!("modelDescription.xml: {e}"))?;
         let guid = md.guid.clone();
-        let so = dir
-            .join("binaries/linux64")
-            .join(format!("{}.so", md.model_identifier));
-        let c_path = CString::new(so.to_string_lossy().as_bytes()).map_err(|_| "path with NUL")?;
-        // RTLD_LOCAL: two FMUs with the same symbol names can live side by side.
-        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
-        if handle.is_null() {
-            let reason = unsafe { CStr::from_ptr(libc::dlerror()) }
-                .to_string_lossy()
-                .into_owned();
-            return Err(format!("cannot load {}: {reason}", so.display()));
-        }
+        let binary = dir.join(binary_entry(PLATFORM, &md.model_identifier));
+        let handle = unsafe { library::open(&binary) }
+            .map_err(|reason| format!("cannot load {}: {reason}", binary.display()))?;
         let functions = unsafe { Functions::load(handle) }?;
         Ok(Fmu {
             dir,
@@ -235,8 +311,8 @@ impl Fmu {
         });
         let name = CString::new(name).map_err(|_| Vec::new())?;
         let guid = CString::new(guid).map_err(|_| Vec::new())?;
-        let resources = CString::new(format!("file://{}/resources", self.dir.display()))
-            .map_err(|_| Vec::new())?;
+        let resources =
+            CString::new(file_uri(&self.dir.join("resources"))).map_err(|_| Vec::new())?;
         let c = unsafe {
             (self.functions.fmi2Instantiate)(
                 name.as_ptr(),
@@ -262,7 +338,7 @@ impl Fmu {
 
 impl Drop for Fmu {
     fn drop(&mut self) {
-        unsafe { libc::dlclose(self.handle) };
+        unsafe { library::close(self.handle) };
         let _ = std::fs::remove_dir_all(&self.dir);
     }
 }

@@ -1,7 +1,9 @@
 //! Packaging and host side of the four-bar landing gear FMU: `host` loads
-//! the packaged `.fmu` through its C API, as an importer would.
+//! the packaged `.fmu` through its C API, as an importer would;
+//! `packaging` zips the `.fmu` files (for the build script and `scripts/dist`).
 
 pub mod host;
+pub mod packaging;
 
 /// Where the build script put the packaged FMU.
 pub const FMU_PATH: &str = env!("FMU_PATH");

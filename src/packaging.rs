@@ -1,0 +1,260 @@
+//! Packaging of the FMUs the project ships: the list of them, the FMI
+//! platform folders, and the zip of one `.fmu` from its modelDescription,
+//! documentation and one binary per platform.
+//!
+//! Shared by the root build script (`build.rs` includes this file with
+//! `#[path]`: the host-only FMUs in `target/fmu/`) and `src/bin/package.rs`
+//! (`scripts/dist`: every platform, in `target/dist/`), so both write the
+//! same archive. It uses only std, zip and landing-gear-md.
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One FMU the project ships: the cdylib crate that implements it and the
+/// files packaged with it (paths relative to the repository root).
+pub struct FmuSource {
+    /// Cargo package of the cdylib (`cargo build -p`).
+    pub package: &'static str,
+    /// Its library name: the file stem cargo gives the cdylib.
+    pub library: &'static str,
+    /// The modelDescription source (rendered with the derived GUID).
+    pub model_description: &'static str,
+    /// The documentation page template (gets the variable table and the GUID).
+    pub documentation: &'static str,
+    /// Other files: (path inside the FMU, source file).
+    pub files: &'static [(&'static str, &'static str)],
+    /// What the build depends on, for the build script's rerun-if-changed.
+    pub sources: &'static [&'static str],
+}
+
+/// Every FMU the project ships. Another FMU is one more entry here.
+pub const FMUS: &[FmuSource] = &[FmuSource {
+    package: "landing-gear-fmi",
+    library: "landing_gear_fmi",
+    model_description: "modelDescription/modelDescription.xml",
+    documentation: "modelDescription/documentation/index.html",
+    // Figure 3 of docs/validation.md (scripts/report), in its compact form.
+    files: &[(
+        "documentation/load_deflection.png",
+        "docs/figures/fmu_load_deflection.png",
+    )],
+    sources: &[
+        "crates/fmi",
+        "crates/model",
+        "crates/md",
+        "modelDescription",
+    ],
+}];
+
+/// An FMI 2.0 platform: its folder under `binaries/` and how a cdylib is
+/// named there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Platform {
+    Linux64,
+    Win64,
+    Darwin64,
+}
+
+impl Platform {
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+
+    /// The folder name under `binaries/`.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "linux64",
+            Platform::Win64 => "win64",
+            Platform::Darwin64 => "darwin64",
+        }
+    }
+
+    pub fn from_folder(name: &str) -> Option<Platform> {
+        Platform::ALL.into_iter().find(|p| p.folder() == name)
+    }
+
+    /// The platform of a Rust target triple (x86_64-unknown-linux-gnu, ...).
+    pub fn of_target(triple: &str) -> Option<Platform> {
+        let arch = triple.split('-').next().unwrap_or("");
+        if triple.contains("-linux-") && arch == "x86_64" {
+            Some(Platform::Linux64)
+        } else if triple.contains("-windows-") && arch == "x86_64" {
+            Some(Platform::Win64)
+        } else if triple.contains("-apple-darwin") {
+            Some(Platform::Darwin64)
+        } else {
+            None
+        }
+    }
+
+    pub fn extension(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "so",
+            Platform::Win64 => "dll",
+            Platform::Darwin64 => "dylib",
+        }
+    }
+
+    /// The file cargo writes for the cdylib `library`.
+    pub fn cargo_file(self, library: &str) -> String {
+        let prefix = if self == Platform::Win64 { "" } else { "lib" };
+        format!("{prefix}{library}.{}", self.extension())
+    }
+}
+
+/// The path of an FMU's binary inside the archive.
+pub fn binary_entry(platform: Platform, model_identifier: &str) -> String {
+    format!(
+        "binaries/{}/{model_identifier}.{}",
+        platform.folder(),
+        platform.extension()
+    )
+}
+
+/// The modelIdentifier of an FMU: the name of its `.fmu` and its binaries.
+pub fn model_identifier(root: &Path, fmu: &FmuSource) -> Result<String, String> {
+    let source = read_text(&root.join(fmu.model_description))?;
+    let md = landing_gear_md::ModelDescription::parse(&source)
+        .map_err(|e| format!("{}: {e}", fmu.model_description))?;
+    Ok(md.model_identifier)
+}
+
+/// Zips `<out_dir>/<modelIdentifier>.fmu` from the FMU's sources under
+/// `root` and one binary per platform (the bytes of the cdylib).
+/// Returns the path of the written FMU.
+pub fn package(
+    root: &Path,
+    fmu: &FmuSource,
+    binaries: &[(Platform, Vec<u8>)],
+    out_dir: &Path,
+) -> Result<PathBuf, String> {
+    let source = read_text(&root.join(fmu.model_description))?;
+    let xml =
+        landing_gear_md::render(&source).map_err(|e| format!("{}: {e}", fmu.model_description))?;
+    let md = landing_gear_md::ModelDescription::parse(&source)
+        .map_err(|e| format!("{}: {e}", fmu.model_description))?;
+    let docs = documentation(
+        &read_text(&root.join(fmu.documentation))?,
+        fmu.documentation,
+        &md,
+    )?;
+    let id = &md.model_identifier;
+
+    let mut entries = vec![("modelDescription.xml".to_string(), xml.into_bytes())];
+    for (platform, library) in binaries {
+        entries.push((binary_entry(*platform, id), library.clone()));
+    }
+    entries.push(("documentation/index.html".to_string(), docs.into_bytes()));
+    for (name, file) in fmu.files {
+        entries.push((name.to_string(), read_bytes(&root.join(file))?));
+    }
+
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let path = out_dir.join(format!("{id}.fmu"));
+    write_zip(&path, &entries)?;
+    Ok(path)
+}
+
+fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, String> {
+    std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+/// documentation/index.html: the hand-written page with the variable table
+/// generated from the modelDescription, so the two always agree.
+fn documentation(
+    template: &str,
+    template_name: &str,
+    md: &landing_gear_md::ModelDescription,
+) -> Result<String, String> {
+    let mut rows = String::new();
+    for v in &md.variables {
+        let unit = match (&v.unit, &v.display_unit) {
+            (Some(u), Some(d)) => format!("{u} (shown in {d})"),
+            (Some(u), None) => u.clone(),
+            _ => "-".into(),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.name,
+            v.var_type.name(),
+            v.causality,
+            v.variability,
+            unit,
+            v.start.as_deref().unwrap_or(""),
+            escape(&v.description)
+        ));
+    }
+    if !template.contains("<!-- VARIABLES -->") {
+        return Err(format!("{template_name} has no <!-- VARIABLES --> marker"));
+    }
+    Ok(template
+        .replace("<!-- VARIABLES -->", &rows)
+        .replace("@GUID@", &md.derived_guid()))
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// Deterministic archive: fixed timestamps, fixed order. Written next to
+/// `path` and moved into place, so a failed run leaves no partial FMU.
+fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
+    let tmp = path.with_extension("fmu.tmp");
+    let file =
+        std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options)
+            .and_then(|()| zip.write_all(bytes).map_err(Into::into))
+            .map_err(|e| format!("zip {name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("zip: {e}"))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| format!("cannot move {} into place: {e}", path.display()))
+}
+
+/// A universal ("fat") Mach-O file of single-architecture slices, as
+/// `lipo -create` writes it: a big-endian header listing each slice's CPU
+/// type and place, then the slices at 16 KiB boundaries (arm64's page size).
+pub fn universal_binary(slices: &[Vec<u8>]) -> Result<Vec<u8>, String> {
+    const FAT_MAGIC: u32 = 0xcafe_babe;
+    const MH_MAGIC_64: u32 = 0xfeed_facf;
+    const ALIGN_LOG2: u32 = 14;
+    let align = 1usize << ALIGN_LOG2;
+    let mut out = Vec::new();
+    out.extend(FAT_MAGIC.to_be_bytes());
+    out.extend((slices.len() as u32).to_be_bytes());
+    let mut offset = (8 + 20 * slices.len()).next_multiple_of(align);
+    let mut cpu_types = Vec::new();
+    for slice in slices {
+        // mach_header_64: magic, cputype, cpusubtype, ... (little-endian).
+        let word = |at: usize| u32::from_le_bytes(slice[at..at + 4].try_into().expect("4 bytes"));
+        if slice.len() < 32 || word(0) != MH_MAGIC_64 {
+            return Err("a slice of the universal binary is not a 64-bit Mach-O file".into());
+        }
+        let (cpu_type, cpu_subtype) = (word(4), word(8));
+        if cpu_types.contains(&cpu_type) {
+            return Err(format!("two slices have the CPU type {cpu_type:#x}"));
+        }
+        cpu_types.push(cpu_type);
+        let too_large = |_| "the universal binary would be larger than 4 GiB".to_string();
+        let start = u32::try_from(offset).map_err(too_large)?;
+        let size = u32::try_from(slice.len()).map_err(too_large)?;
+        for field in [cpu_type, cpu_subtype, start, size, ALIGN_LOG2] {
+            out.extend(field.to_be_bytes());
+        }
+        offset = (offset + slice.len()).next_multiple_of(align);
+    }
+    for slice in slices {
+        out.resize(out.len().next_multiple_of(align), 0);
+        out.extend_from_slice(slice);
+    }
+    Ok(out)
+}
