@@ -2,17 +2,17 @@
 //! with their connectors read from each FMU's modelDescription, connections,
 //! parameter bindings, a DefaultExperiment, and OMSimulator's system annotation
 //! (without it OMSimulator cannot read the system; fmpy and libcosim ignore it).
+//! Enumerations get no connector: libcosim cannot read one.
 //! Included by the build script and the distribution packager with `#[path]`,
 //! so it depends only on what both have: `landing_gear_md`.
 
 use landing_gear_md::{ModelDescription, VarType};
 use std::fmt::Write;
 
-/// A value a parameter binding sets.
+/// A value a parameter binding sets (the systems here bind Reals only).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Value {
     Real(f64),
-    Boolean(bool),
 }
 
 /// One FMU in the system.
@@ -82,9 +82,10 @@ pub fn system_structure(system: &System) -> Result<String, String> {
     };
     for c in system.connections {
         for ((component, variable), causality) in [(c.from, "output"), (c.to, "input")] {
-            let v = find(component)?.md.variable(variable).ok_or_else(|| {
-                format!("{component} has no variable {variable}")
-            })?;
+            let v = find(component)?
+                .md
+                .variable(variable)
+                .ok_or_else(|| format!("{component} has no variable {variable}"))?;
             if v.causality != causality {
                 return Err(format!(
                     "{component}.{variable} is {}, not an {causality}",
@@ -118,15 +119,20 @@ pub fn system_structure(system: &System) -> Result<String, String> {
             let Some(kind) = kind(&v.causality) else {
                 continue;
             };
-            let ty = match (v.var_type, &v.enumeration) {
-                (_, Some(e)) => format!(r#"<ssc:Enumeration name="{}"/>"#, escape(e)),
-                (VarType::Real, None) => match &v.unit {
+            // libcosim 0.0.6's SSP parser aborts the process on an Enumeration
+            // connector ("Don't know how to handle Enumeration type!"): an
+            // enumeration (forceLaw) stays at its default, unconnected and unbound.
+            if v.enumeration.is_some() {
+                continue;
+            }
+            let ty = match v.var_type {
+                VarType::Real => match &v.unit {
                     Some(u) => format!(r#"<ssc:Real unit="{}"/>"#, escape(u)),
                     None => "<ssc:Real/>".into(),
                 },
-                (VarType::Integer, None) => "<ssc:Integer/>".into(),
-                (VarType::Boolean, None) => "<ssc:Boolean/>".into(),
-                (VarType::String, None) => "<ssc:String/>".into(),
+                VarType::Integer => "<ssc:Integer/>".into(),
+                VarType::Boolean => "<ssc:Boolean/>".into(),
+                VarType::String => "<ssc:String/>".into(),
             };
             let _ = writeln!(
                 s,
@@ -144,21 +150,22 @@ pub fn system_structure(system: &System) -> Result<String, String> {
             );
             s.push_str("                <ssv:Parameters>\n");
             for &(name, value) in c.parameters {
-                let v = c
-                    .md
-                    .variable(name)
-                    .ok_or_else(|| format!("{} has no parameter {name}", c.name))?;
+                let v =
+                    c.md.variable(name)
+                        .ok_or_else(|| format!("{} has no parameter {name}", c.name))?;
                 if v.causality != "parameter" {
-                    return Err(format!("{}.{name} is {}, not a parameter", c.name, v.causality));
+                    return Err(format!(
+                        "{}.{name} is {}, not a parameter",
+                        c.name, v.causality
+                    ));
                 }
                 let value = match (value, v.var_type) {
                     (Value::Real(x), VarType::Real) => match &v.unit {
-                        Some(u) => format!(r#"<ssv:Real value="{}" unit="{}"/>"#, real(x), escape(u)),
+                        Some(u) => {
+                            format!(r#"<ssv:Real value="{}" unit="{}"/>"#, real(x), escape(u))
+                        }
                         None => format!(r#"<ssv:Real value="{}"/>"#, real(x)),
                     },
-                    (Value::Boolean(b), VarType::Boolean) => {
-                        format!(r#"<ssv:Boolean value="{b}"/>"#)
-                    }
                     (value, ty) => {
                         return Err(format!(
                             "{}.{name} is a {}, not {value:?}",
@@ -196,26 +203,6 @@ pub fn system_structure(system: &System) -> Result<String, String> {
         real(system.step_size)
     );
     s.push_str("  </ssd:System>\n");
-    // The enumerations the connectors name, once each.
-    let mut enumerations: Vec<&landing_gear_md::Enumeration> = Vec::new();
-    for c in system.components {
-        for e in &c.md.enumerations {
-            if !enumerations.iter().any(|x| x.name == e.name) {
-                enumerations.push(e);
-            }
-        }
-    }
-    if !enumerations.is_empty() {
-        s.push_str("  <ssd:Enumerations>\n");
-        for e in enumerations {
-            let _ = writeln!(s, r#"    <ssc:Enumeration name="{}">"#, escape(&e.name));
-            for (name, value) in &e.items {
-                let _ = writeln!(s, r#"      <ssc:Item name="{}" value="{value}"/>"#, escape(name));
-            }
-            s.push_str("    </ssc:Enumeration>\n");
-        }
-        s.push_str("  </ssd:Enumerations>\n");
-    }
     let _ = writeln!(
         s,
         r#"  <ssd:DefaultExperiment startTime="{}" stopTime="{}"><ssd:Annotations><ssc:Annotation type="org.openmodelica"><oms:Annotations><oms:SimulationInformation resultFile="{}_res.csv"/></oms:Annotations></ssc:Annotation></ssd:Annotations></ssd:DefaultExperiment>"#,
