@@ -1,11 +1,5 @@
-"""DRAFT (gearstroke helper, for the lead): the packaged stroke-driven FMU,
-target/fmu/FourBarLandingGearStroke.fmu, imported with fmpy.
-
-DRAFT: until the packaging lists this FMU, the module skips when the .fmu is
-missing. The final version must not skip: replace `pytestmark` by a fixture
-that fails like conftest._require (and `cargo build --release` must build the
-FMU). Checked by hand against an FMU zipped from the modelDescription source
-and target/release/libgear_stroke.so.
+"""The packaged stroke-driven FMU, target/fmu/FourBarLandingGearStroke.fmu
+(from `cargo build --release`), imported with fmpy.
 
 Independent sides: the load-driven FMU (target/fmu/FourBarLandingGear.fmu,
 its own equilibrium solver) for the force, and the stroke ramp's own
@@ -24,8 +18,14 @@ REPO = Path(__file__).resolve().parents[2]
 STROKE_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 LOAD_FMU = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
 
-# DRAFT: not allowed in the final version (see the module docstring).
-pytestmark = pytest.mark.skipif(not STROKE_FMU.is_file(), reason=f"DRAFT: {STROKE_FMU} not built yet")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def packaged_fmus():
+    for path in (STROKE_FMU, LOAD_FMU):
+        if not path.is_file():
+            pytest.fail(f"{path} not found: run `cargo build --release` at the repository root first",
+                        pytrace=False)
 
 FMI2_OK, FMI2_WARNING = 0, 1
 FLAGS = ("contact", "snapThrough", "bottomed")
@@ -188,7 +188,6 @@ def test_co_simulation_ramp_goes_on_through_every_limit(limits, fmu_log):
     np.testing.assert_array_equal(result["stiffness"][on_stop], 1e7)
 
 
-@pytest.mark.skipif(not LOAD_FMU.is_file(), reason="DRAFT: needs target/fmu/FourBarLandingGear.fmu")
 @pytest.mark.parametrize(
     "params",
     [{}, {"forceLaw": 2}, {"a": 0.2, "b": 0.4, "L0": 0.35}, {"a": 0.2, "b": 0.4, "L0": 0.35, "forceLaw": 2}],
