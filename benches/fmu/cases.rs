@@ -89,9 +89,10 @@ pub const LOAD: StepBench = StepBench {
         mean_evaluations: (Sequence::Smooth, 2.0),
         max_evaluations: (Sequence::Jumps, 8),
     },
-    // Issue 5's targets.
+    // Issue 5's targets, the instructions tightened to 1450 when the FMI layer became
+    // generic (issue 10: the load-driven FMU keeps its step cost).
     targets: Targets {
-        instructions: (Sequence::Smooth, 1500.0),
+        instructions: (Sequence::Smooth, 1450.0),
         initialization_us: Some(50.0),
         fmu_bytes: Some(300 * 1000),
         deviation: 1e-12,
