@@ -10,6 +10,7 @@ of the FMI layer (its instance state, warm starts and value references).
 """
 
 import ctypes
+import os
 import subprocess
 from pathlib import Path
 
@@ -17,7 +18,9 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-FMU_PATH = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
+# The folder of the FMU under test: target/fmu (`cargo build --release`, this
+# machine's binary) unless FMU_DIR names another, e.g. target/dist (scripts/dist).
+FMU_PATH = REPO / os.environ.get("FMU_DIR", "target/fmu") / "FourBarLandingGear.fmu"
 REFERENCE_BIN = REPO / "target" / "release" / "fourbar-landing-gear"
 
 # Real outputs, in the reference CSV's column order.
@@ -46,8 +49,8 @@ RTOL = 1e-9
 def _require(path: Path, what: str) -> Path:
     if not path.is_file():
         pytest.fail(
-            f"{what} not found at {path}: run `cargo build --release` at the "
-            f"repository root ({REPO}) first",
+            f"{what} not found at {path}: run `cargo build --release` (or, for "
+            f"target/dist, scripts/dist) at the repository root ({REPO}) first",
             pytrace=False,
         )
     return path
