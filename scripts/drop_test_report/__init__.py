@@ -1,0 +1,16 @@
+"""The drop test: landings of a 40 kg mass on the four-bar gear, co-simulated
+through the packaged FMUs (DropTestRig on FourBarLandingGearStroke).
+
+Modules, one job each:
+- balance: the undamped landing's energy balance from the closed forms of
+  physics.md, independent of the FMUs;
+- cosim: the fixed-step master over fmpy's FMU2Slave (one landing, and the
+  gear's static curve);
+- metrics: peak force, load factor, stroke, absorbed and dissipated energy,
+  efficiency, lift-off speed of one landing;
+- runs: the landings of docs/drop-test.md;
+- figures: docs/figures/drop_test_*.png;
+- markdown: docs/drop-test.md, rendered from templates/drop-test.md.
+
+scripts/drop_test.py runs them in order (`generate`).
+"""

@@ -1,0 +1,296 @@
+"""A landing co-simulated through the packaged FMUs: DropTestRig on
+FourBarLandingGearStroke, both in Co-Simulation through fmpy's FMU2Slave,
+coupled by a fixed-step master written here.
+
+The master, per communication step [t_n, t_n + h] (Gauss-Seidel, rig first,
+zero-order hold):
+
+1. rig:  gearForce := F_n, fmi2DoStep(t_n, h): the rig integrates its mass
+   over the step exactly under the held force and ends at x_{n+1}, v_{n+1};
+2. gear: stroke, strokeRate := the rig's new x_{n+1}, xdot_{n+1},
+   fmi2DoStep(t_n, h): the gear has no state and evaluates its outputs at the
+   step's end, so its force is F_{n+1} = force(x_{n+1}, xdot_{n+1}), the
+   value the rig holds over the next step.
+
+So the force the rig holds over a step is the gear's at the step's start, with
+no extra lag (a Jacobi master such as libcosim's, or fmpy's simulate_ssp, lags
+one step more). The error is first order in h. The stop beyond the end of
+travel is the fastest dynamics: its period 2 pi sqrt(m / k_stop) is 12.6 ms for
+40 kg on 1e7 N/m, and h = 1e-5 s resolves it with 1260 steps.
+
+Every FMI call's status must be fmi2OK: anything else raises FmiStatusError at
+once. The FMUs' log messages (logEvents and the status categories) are
+recorded with their instance.
+
+The loop calls the FMUs' C functions directly with preallocated buffers
+(fmpy's wrappers build ctypes arrays at each call and drop the status): about
+7 us per step for both FMUs, 0.22 s for a 0.3 s landing at 1e-5 s."""
+
+import ctypes
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+FMU_DIR = REPO / "target" / "fmu"
+RIG_FMU = FMU_DIR / "DropTestRig.fmu"
+GEAR_FMU = FMU_DIR / "FourBarLandingGearStroke.fmu"
+FMU_REL = "target/fmu/"
+
+FMI2_OK = 0
+STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
+LOG_CATEGORIES = ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal"]
+FLAGS = ("contact", "snapThrough", "bottomed")
+
+_LOGS = []  # fmpy's logger proxy is process-global: its target must never be freed
+
+
+class FmiStatusError(RuntimeError):
+    """An FMI call returned something other than fmi2OK."""
+
+
+class FmuLog:
+    """Collects the FMUs' log messages: (instance, status, category, message).
+
+    fmpy's native proxy formats the printf-style message and calls one
+    process-wide Python logger, the last registered: callbacks() (re)points it
+    here."""
+
+    def __init__(self):
+        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
+
+        self.records = []
+        self._thunk = fmi2CallbackLoggerTYPE(self._log)
+        self._keep = []  # callback structs must outlive their instances
+        _LOGS.append(self)
+
+    def _log(self, env, name, status, category, message):
+        def text(b):
+            return b.decode("utf-8", "replace") if b is not None else ""
+
+        self.records.append((text(name), int(status), text(category), text(message)))
+
+    def callbacks(self):
+        from fmpy import calloc, free
+        from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions
+        from fmpy.logging import addLoggerProxy
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = self._thunk
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        cb.componentEnvironment = None
+        addLoggerProxy(ctypes.byref(cb))
+        self._keep.append(cb)
+        return cb
+
+
+@dataclass
+class Landing:
+    """One co-simulated landing, sampled at every communication point
+    t_n = n h (n = 0 .. steps): the rig's outputs and the gear's outputs for
+    them. stroke is compression positive, strokeRate compressing positive
+    (the rig's -v), force up positive."""
+
+    params: dict
+    step_size: float
+    t: np.ndarray
+    stroke: np.ndarray
+    strokeRate: np.ndarray
+    force: np.ndarray
+    energy: np.ndarray  # the rig's 1/2 m v^2 + m g (1 - lambda) z
+    flags: dict  # name -> bool array
+    messages: list = field(default_factory=list)  # (instance, status, category, text)
+    limits: dict = field(default_factory=dict)  # the gear's capacity, strokeAtCapacity, travel
+
+    def events(self):
+        """The logEvents messages (instance, status, text)."""
+        return [(i, s, m) for (i, s, c, m) in self.messages if c == "logEvents"]
+
+
+def _check(status, instance, function):
+    if status != FMI2_OK:
+        name = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
+        raise FmiStatusError(f"{instance}: {function} returned {name}")
+
+
+class _Slave:
+    """One initialized Co-Simulation instance with status-checked raw calls."""
+
+    def __init__(self, unzipped, md, name, log, params):
+        from fmpy.fmi2 import FMU2Slave
+
+        self.name = name
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        # loggingOn=False: with it on, the layer logs the instantiation itself under
+        # logCalls before fmi2SetDebugLogging narrows the categories.
+        self.slave.instantiate(callbacks=log.callbacks(), loggingOn=False)
+        self._f = self.slave._functions
+        try:
+            categories = (ctypes.c_char_p * len(LOG_CATEGORIES))(*[n.encode() for n in LOG_CATEGORIES])
+            self.call("fmi2SetDebugLogging", True, len(LOG_CATEGORIES), categories)
+            self.call("fmi2SetupExperiment", False, 0.0, 0.0, False, 0.0)
+            if params:
+                self.set_real(list(params), list(params.values()))
+            self.call("fmi2EnterInitializationMode")
+            self.call("fmi2ExitInitializationMode")
+        except Exception:
+            self.slave.freeInstance()
+            raise
+
+    def call(self, function, *args):
+        _check(self._f[function](self.slave.component, *args), self.name, function)
+
+    def set_real(self, names, values):
+        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+        vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
+        self.call("fmi2SetReal", vr, len(names), (fmi2Real * len(names))(*[float(v) for v in values]))
+
+    def get_real(self, names):
+        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+        vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
+        out = (fmi2Real * len(names))()
+        self.call("fmi2GetReal", vr, len(names), out)
+        return list(out)
+
+    def buffers(self, names, ctype):
+        from fmpy.fmi2 import fmi2ValueReference
+
+        return (fmi2ValueReference * len(names))(*[self.vr[n] for n in names]), (ctype * len(names))()
+
+    def free(self):
+        try:
+            self.call("fmi2Terminate")
+        finally:
+            self.slave.freeInstance()
+
+
+RIG_PARAMETERS = ("mass", "g", "liftFactor", "sinkSpeed", "dropHeight")
+GEAR_PARAMETERS = ("a", "b", "L0", "k_s", "c_d", "k_stop")
+
+
+class Session:
+    """Both FMUs extracted once; landings and static curves through them."""
+
+    def __init__(self, rig_fmu=RIG_FMU, gear_fmu=GEAR_FMU):
+        import fmpy
+
+        for path in (rig_fmu, gear_fmu):
+            if not Path(path).is_file():
+                raise FileNotFoundError(f"{path} not found: run `cargo build --release` at the repository root first")
+        self.dir = tempfile.mkdtemp(prefix="drop-test-")
+        self.rig_md = fmpy.read_model_description(str(rig_fmu))
+        self.gear_md = fmpy.read_model_description(str(gear_fmu))
+        self.rig_dir = fmpy.extract(str(rig_fmu), unzipdir=str(Path(self.dir) / "rig"))
+        self.gear_dir = fmpy.extract(str(gear_fmu), unzipdir=str(Path(self.dir) / "gear"))
+        self.log = FmuLog()
+        self.steps = 0
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def _split(self, params):
+        unknown = set(params) - set(RIG_PARAMETERS) - set(GEAR_PARAMETERS)
+        if unknown:
+            raise ValueError(f"no such parameter of the rig or the gear: {sorted(unknown)}")
+        rig = {k: v for k, v in params.items() if k in RIG_PARAMETERS}
+        gear = {k: v for k, v in params.items() if k in GEAR_PARAMETERS}
+        return rig, gear
+
+    def land(self, step_size=1e-5, stop_time=0.3, **params):
+        """A landing from t = 0 to stop_time at the communication step
+        step_size (s). params: the rig's (mass, g, liftFactor, sinkSpeed,
+        dropHeight) and the gear's (a, b, L0, k_s, c_d, k_stop); the FMUs'
+        defaults otherwise (40 kg at 2 m/s on the nominal gear, c_d = 0)."""
+        from fmpy.fmi2 import fmi2Boolean, fmi2Real
+
+        rig_params, gear_params = self._split(params)
+        steps = int(round(stop_time / step_size))
+        if steps < 1 or abs(steps * step_size - stop_time) > 1e-9 * stop_time:
+            raise ValueError(f"stop_time {stop_time} s is not a whole number of steps of {step_size} s")
+        first = len(self.log.records)
+        rig = _Slave(self.rig_dir, self.rig_md, "rig", self.log, rig_params)
+        try:
+            gear = _Slave(self.gear_dir, self.gear_md, "gear", self.log, gear_params)
+        except Exception:
+            rig.free()
+            raise
+        try:
+            limits = dict(zip(("capacity", "strokeAtCapacity", "travel"),
+                              gear.get_real(["capacity", "strokeAtCapacity", "travel"])))
+            t, x, xd, f, e, b = self._loop(rig, gear, step_size, steps, fmi2Real, fmi2Boolean)
+        finally:
+            gear.free()
+            rig.free()
+        self.steps += steps
+        return Landing(params=dict(params), step_size=step_size, t=t, stroke=x, strokeRate=xd, force=f,
+                       energy=e, flags={name: b[:, i] for i, name in enumerate(FLAGS)},
+                       messages=self.log.records[first:], limits=limits)
+
+    @staticmethod
+    def _loop(rig, gear, h, steps, fmi2Real, fmi2Boolean):
+        rig_in, force_held = rig.buffers(["gearForce"], fmi2Real)
+        rig_out, rig_values = rig.buffers(["stroke", "strokeRate", "energy"], fmi2Real)
+        gear_in, _ = gear.buffers(["stroke", "strokeRate"], fmi2Real)
+        gear_out, _ = gear.buffers(["force"], fmi2Real)
+        gear_flags, flag_values = gear.buffers(list(FLAGS), fmi2Boolean)
+        t = np.arange(steps + 1) * h
+        out = np.empty((steps + 1, 4))
+        flags = np.empty((steps + 1, 3), dtype=bool)
+
+        rc, gc = rig.slave.component, gear.slave.component
+        rig_set, rig_get, rig_step = (rig._f[n] for n in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep"))
+        gear_set, gear_get, gear_get_bool, gear_step = (
+            gear._f[n] for n in ("fmi2SetReal", "fmi2GetReal", "fmi2GetBoolean", "fmi2DoStep"))
+
+        def check(status, n, instance, function):
+            if status != FMI2_OK:
+                _check(status, instance, f"{function} at t = {n * h:.6g} s")
+
+        # t = 0: the rig's initial outputs into the gear, the gear's force read back
+        check(rig_get(rc, rig_out, 3, rig_values), 0, "rig", "fmi2GetReal")
+        check(gear_set(gc, gear_in, 2, rig_values), 0, "gear", "fmi2SetReal")
+        check(gear_get(gc, gear_out, 1, force_held), 0, "gear", "fmi2GetReal")
+        check(gear_get_bool(gc, gear_flags, 3, flag_values), 0, "gear", "fmi2GetBoolean")
+        out[0] = (rig_values[0], rig_values[1], force_held[0], rig_values[2])
+        flags[0] = tuple(flag_values)
+        for n in range(steps):
+            tn = n * h
+            check(rig_set(rc, rig_in, 1, force_held), n, "rig", "fmi2SetReal")
+            check(rig_step(rc, tn, h, 1), n, "rig", "fmi2DoStep")
+            check(rig_get(rc, rig_out, 3, rig_values), n, "rig", "fmi2GetReal")
+            check(gear_set(gc, gear_in, 2, rig_values), n, "gear", "fmi2SetReal")
+            check(gear_step(gc, tn, h, 1), n, "gear", "fmi2DoStep")
+            check(gear_get(gc, gear_out, 1, force_held), n, "gear", "fmi2GetReal")
+            check(gear_get_bool(gc, gear_flags, 3, flag_values), n, "gear", "fmi2GetBoolean")
+            out[n + 1] = (rig_values[0], rig_values[1], force_held[0], rig_values[2])
+            flags[n + 1] = tuple(flag_values)
+        return t, out[:, 0], out[:, 1], out[:, 2], out[:, 3], flags
+
+    def static_force(self, strokes, **gear_params):
+        """The gear's force at strokeRate 0 for each stroke (the static curve),
+        one fmi2DoStep per stroke through the stroke-driven FMU."""
+        _, gear_params = self._split(gear_params)
+        gear = _Slave(self.gear_dir, self.gear_md, "static", self.log, gear_params)
+        try:
+            forces = []
+            for i, x in enumerate(strokes):
+                gear.set_real(["stroke", "strokeRate"], [x, 0.0])
+                gear.call("fmi2DoStep", i * 1e-3, 1e-3, True)
+                forces.append(gear.get_real(["force"])[0])
+        finally:
+            gear.free()
+        return np.array(forces)

@@ -1,0 +1,66 @@
+"""The numbers a landing-gear engineer reads off a drop test, from one
+co-simulated landing (cosim.Landing).
+
+- peak force F_max (N) and peak load factor F_max / (m g);
+- maximum stroke x_max (m);
+- absorbed energy E (J): the work the gear takes from the mass while it
+  compresses, the integral of F dx from touchdown to x_max. It is what the gear
+  must absorb, 1/2 m v0^2 + m g (1 - lambda) x_max, whatever it does with it;
+- dissipated energy (J): the damper's share, the area of the force-stroke loop,
+  the integral of F dx over the first cycle (compression minus the work the
+  gear gives back while it extends), which ends at lift-off or, when the mass
+  stays on the ground, where the stroke stops falling; 0 for an undamped gear;
+- shock-absorber efficiency E / (F_max x_max): how fully the gear uses its
+  peak force over its stroke (1 for a constant force, 0.5 for a linear spring);
+- lift-off speed (m/s, upwards): the mass's speed at the first communication
+  point after x_max where the force is back to 0 (None when a damper keeps
+  the mass on the ground).
+
+Integrals are trapezoidal over the communication points."""
+
+import numpy as np
+
+
+def _work(force, stroke):
+    return float(np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(stroke)))
+
+
+def summary(landing, mass, g=9.81, lift_factor=0.0):
+    x, f, xd = landing.stroke, landing.force, landing.strokeRate
+    if x[0] != 0.0:
+        raise ValueError("summary() expects a touchdown at t = 0 (dropHeight = 0)")
+    i_max = int(np.argmax(x))
+    after = np.nonzero(f[i_max:] <= 0.0)[0]
+    if len(after):
+        i_end = i_max + int(after[0])  # lift-off
+    else:
+        # A damped gear may keep the mass on the ground: the first cycle ends
+        # where the stroke stops falling (strokeRate back to >= 0).
+        rising = np.nonzero(xd[i_max + 1:] >= 0.0)[0]
+        if len(rising) == 0:
+            raise ValueError("the first rebound does not end before stop_time: run the landing longer")
+        i_end = i_max + 1 + int(rising[0])
+    lifts_off = bool(len(after))
+    contact = f > 0.0
+    first = int(np.argmax(contact))
+    f_max = float(f.max())
+    x_max = float(x[i_max])
+    absorbed = _work(f[first:i_max + 1], x[first:i_max + 1])
+    dissipated = _work(f[first:i_end + 1], x[first:i_end + 1])
+    return {
+        "peak_force": f_max,
+        "peak_load_factor": f_max / (mass * g),
+        "max_stroke": x_max,
+        "time_of_max_stroke": float(landing.t[i_max]),
+        "absorbed_energy": absorbed,
+        "dissipated_energy": dissipated,
+        "efficiency": absorbed / (f_max * x_max),
+        "lifts_off": lifts_off,
+        "lift_off_speed": float(-xd[i_end]) if lifts_off else None,
+        "end_of_cycle_time": float(landing.t[i_end]),
+        "stroke_at_end_of_cycle": float(x[i_end]),
+        # what the gear must absorb by the balance of the mass (kinetic energy
+        # at touchdown plus the fall over x_max): absorbed_energy within the
+        # master's first-order error
+        "required_energy": 0.5 * mass * float(xd[0]) ** 2 + mass * g * (1 - lift_factor) * x_max,
+    }
