@@ -30,7 +30,7 @@ from conftest import REPO
 
 DIST = REPO / "target" / "dist"
 LANDING_GEAR = DIST / "FourBarLandingGear.fmu"
-FMI2_FUNCTIONS = sorted((REPO / "crates" / "fmi" / "tests" / "fmi2Functions.symbols").read_text().split())
+FMI2_FUNCTIONS = sorted((REPO / "crates" / "fmi2" / "tests" / "fmi2Functions.symbols").read_text().split())
 RTOL = 1e-12  # the platforms' math libraries differ in the last bits
 
 WINE = REPO / "target" / "wine"
@@ -288,6 +288,7 @@ np.save(out, result)
 
 
 def simulate(fmu: Path, fmi_type: str, remote: str, env: dict, out: Path) -> np.ndarray:
+    subprocess.run(["wineserver", "-w"], env=env, timeout=120, check=False)
     proc = subprocess.run(
         [sys.executable, "-c", SIMULATE, str(fmu), fmi_type, remote, str(out)],
         capture_output=True,
@@ -295,6 +296,10 @@ def simulate(fmu: Path, fmi_type: str, remote: str, env: dict, out: Path) -> np.
         env=env,
         timeout=300,
     )
+    # The remoting server (a wine process) may outlive its client for a while; the
+    # next server would find its lock and exit, leaving that client waiting forever.
+    # Before and after each run, wait until every wine process of the prefix has ended.
+    subprocess.run(["wineserver", "-w"], env=env, timeout=120, check=False)
     assert proc.returncode == 0, f"fmpy ({fmi_type}, remote {remote}) failed:\n{proc.stderr[-3000:]}"
     return np.load(out)
 
