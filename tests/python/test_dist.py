@@ -252,57 +252,67 @@ def test_win64_c_api_trace_under_wine_agrees_with_linux64(landing_gear, wine_env
         assert_close(label, w, l, [scales[(family, j)] for j in range(len(l))])
 
 
-def win64_only(fmu: Path, directory: Path) -> Path:
-    """A copy of the FMU with binaries/win64 only: fmpy remotes a platform
-    only when the FMU has no binary for the host."""
-    path = directory / fmu.name
-    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as dst:
-        for info in src.infolist():
-            if info.filename.startswith("binaries/") and not info.filename.startswith("binaries/win64/"):
-                continue
-            dst.writestr(info, src.read(info))
-    return path
-
-
-# One simulation per Python process: fmpy's remoting client cannot start a
-# second server in the process that ran one ("Lock file ... open. Exiting.",
-# then the client waits forever), and a separate process can be timed out.
-SIMULATE = """
-import sys, fmpy, numpy as np
-fmu, fmi_type, remote, out = sys.argv[1:5]
+# One fmpy simulation per Python process (a hang can be timed out). For win64
+# it is fmpy's remoting: its Linux client (remoting/linux64/client_tcp.so)
+# loaded as the FMU's library talks over TCP to its server_tcp.exe, which
+# runs the FMU's win64 DLL under wine. The script starts the server itself:
+# started by the client, the server polls a lock file that wine lets it open
+# while the client holds it, and so stops after about half a second, leaving
+# the client waiting forever. A library named client_tcp expects a server
+# started externally.
+SIMULATE = r"""
+import os, shutil, subprocess, sys
+import fmpy, numpy as np
+from fmpy.simulation import instantiate_fmu
+fmu, fmi_type, platform, out = sys.argv[1:5]
 times = np.array([0.0, 0.6, 1.0])
 # 40 kg and a load ramp through the capacity and back below it.
 signal = np.array([(t, 40.0, w) for t, w in zip(times, [0.0, 4200.0, 1000.0])],
                   dtype=[("time", np.float64), ("mass", np.float64), ("load", np.float64)])
 md = fmpy.read_model_description(fmu)
+unzipdir = fmpy.extract(fmu)
 errors = []
 def logger(env, name, status, category, message):
     if status > 1:
         errors.append(message)
-result = fmpy.simulate_fmu(fmu, fmi_type=fmi_type, stop_time=1.0, output_interval=0.02, input=signal,
-                           output=[v.name for v in md.modelVariables if v.causality == "output"],
-                           remote_platform=None if remote == "none" else remote, logger=logger)
+server, library = None, None
+if platform == "win64":
+    remoting = os.path.join(os.path.dirname(fmpy.__file__), "remoting")
+    dll = os.path.join(unzipdir, "binaries", "win64", md.coSimulation.modelIdentifier + ".dll")
+    server = subprocess.Popen(["wine64", os.path.join(remoting, "win64", "server_tcp.exe"),
+                               "Z:" + dll.replace("/", "\\")], stdout=subprocess.DEVNULL)
+    library = os.path.join(remoting, "linux64", "client_tcp.so")
+try:
+    instance = instantiate_fmu(unzipdir, md, fmi_type, logger=logger, library_path=library)
+    result = fmpy.simulate_fmu(unzipdir, fmi_type=fmi_type, model_description=md, fmu_instance=instance,
+                               stop_time=1.0, output_interval=0.02, input=signal,
+                               output=[v.name for v in md.modelVariables if v.causality == "output"])
+    instance.freeInstance()
+finally:
+    if server:
+        server.kill()
+    shutil.rmtree(unzipdir, ignore_errors=True)
 assert not errors, errors
 np.save(out, result)
 """
 
 
-def simulate(fmu: Path, fmi_type: str, remote: str, env: dict, out: Path) -> np.ndarray:
+def simulate(fmu: Path, fmi_type: str, platform: str, env: dict, out: Path) -> np.ndarray:
     proc = subprocess.run(
-        [sys.executable, "-c", SIMULATE, str(fmu), fmi_type, remote, str(out)],
+        [sys.executable, "-c", SIMULATE, str(fmu), fmi_type, platform, str(out)],
         capture_output=True,
         text=True,
         env=env,
-        timeout=300,
+        timeout=120,
     )
-    assert proc.returncode == 0, f"fmpy ({fmi_type}, remote {remote}) failed:\n{proc.stderr[-3000:]}"
+    assert proc.returncode == 0, f"fmpy ({fmi_type}, {platform}) failed:\n{proc.stderr[-3000:]}"
     return np.load(out)
 
 
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
 def test_fmpy_win64_remoting_under_wine_agrees_with_linux64(fmi_type, landing_gear, wine_env, tmp_path):
-    win64 = simulate(win64_only(landing_gear, tmp_path), fmi_type, "win64", wine_env, tmp_path / "win64.npy")
-    linux = simulate(landing_gear, fmi_type, "none", wine_env, tmp_path / "linux64.npy")
+    win64 = simulate(landing_gear, fmi_type, "win64", wine_env, tmp_path / "win64.npy")
+    linux = simulate(landing_gear, fmi_type, "linux64", wine_env, tmp_path / "linux64.npy")
     assert len(win64) == len(linux) > 40
     assert win64["overloaded"].any() and not win64["overloaded"][-1], "the ramp must cross the capacity and come back"
     for name in linux.dtype.names:
