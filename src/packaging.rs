@@ -258,3 +258,45 @@ pub fn universal_binary(slices: &[Vec<u8>]) -> Result<Vec<u8>, String> {
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::universal_binary;
+
+    /// A stand-in for a thin Mach-O file: its header's magic and CPU type.
+    fn slice(cpu_type: u32, cpu_subtype: u32, len: usize) -> Vec<u8> {
+        let mut bytes = vec![0xab; len];
+        bytes[..4].copy_from_slice(&0xfeed_facf_u32.to_le_bytes());
+        bytes[4..8].copy_from_slice(&cpu_type.to_le_bytes());
+        bytes[8..12].copy_from_slice(&cpu_subtype.to_le_bytes());
+        bytes
+    }
+
+    fn be(bytes: &[u8], at: usize) -> u32 {
+        u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap())
+    }
+
+    #[test]
+    fn a_universal_binary_lists_each_slice_at_a_16_kib_boundary() {
+        let (x86_64, arm64) = (slice(0x0100_0007, 3, 100), slice(0x0100_000c, 0, 20_000));
+        let fat = universal_binary(&[x86_64.clone(), arm64.clone()]).unwrap();
+        assert_eq!((be(&fat, 0), be(&fat, 4)), (0xcafe_babe, 2));
+        // fat_arch: cputype, cpusubtype, offset, size, align (log2)
+        let arches: Vec<[u32; 5]> = (0..2)
+            .map(|i| std::array::from_fn(|k| be(&fat, 8 + 20 * i + 4 * k)))
+            .collect();
+        assert_eq!(arches[0], [0x0100_0007, 3, 16384, 100, 14]);
+        assert_eq!(arches[1], [0x0100_000c, 0, 32768, 20_000, 14]);
+        assert_eq!(&fat[16384..16484], &x86_64[..]);
+        assert_eq!(&fat[32768..], &arm64[..]);
+    }
+
+    #[test]
+    fn a_universal_binary_takes_only_distinct_64_bit_mach_o_slices() {
+        let arm64 = slice(0x0100_000c, 0, 64);
+        assert!(universal_binary(&[arm64.clone(), arm64.clone()]).is_err());
+        assert!(
+            universal_binary(&[arm64, b"\x7fELF not a Mach-O file at all....".to_vec()]).is_err()
+        );
+    }
+}
