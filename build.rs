@@ -1,6 +1,7 @@
-//! Packaging: builds every FMU crate listed in `src/packaging.rs` (today
-//! `crates/fmi`) as a release cdylib for this machine and zips
-//! `target/fmu/<modelIdentifier>.fmu` with that one binary.
+//! Packaging: builds every FMU crate listed in `src/packaging.rs`
+//! (`crates/gear-load`, `crates/gear-stroke`, `crates/drop-rig`) as a release
+//! cdylib for this machine, zips `target/fmu/<modelIdentifier>.fmu` with that
+//! one binary, and the drop test's SSP file `target/ssp/DropTest.ssp`.
 //!
 //! A cdylib's own build script runs before the library exists, so the
 //! packaging lives in this separate package, whose build script runs cargo
@@ -12,6 +13,8 @@
 #[path = "src/packaging.rs"]
 #[allow(dead_code)] // the parts for other platforms serve src/bin/package.rs
 mod packaging;
+#[path = "src/ssp.rs"]
+mod ssp;
 
 use packaging::{Platform, FMUS};
 use std::path::{Path, PathBuf};
@@ -20,11 +23,9 @@ use std::process::Command;
 fn main() {
     let root =
         PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
-    let mut watched = vec!["src/packaging.rs", "Cargo.toml", "Cargo.lock"];
+    let mut watched = vec!["src/packaging.rs", "src/ssp.rs", "Cargo.toml", "Cargo.lock"];
     for fmu in FMUS {
-        watched.extend(fmu.sources);
-        watched.extend([fmu.model_description, fmu.documentation]);
-        watched.extend(fmu.files.iter().map(|(_, file)| *file));
+        watched.extend(fmu.watched());
     }
     for path in watched {
         println!("cargo:rerun-if-changed={}", root.join(path).display());
@@ -55,6 +56,8 @@ fn main() {
             println!("cargo:rustc-env=FMU_LIBRARY={}", library.display());
         }
     }
+    let ssp = packaging::drop_test(&fmu_dir, &target_dir.join("ssp")).unwrap_or_else(|e| fail(&e));
+    println!("cargo:rustc-env=SSP_PATH={}", ssp.display());
 }
 
 fn fail(message: &str) -> ! {

@@ -5,7 +5,8 @@
 //! Shared by the root build script (`build.rs` includes this file with
 //! `#[path]`: the host-only FMUs in `target/fmu/`) and `src/bin/package.rs`
 //! (`scripts/dist`: every platform, in `target/dist/`), so both write the
-//! same archive. It uses only std, zip and landing-gear-md.
+//! same archive, and the SSP file of the drop test (`ssp.rs`). It uses only std,
+//! zip and landing-gear-md.
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -26,24 +27,136 @@ pub struct FmuSource {
     pub sources: &'static [&'static str],
 }
 
-/// Every FMU the project ships. Another FMU is one more entry here.
-pub const FMUS: &[FmuSource] = &[FmuSource {
-    package: "landing-gear-fmi",
-    library: "landing_gear_fmi",
-    model_description: "modelDescription/modelDescription.xml",
-    documentation: "modelDescription/documentation/index.html",
-    // Figure 3 of docs/validation.md (scripts/report), in its compact form.
-    files: &[(
-        "documentation/load_deflection.png",
-        "docs/figures/fmu_load_deflection.png",
-    )],
-    sources: &[
-        "crates/fmi",
-        "crates/model",
-        "crates/md",
-        "modelDescription",
-    ],
-}];
+/// The crates every FMU is built from, besides its own.
+const SHARED_SOURCES: &[&str] = &["crates/fmi2", "crates/model", "crates/md"];
+
+/// Every FMU the project ships. Another FMU is one more entry here. The first
+/// is the landing gear that the main job (`src/main.rs`) loads.
+pub const FMUS: &[FmuSource] = &[
+    FmuSource {
+        package: "gear-load",
+        library: "gear_load",
+        model_description: "modelDescription/FourBarLandingGear.xml",
+        documentation: "modelDescription/documentation/index.html",
+        // Figure 3 of docs/validation.md (scripts/report), in its compact form.
+        files: &[(
+            "documentation/load_deflection.png",
+            "docs/figures/fmu_load_deflection.png",
+        )],
+        sources: &["crates/gear-load"],
+    },
+    FmuSource {
+        package: "gear-stroke",
+        library: "gear_stroke",
+        model_description: "modelDescription/FourBarLandingGearStroke.xml",
+        documentation: "modelDescription/documentation/FourBarLandingGearStroke.html",
+        files: &[],
+        sources: &["crates/gear-stroke"],
+    },
+    FmuSource {
+        package: "drop-rig",
+        library: "drop_rig",
+        model_description: "modelDescription/DropTestRig.xml",
+        documentation: "modelDescription/documentation/DropTestRig.html",
+        files: &[],
+        sources: &["crates/drop-rig"],
+    },
+];
+
+impl FmuSource {
+    /// Everything the FMU is built from, for the build script's rerun-if-changed.
+    pub fn watched(&self) -> Vec<&'static str> {
+        let mut watched = SHARED_SOURCES.to_vec();
+        watched.extend(self.sources);
+        watched.extend([self.model_description, self.documentation]);
+        watched.extend(self.files.iter().map(|(_, file)| *file));
+        watched
+    }
+}
+
+/// `DropTest.ssp`: the drop test as an SSP file, the stroke-driven gear under the
+/// drop-test rig: 40 kg at 2 m/s with no lift on the nominal gear without damper,
+/// 0 to 0.3 s, and OMSimulator's fixed-step master at 1e-4 s (the step the stop
+/// stiffness k_stop = 1e7 N/m needs under 40 kg: see docs/model.md).
+pub fn drop_test(fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    use crate::ssp::{Component, Connection, System, Value};
+    let read = |id: &str| -> Result<(landing_gear_md::ModelDescription, Vec<u8>), String> {
+        let fmu = fmu_dir.join(format!("{id}.fmu"));
+        let bytes = read_bytes(&fmu)?;
+        let mut zip = zip::ZipArchive::new(std::io::Cursor::new(&bytes))
+            .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        let mut xml = String::new();
+        std::io::Read::read_to_string(
+            &mut zip
+                .by_name("modelDescription.xml")
+                .map_err(|e| format!("{}: {e}", fmu.display()))?,
+            &mut xml,
+        )
+        .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        let md = landing_gear_md::ModelDescription::parse(&xml)
+            .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        Ok((md, bytes))
+    };
+    let (gear, gear_fmu) = read("FourBarLandingGearStroke")?;
+    let (rig, rig_fmu) = read("DropTestRig")?;
+    let gear_parameters = [
+        ("a", Value::Real(0.2)),
+        ("b", Value::Real(0.3)),
+        ("L0", Value::Real(0.24)),
+        ("k_s", Value::Real(1e5)),
+        ("c_d", Value::Real(0.0)),
+    ];
+    let rig_parameters = [
+        ("mass", Value::Real(40.0)),
+        ("sinkSpeed", Value::Real(2.0)),
+        ("liftFactor", Value::Real(0.0)),
+    ];
+    let components = [
+        Component {
+            name: "rig",
+            md: &rig,
+            parameters: &rig_parameters,
+        },
+        Component {
+            name: "gear",
+            md: &gear,
+            parameters: &gear_parameters,
+        },
+    ];
+    let connections = [
+        Connection {
+            from: ("rig", "stroke"),
+            to: ("gear", "stroke"),
+        },
+        Connection {
+            from: ("rig", "strokeRate"),
+            to: ("gear", "strokeRate"),
+        },
+        Connection {
+            from: ("gear", "force"),
+            to: ("rig", "gearForce"),
+        },
+    ];
+    let ssd = crate::ssp::system_structure(&System {
+        name: "DropTest",
+        description: "A 40 kg drop test of the four-bar landing gear: DropTestRig on FourBarLandingGearStroke",
+        components: &components,
+        connections: &connections,
+        start_time: 0.0,
+        stop_time: 0.3,
+        step_size: 1e-4,
+    })?;
+    let entries = vec![
+        ("SystemStructure.ssd".to_string(), ssd.into_bytes()),
+        (crate::ssp::resource(&rig), rig_fmu),
+        (crate::ssp::resource(&gear), gear_fmu),
+    ];
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let path = out_dir.join("DropTest.ssp");
+    write_zip(&path, &entries)?;
+    Ok(path)
+}
 
 /// An FMI 2.0 platform: its folder under `binaries/` and how a cdylib is
 /// named there.
@@ -203,7 +316,7 @@ fn escape(s: &str) -> String {
 /// Deterministic archive: fixed timestamps, fixed order. Written next to
 /// `path` and moved into place, so a failed run leaves no partial FMU.
 fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
-    let tmp = path.with_extension("fmu.tmp");
+    let tmp = path.with_extension("part");
     let file =
         std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
     let mut zip = zip::ZipWriter::new(file);

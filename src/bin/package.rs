@@ -1,5 +1,6 @@
 //! Packages every FMU the project ships (`packaging::FMUS`) with one binary
-//! per platform: `scripts/dist` runs it after the cross builds.
+//! per platform, and `DropTest.ssp` with them: `scripts/dist` runs it after the
+//! cross builds.
 //!
 //! ```text
 //! package --out DIR linux64=LIBDIR win64=LIBDIR darwin64=LIBDIR,LIBDIR
@@ -103,5 +104,8 @@ fn package_all(out_dir: &Path, platform_args: &[String]) -> Result<(), String> {
         let path = packaging::package(root(), fmu, &binaries, out_dir)?;
         println!("package: wrote {}", path.display());
     }
+    // The drop test with these all-platform FMUs.
+    let ssp = packaging::drop_test(out_dir, out_dir)?;
+    println!("package: wrote {}", ssp.display());
     Ok(())
 }
