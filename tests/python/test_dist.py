@@ -30,7 +30,7 @@ from conftest import REPO
 
 DIST = REPO / "target" / "dist"
 LANDING_GEAR = DIST / "FourBarLandingGear.fmu"
-FMI2_FUNCTIONS = sorted((REPO / "crates" / "fmi" / "tests" / "fmi2Functions.symbols").read_text().split())
+FMI2_FUNCTIONS = sorted((REPO / "crates" / "fmi2" / "tests" / "fmi2Functions.symbols").read_text().split())
 RTOL = 1e-12  # the platforms' math libraries differ in the last bits
 
 WINE = REPO / "target" / "wine"
