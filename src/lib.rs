@@ -1,7 +1,10 @@
 //! Packaging and host side of the four-bar landing gear FMU: `host` loads
 //! the packaged `.fmu` through its C API, as an importer would;
 //! `packaging` zips the `.fmu` files (for the build script and `scripts/dist`).
+#![deny(unsafe_code)]
 
+// The dlopen importer: the boundary with the FMU's C API.
+#[allow(unsafe_code)]
 pub mod host;
 pub mod packaging;
 pub mod ssp;

@@ -9,6 +9,7 @@
 //!
 //! `fourbar-landing-gear cross-check [--out DIR] [FMU]` writes the FMI Cross-Check packages of
 //! the FMU (see `cross_check.rs`; `scripts/cross-check` runs it).
+#![deny(unsafe_code)]
 mod cross_check;
 
 use fourbar_landing_gear::host::{self, Fmu};

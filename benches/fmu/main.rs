@@ -25,6 +25,7 @@
 //! agree bit for bit, and every output is compared with a cold solve. For the stroke-driven
 //! gear the outputs of the packaged FMU are compared with the model core's closed form.
 //! `report.rs` writes the tables and fills the page's template, `performance.md.in`.
+#![deny(unsafe_code)]
 
 use cases::{Check, Sequence, StepBench, COUNTER_CHECK_STEPS, STEPS};
 use report::{CheckFigures, CounterCheck, Measured, Section, SequenceFigures};
@@ -33,9 +34,13 @@ use std::process::ExitCode;
 
 mod callgrind;
 mod cases;
+// The C API through dlopen, and in process: the boundary.
+#[allow(unsafe_code)]
 mod driver;
+#[allow(unsafe_code)]
 #[path = "../../tests/support/in_process.rs"]
 mod in_process;
+#[allow(unsafe_code)] // the counting allocator and the in-process C calls
 mod replay;
 mod report;
 mod template;

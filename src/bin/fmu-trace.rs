@@ -9,6 +9,7 @@
 //! worst fmi2Status of them, the values are what the calls returned (Reals
 //! in Rust's shortest round-trip form). Log messages are printed as
 //! `log,status,category` (the texts hold numbers rounded for people).
+#![deny(unsafe_code)]
 use fourbar_landing_gear::host::{self, Fmu, Slave, Status};
 use landing_gear_md::VarType;
 use std::ffi::{c_int, c_void, CStr};
@@ -42,6 +43,8 @@ fn line(label: &str, status: Status, values: &[f64]) {
     println!("{text}");
 }
 
+// Each call goes through the FMU's C API.
+#[allow(unsafe_code)]
 impl<'a> Trace<'a> {
     fn new(fmu: &'a Fmu) -> Trace<'a> {
         let of = |ty: VarType| -> Vec<u32> {

@@ -2,11 +2,13 @@
 //! and exercises every kind of call, good and bad, on several instances.
 //! `scripts/memcheck` runs it under valgrind memcheck; the test suite does
 //! too when valgrind is installed (tests/memcheck.rs).
+#![deny(unsafe_code)]
 use fourbar_landing_gear::host::{Fmu, ERROR, FATAL, WARNING};
 use std::ffi::c_void;
 use std::path::Path;
 use std::ptr;
 
+#[allow(unsafe_code)] // a C-API driver: every call crosses the boundary
 fn main() {
     let fmu = Fmu::load(Path::new(fourbar_landing_gear::FMU_PATH)).expect("load the FMU");
     let f = &fmu.functions;

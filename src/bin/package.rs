@@ -11,6 +11,7 @@
 //! `target/dist-build/win64/x86_64-pc-windows-gnu/release`). Several
 //! folders for darwin64 (x86_64 and arm64) become one universal binary.
 //! Every platform is required: a distribution never ships fewer.
+#![deny(unsafe_code)]
 use fourbar_landing_gear::packaging::{self, Platform, FMUS};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

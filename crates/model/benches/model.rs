@@ -3,6 +3,7 @@
 //! (warm-started from the equilibrium of the previous step of a slow sweep, as the FMU does).
 //!
 //! `cargo bench -p landing-gear-model` (scripts/bench runs it and tabulates the medians).
+#![deny(unsafe_code)]
 use criterion::{criterion_group, criterion_main, Criterion};
 use landing_gear_model::{Gear, Params};
 use std::hint::black_box;

@@ -6,6 +6,7 @@
 //! instead makes N evaluations and prints their checksum, for instruction counts:
 //! `valgrind --tool=callgrind <bench binary> --steps N` for two N, the difference over the
 //! difference of N is the cost of one evaluation.
+#![deny(unsafe_code)]
 use criterion::Criterion;
 use landing_gear_model::{StrokeGear, StrokeParams};
 use std::hint::black_box;

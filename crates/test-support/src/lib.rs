@@ -1,5 +1,6 @@
 //! Shared by the tests and benchmarks only (a dev-dependency): the random generator that
 //! drives their load sequences and call sequences, so a seed names a run everywhere.
+#![forbid(unsafe_code)]
 
 /// splitmix64 (Steele, Lea and Flood 2014): tiny, fast, and the same stream on every machine,
 /// so a failing seed printed by one test reproduces anywhere.
