@@ -14,23 +14,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn discriminants_index_the_table() {
-        for (i, v) in VARIABLES.iter().enumerate() {
-            assert_eq!(v.var as usize, i, "{}", v.name);
-            assert_eq!(v.var.info().name, v.name);
-            assert_eq!(Var::lookup(v.ty, v.vr), Some(v.var));
-        }
-        assert!(Var::lookup(VarType::Real, 9999).is_none());
+    fn the_table_is_sound() {
+        fmi2::testing::check_variable_table::<Var>();
         assert!(Var::lookup(VarType::Integer, Var::Mass.info().vr).is_none());
-    }
-
-    #[test]
-    fn log_categories_are_the_layers() {
-        let mut declared = Var::LOG_CATEGORIES.to_vec();
-        let mut names = fmi2::logging::Category::names();
-        declared.sort();
-        names.sort();
-        assert_eq!(declared, names);
     }
 
     #[test]

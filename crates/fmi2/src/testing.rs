@@ -12,6 +12,45 @@ use std::sync::Mutex;
 
 pub mod harness;
 
+/// What every generated variable table must satisfy, for each model crate's tests:
+/// the discriminants index the table, every variable is found by its type and value
+/// reference and by nothing else, and the log categories are the layer's.
+pub fn check_variable_table<V: Variable>() {
+    use crate::vars::VarType;
+    let types = [
+        VarType::Real,
+        VarType::Integer,
+        VarType::Boolean,
+        VarType::String,
+    ];
+    for (i, v) in V::TABLE.iter().enumerate() {
+        assert_eq!(v.var.index(), i, "{}", v.name);
+        assert_eq!(v.var.info().name, v.name);
+        assert_eq!(V::lookup(v.ty, v.vr), Some(v.var), "{}", v.name);
+        for ty in types.into_iter().filter(|&ty| ty != v.ty) {
+            if let Some(other) = V::lookup(ty, v.vr) {
+                assert_ne!(other, v.var, "{} found as a {}", v.name, ty.name());
+            }
+        }
+    }
+    for ty in types {
+        assert_eq!(
+            V::lookup(ty, 9999),
+            None,
+            "value reference 9999 of type {}",
+            ty.name()
+        );
+    }
+    let mut declared = V::LOG_CATEGORIES.to_vec();
+    let mut layer = crate::logging::Category::names();
+    declared.sort();
+    layer.sort();
+    assert_eq!(
+        declared, layer,
+        "the modelDescription's LogCategories are the layer's"
+    );
+}
+
 #[derive(Debug, Clone)]
 pub struct Message {
     pub status: fmi2Status,

@@ -17,6 +17,11 @@ fn vr(var: Var) -> u32 {
 }
 
 #[test]
+fn the_generated_table_of_the_mock_is_sound() {
+    fmi2::testing::check_variable_table::<Var>();
+}
+
+#[test]
 fn calls_out_of_their_states_are_refused_with_the_state_named() {
     let f = F::new();
     assert_eq!(f.step(0.0, 0.1), fmi2Error);

@@ -19,29 +19,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn lookup_misses_unknown_references_and_types() {
-        assert!(lookup_var(VarType::Real, 9999).is_none());
+    fn the_table_is_sound() {
+        fmi2::testing::check_variable_table::<Var>();
         assert!(lookup_var(VarType::String, Var::Stroke.info().vr).is_none());
-        assert!(lookup_var(VarType::Integer, Var::Stroke.info().vr).is_none());
         assert!(lookup_var(VarType::Real, Var::Contact.info().vr).is_none());
-    }
-
-    #[test]
-    fn discriminants_index_the_table() {
-        for (i, v) in VARIABLES.iter().enumerate() {
-            assert_eq!(v.var as usize, i, "{}", v.name);
-            assert_eq!(v.var.info().name, v.name);
-            assert_eq!(lookup_var(v.ty, v.vr), Some(v.var));
-        }
-    }
-
-    #[test]
-    fn log_categories_are_the_layers() {
-        let mut declared = Var::LOG_CATEGORIES.to_vec();
-        let mut names = fmi2::logging::Category::names();
-        declared.sort();
-        names.sort();
-        assert_eq!(declared, names);
     }
 
     #[test]

@@ -537,6 +537,24 @@ pub fn render(source: &str) -> Result<String, Error> {
         .map_err(|e| Error(format!("rendered XML is not UTF-8: {e}")))
 }
 
+/// The whole build script of a model crate: reads its modelDescription source
+/// (`source`, relative to the crate's manifest folder), checks it, and writes the
+/// generated variable table to `$OUT_DIR/{out_name}`, for the crate to `include!`.
+/// It panics with the reason, which is how a build script fails.
+pub fn build_variable_table(source: &str, out_name: &str) {
+    let var = |name: &str| {
+        std::env::var(name).unwrap_or_else(|_| panic!("cargo sets {name} for build scripts"))
+    };
+    let source = std::path::Path::new(&var("CARGO_MANIFEST_DIR")).join(source);
+    println!("cargo:rerun-if-changed={}", source.display());
+    let xml = std::fs::read_to_string(&source)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", source.display()));
+    let md = ModelDescription::parse(&xml).unwrap_or_else(|e| panic!("{}: {e}", source.display()));
+    let out = std::path::Path::new(&var("OUT_DIR")).join(out_name);
+    std::fs::write(&out, generate_rust(&md))
+        .unwrap_or_else(|e| panic!("cannot write {}: {e}", out.display()));
+}
+
 /// Rust identifier for a variable name: `k_s` -> `KS`, `forceLaw` -> `ForceLaw`.
 pub fn rust_ident(name: &str) -> String {
     let mut out = String::new();
