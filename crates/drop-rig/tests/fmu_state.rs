@@ -7,39 +7,6 @@ use common::{rig_with, set_force_rate, set_states, states, Fmu};
 use drop_rig::export::*;
 use drop_rig::types::*;
 use drop_rig::vars::{Var, GUID};
-use std::ptr;
-
-fn get_state(f: &Fmu) -> fmi2FMUstate {
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    assert!(!s.is_null());
-    s
-}
-
-fn free_state(f: &Fmu, s: fmi2FMUstate) {
-    let mut s = s;
-    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut s) }, fmi2OK);
-}
-
-fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
-    let mut size = 0;
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
-        fmi2OK
-    );
-    let mut bytes = vec![0u8; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
-        fmi2OK
-    );
-    bytes
-}
-
-fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
-    let mut out: fmi2FMUstate = ptr::null_mut();
-    let s = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut out) };
-    (s, out)
-}
 
 const READ: [Var; 7] = [
     Var::Z,
@@ -71,7 +38,7 @@ fn a_rolled_back_run_repeats_exactly() {
     assert_eq!(f.set(Var::GearForce, 300.0), fmi2OK);
     assert_eq!(set_force_rate(&f, 4000.0), fmi2OK);
     run(&f, 0.0, 5);
-    let saved = get_state(&f);
+    let saved = f.get_state();
     let first = run(&f, 5e-3, 20);
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, saved) }, fmi2OK);
     assert_eq!(
@@ -81,7 +48,7 @@ fn a_rolled_back_run_repeats_exactly() {
     );
     let again = run(&f, 5e-3, 20);
     assert_eq!(first, again, "bit for bit, with the clock rolled back");
-    free_state(&f, saved);
+    f.free_state(saved);
 }
 
 #[test]
@@ -94,10 +61,10 @@ fn serialized_states_restore_in_another_instance() {
     assert_eq!(a.set(Var::GearForce, 900.0), fmi2OK);
     assert_eq!(set_force_rate(&a, -2500.0), fmi2OK);
     run(&a, 0.0, 7);
-    let s = get_state(&a);
-    let bytes = serialize(&a, s);
+    let s = a.get_state();
+    let bytes = a.serialize_state(s);
     let b = Fmu::new();
-    let (status, restored) = deserialize(&b, &bytes);
+    let (status, restored) = b.deserialize_state(&bytes);
     assert_eq!(status, fmi2OK, "{:?}", b.take_log());
     assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
     assert_eq!(values(&b), values(&a));
@@ -105,8 +72,8 @@ fn serialized_states_restore_in_another_instance() {
         assert_eq!(b.get(var), a.get(var), "{var:?}");
     }
     assert_eq!(run(&b, 7e-3, 10), run(&a, 7e-3, 10), "the same future");
-    free_state(&a, s);
-    free_state(&b, restored);
+    a.free_state(s);
+    b.free_state(restored);
 }
 
 #[test]
@@ -115,22 +82,22 @@ fn model_exchange_states_round_trip() {
     assert_eq!(f.init(), fmi2OK);
     assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
     assert_eq!(set_states(&f, [-0.02, 0.6]), fmi2OK);
-    let saved = get_state(&f);
-    let bytes = serialize(&f, saved);
-    free_state(&f, saved);
+    let saved = f.get_state();
+    let bytes = f.serialize_state(saved);
+    f.free_state(saved);
     assert_eq!(set_states(&f, [0.5, 0.5]), fmi2OK);
-    let (status, restored) = deserialize(&f, &bytes);
+    let (status, restored) = f.deserialize_state(&bytes);
     assert_eq!(status, fmi2OK);
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, restored) }, fmi2OK);
     assert_eq!(states(&f), [-0.02, 0.6]);
     // A Model Exchange state means nothing to a Co-Simulation instance.
     let cs = Fmu::initialized();
-    let (status, other) = deserialize(&cs, &bytes);
+    let (status, other) = cs.deserialize_state(&bytes);
     assert_eq!(status, fmi2OK, "the bytes are sound");
     assert_eq!(unsafe { fmi2SetFMUstate(cs.c, other) }, fmi2Error);
     assert!(cs.last().raw.contains("Model Exchange instance"));
-    free_state(&f, restored);
-    free_state(&cs, other);
+    f.free_state(restored);
+    cs.free_state(other);
 }
 
 /// Overwrites payload field `field` (0 mass, 1 g, 2 liftFactor, 3 sinkSpeed, 4 dropHeight, 5 z,
@@ -148,8 +115,8 @@ fn forge(bytes: &[u8], field: usize, value: f64) -> Vec<u8> {
 #[test]
 fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
     let f = Fmu::initialized();
-    let s = get_state(&f);
-    let bytes = serialize(&f, s);
+    let s = f.get_state();
+    let bytes = f.serialize_state(s);
     // The forge itself is sound: an untouched field gives back an accepted state.
     let same = forge(&bytes, 0, 40.0);
     assert_eq!(same, bytes);
@@ -166,7 +133,7 @@ fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
     ];
     for (field, value, words) in cases {
         let g = Fmu::initialized();
-        let (status, out) = deserialize(&g, &forge(&bytes, field, value));
+        let (status, out) = g.deserialize_state(&forge(&bytes, field, value));
         assert_eq!(status, fmi2Error, "field {field} = {value}");
         assert!(out.is_null());
         let m = g.last();
@@ -176,7 +143,7 @@ fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
     let mut newer = bytes.clone();
     newer[10] = 2;
     let g = Fmu::initialized();
-    assert_eq!(deserialize(&g, &newer).0, fmi2Error);
+    assert_eq!(g.deserialize_state(&newer).0, fmi2Error);
     assert!(g.last().raw.contains("version 1.2 is not supported"));
-    free_state(&f, s);
+    f.free_state(s);
 }

@@ -222,6 +222,50 @@ impl<M: Model> Fmu<M> {
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
         unsafe { fmi2DoStep::<M>(self.c, t, h, 1) }
     }
+
+    /// A new FMU state, which must be taken.
+    pub fn get_state(&self) -> fmi2FMUstate {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            unsafe { fmi2GetFMUstate::<M>(self.c, &mut s) },
+            fmi2OK,
+            "{:?}",
+            self.take_log()
+        );
+        assert!(!s.is_null());
+        s
+    }
+
+    pub fn free_state(&self, s: fmi2FMUstate) {
+        let mut slot = s;
+        assert_eq!(unsafe { fmi2FreeFMUstate::<M>(self.c, &mut slot) }, fmi2OK);
+    }
+
+    /// The bytes of an FMU state, which must serialize.
+    // The layer reads `s` only after checking that it is a live state of this FMU.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn serialize_state(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut size = 0;
+        assert_eq!(
+            unsafe { fmi2SerializedFMUstateSize::<M>(self.c, s, &mut size) },
+            fmi2OK
+        );
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            unsafe { fmi2SerializeFMUstate::<M>(self.c, s, bytes.as_mut_ptr().cast(), size) },
+            fmi2OK
+        );
+        bytes
+    }
+
+    /// fmi2DeSerializeFMUstate of `bytes`: its status and the new state (NULL on error).
+    pub fn deserialize_state(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+        let mut out: fmi2FMUstate = std::ptr::null_mut();
+        let s = unsafe {
+            fmi2DeSerializeFMUstate::<M>(self.c, bytes.as_ptr().cast(), bytes.len(), &mut out)
+        };
+        (s, out)
+    }
 }
 
 impl<M: Model> Drop for Fmu<M> {

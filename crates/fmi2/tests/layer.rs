@@ -172,26 +172,6 @@ fn co_simulation_steps_the_state_with_the_models_integrator() {
     assert!((f.get(Var::Y) - (1.0 + x)).abs() < 1e-15);
 }
 
-fn serialize(f: &F, s: fmi2FMUstate) -> Vec<u8> {
-    let mut size = 0;
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
-        fmi2OK
-    );
-    let mut bytes = vec![0u8; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
-        fmi2OK
-    );
-    bytes
-}
-
-fn get_state(f: &F) -> fmi2FMUstate {
-    let mut s = ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    s
-}
-
 #[test]
 fn fmu_states_round_trip_in_every_mode_and_refuse_the_other_interface() {
     let cs = F::initialized();
@@ -203,8 +183,8 @@ fn fmu_states_round_trip_in_every_mode_and_refuse_the_other_interface() {
         (&cs, "Co-Simulation", "Model Exchange"),
         (&me, "Model Exchange", "Co-Simulation"),
     ] {
-        let s = get_state(f);
-        let bytes = serialize(f, s);
+        let s = f.get_state();
+        let bytes = f.serialize_state(s);
         let mut back = ptr::null_mut();
         assert_eq!(
             unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut back) },
@@ -212,7 +192,7 @@ fn fmu_states_round_trip_in_every_mode_and_refuse_the_other_interface() {
             "{:?}",
             f.take_log()
         );
-        assert_eq!(serialize(f, back), bytes);
+        assert_eq!(f.serialize_state(back), bytes);
         assert_eq!(unsafe { fmi2SetFMUstate(f.c, back) }, fmi2OK);
         let other = if ours == "Model Exchange" {
             F::initialized()
@@ -239,8 +219,8 @@ fn fmu_states_round_trip_in_every_mode_and_refuse_the_other_interface() {
 #[test]
 fn every_bit_flip_and_truncation_of_a_serialized_state_is_refused() {
     let f = F::initialized();
-    let s = get_state(&f);
-    let bytes = serialize(&f, s);
+    let s = f.get_state();
+    let bytes = f.serialize_state(s);
     for i in 0..bytes.len() {
         for bit in 0..8 {
             let mut b = bytes.clone();

@@ -8,33 +8,12 @@ use gear_load::types::*;
 use gear_load::vars::Var;
 use std::ptr;
 
-fn get_state(f: &Fmu) -> fmi2FMUstate {
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    assert!(!s.is_null());
-    s
-}
-
-fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
-    let mut size = 0;
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
-        fmi2OK
-    );
-    let mut bytes = vec![0u8; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
-        fmi2OK
-    );
-    bytes
-}
-
 #[test]
 fn a_rolled_back_step_is_repeated_exactly() {
     let f = Fmu::initialized();
     f.set(Var::Load, 800.0);
     assert_eq!(f.step(0.0, 0.1), fmi2OK);
-    let saved = get_state(&f);
+    let saved = f.get_state();
     let x1 = f.get(Var::Deflection);
     f.set(Var::Load, 2500.0);
     assert_eq!(f.step(0.1, 0.1), fmi2OK);
@@ -54,7 +33,7 @@ fn a_rolled_back_step_is_repeated_exactly() {
 #[test]
 fn a_state_saved_before_an_error_brings_the_instance_back() {
     let f = Fmu::initialized();
-    let saved = get_state(&f);
+    let saved = f.get_state();
     assert_eq!(f.set(Var::Mass, f64::NAN), fmi2Error);
     assert_eq!(f.step(0.0, 0.1), fmi2Error, "in the Error state");
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, saved) }, fmi2OK);
@@ -69,8 +48,8 @@ fn serialized_states_restore_in_another_instance() {
     a.set(Var::Load, 1234.0);
     a.set(Var::KS, 1.5e5);
     assert_eq!(a.step(0.0, 0.5), fmi2OK);
-    let s = get_state(&a);
-    let bytes = serialize(&a, s);
+    let s = a.get_state();
+    let bytes = a.serialize_state(s);
     let b = Fmu::new();
     let mut restored: fmi2FMUstate = ptr::null_mut();
     assert_eq!(
@@ -98,8 +77,8 @@ fn serialized_states_restore_in_another_instance() {
 #[test]
 fn corrupt_truncated_foreign_or_empty_bytes_are_refused_with_a_reason() {
     let f = Fmu::initialized();
-    let s = get_state(&f);
-    let bytes = serialize(&f, s);
+    let s = f.get_state();
+    let bytes = f.serialize_state(s);
     let mut flipped = bytes.clone();
     flipped[60] ^= 0x10;
     let cases: [(&[u8], &str); 4] = [
@@ -139,7 +118,7 @@ fn corrupt_truncated_foreign_or_empty_bytes_are_refused_with_a_reason() {
 #[test]
 fn a_freed_or_foreign_state_pointer_is_refused() {
     let f = Fmu::initialized();
-    let mut s = get_state(&f);
+    let mut s = f.get_state();
     assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut s) }, fmi2OK);
     let mut junk = [0u64; 64];
     for p in [junk.as_mut_ptr().cast(), ptr::null_mut()] {
@@ -147,12 +126,6 @@ fn a_freed_or_foreign_state_pointer_is_refused() {
         assert_eq!(unsafe { fmi2SetFMUstate(g.c, p) }, fmi2Error);
         assert!(g.last().raw.contains("FMUstate"));
     }
-}
-
-fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
-    let mut out: fmi2FMUstate = ptr::null_mut();
-    let s = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut out) };
-    (s, out)
 }
 
 fn model_exchange() -> Fmu {
@@ -169,19 +142,19 @@ fn model_exchange() -> Fmu {
 fn model_exchange_states_round_trip_in_event_and_continuous_time_mode() {
     let a = model_exchange();
     a.set(Var::Load, 900.0);
-    let in_event_mode = get_state(&a);
+    let in_event_mode = a.get_state();
     assert_eq!(unsafe { fmi2EnterContinuousTimeMode(a.c) }, fmi2OK);
     a.set(Var::Load, 1500.0);
-    let in_continuous_time = get_state(&a);
+    let in_continuous_time = a.get_state();
     for (saved, load) in [(in_event_mode, 900.0), (in_continuous_time, 1500.0)] {
-        let bytes = serialize(&a, saved);
+        let bytes = a.serialize_state(saved);
         let b = model_exchange();
-        let (s, restored) = deserialize(&b, &bytes);
+        let (s, restored) = b.deserialize_state(&bytes);
         assert_eq!(s, fmi2OK, "{:?}", b.take_log());
         assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
         assert_eq!(b.get(Var::Load), load);
         assert_eq!(
-            serialize(&b, restored),
+            b.serialize_state(restored),
             bytes,
             "the round trip keeps every byte"
         );
@@ -190,7 +163,7 @@ fn model_exchange_states_round_trip_in_event_and_continuous_time_mode() {
     }
     // Restored into continuous-time mode, the instance takes continuous-time calls.
     let b = model_exchange();
-    let (_, restored) = deserialize(&b, &serialize(&a, in_continuous_time));
+    let (_, restored) = b.deserialize_state(&a.serialize_state(in_continuous_time));
     assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
     assert_eq!(unsafe { fmi2SetTime(b.c, 0.5) }, fmi2OK);
     let mut enter = fmi2True;
@@ -213,9 +186,9 @@ fn model_exchange_states_round_trip_in_event_and_continuous_time_mode() {
 fn a_state_of_the_other_interface_is_refused() {
     let cs = Fmu::initialized();
     assert_eq!(cs.step(0.0, 0.1), fmi2OK);
-    let cs_state = get_state(&cs);
+    let cs_state = cs.get_state();
     let me = model_exchange();
-    let me_state = get_state(&me);
+    let me_state = me.get_state();
     for (f, foreign, words) in [
         (
             &me,
@@ -229,8 +202,8 @@ fn a_state_of_the_other_interface_is_refused() {
         ),
     ] {
         // In memory and through bytes alike.
-        let bytes = serialize(f, foreign);
-        let (s, decoded) = deserialize(f, &bytes);
+        let bytes = f.serialize_state(foreign);
+        let (s, decoded) = f.deserialize_state(&bytes);
         assert_eq!(s, fmi2OK, "the bytes themselves are sound");
         for state in [foreign, decoded] {
             let g = if std::ptr::eq(f, &me) {

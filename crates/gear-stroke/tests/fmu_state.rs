@@ -6,39 +6,6 @@ use common::{flags, Fmu, Shape};
 use gear_stroke::export::*;
 use gear_stroke::types::*;
 use gear_stroke::vars::Var;
-use std::ptr;
-
-fn get_state(f: &Fmu) -> fmi2FMUstate {
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, fmi2OK);
-    assert!(!s.is_null());
-    s
-}
-
-fn free_state(f: &Fmu, s: fmi2FMUstate) {
-    let mut slot = s;
-    assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut slot) }, fmi2OK);
-}
-
-fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
-    let mut size = 0;
-    assert_eq!(
-        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut size) },
-        fmi2OK
-    );
-    let mut bytes = vec![0u8; size];
-    assert_eq!(
-        unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), size) },
-        fmi2OK
-    );
-    bytes
-}
-
-fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
-    let mut out: fmi2FMUstate = ptr::null_mut();
-    let s = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr().cast(), bytes.len(), &mut out) };
-    (s, out)
-}
 
 const OUTPUTS: [Var; 11] = [
     Var::Force,
@@ -80,7 +47,7 @@ fn a_rolled_back_step_is_repeated_exactly() {
     f.set(Var::StrokeRate, 0.5);
     assert_eq!(f.step(0.0, 0.1), fmi2OK);
     f.take_log();
-    let saved = get_state(&f);
+    let saved = f.get_state();
     let before: Vec<f64> = OUTPUTS.iter().map(|&v| f.get(v)).collect();
     f.set(Var::Stroke, 0.3);
     assert_eq!(f.step(0.1, 0.1), fmi2OK);
@@ -98,7 +65,7 @@ fn a_rolled_back_step_is_repeated_exactly() {
     f.set(Var::Stroke, 0.3);
     assert_eq!(f.step(0.2, 0.1), fmi2OK);
     assert!(f.last().raw.contains("snap-through begins"));
-    free_state(&f, saved);
+    f.free_state(saved);
 }
 
 #[test]
@@ -117,10 +84,10 @@ fn serialized_states_restore_in_another_instance_byte_for_byte() {
         fmi2OK
     );
     assert_eq!(a.step(0.0, 0.5), fmi2OK);
-    let s = get_state(&a);
-    let bytes = serialize(&a, s);
+    let s = a.get_state();
+    let bytes = a.serialize_state(s);
     let b = Fmu::new();
-    let (status, restored) = deserialize(&b, &bytes);
+    let (status, restored) = b.deserialize_state(&bytes);
     assert_eq!(status, fmi2OK, "{:?}", b.take_log());
     assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
     for var in OUTPUTS.into_iter().chain([
@@ -136,7 +103,7 @@ fn serialized_states_restore_in_another_instance_byte_for_byte() {
     }
     assert_eq!(flags(&b), flags(&a));
     assert_eq!(
-        serialize(&b, restored),
+        b.serialize_state(restored),
         bytes,
         "the round trip keeps every byte"
     );
@@ -145,15 +112,15 @@ fn serialized_states_restore_in_another_instance_byte_for_byte() {
     assert_eq!(b.step(0.5, 0.5), fmi2OK);
     assert_eq!(b.get(Var::Stroke), a.get(Var::Stroke));
     assert_eq!(b.get(Var::Force), a.get(Var::Force));
-    free_state(&a, s);
-    free_state(&b, restored);
+    a.free_state(s);
+    b.free_state(restored);
 }
 
 #[test]
 fn corrupt_truncated_foreign_or_empty_bytes_are_refused_with_a_reason() {
     let f = Fmu::initialized();
-    let s = get_state(&f);
-    let bytes = serialize(&f, s);
+    let s = f.get_state();
+    let bytes = f.serialize_state(s);
     let mut flipped = bytes.clone();
     flipped[HEADER + 20] ^= 0x10;
     let cases: [(&[u8], &str); 4] = [
@@ -164,13 +131,13 @@ fn corrupt_truncated_foreign_or_empty_bytes_are_refused_with_a_reason() {
     ];
     for (input, words) in cases {
         let g = Fmu::initialized();
-        let (status, out) = deserialize(&g, input);
+        let (status, out) = g.deserialize_state(input);
         assert_eq!(status, fmi2Error);
         assert!(out.is_null());
         let m = g.last();
         assert!(m.raw.contains(words), "{words}: {}", m.raw);
     }
-    free_state(&f, s);
+    f.free_state(s);
 }
 
 #[test]
@@ -178,8 +145,8 @@ fn a_forged_payload_with_a_valid_checksum_is_refused() {
     let f = Fmu::initialized();
     f.set(Var::Stroke, 0.1);
     assert_eq!(f.step(0.0, 0.1), fmi2OK);
-    let s = get_state(&f);
-    let bytes = serialize(&f, s);
+    let s = f.get_state();
+    let bytes = f.serialize_state(s);
     // The untouched bytes, re-checksummed, are fine: the forgery itself is sound.
     let same = forged(&bytes, 8 * 6, 0.1);
     assert_eq!(same, bytes);
@@ -201,13 +168,13 @@ fn a_forged_payload_with_a_valid_checksum_is_refused() {
         ),
     ] {
         let g = Fmu::initialized();
-        let (status, out) = deserialize(&g, &forged(&bytes, at, value));
+        let (status, out) = g.deserialize_state(&forged(&bytes, at, value));
         assert_eq!(status, fmi2Error, "{words}");
         assert!(out.is_null());
         let m = g.last();
         assert!(m.raw.contains(words), "{words}: {}", m.raw);
     }
-    free_state(&f, s);
+    f.free_state(s);
 }
 
 #[test]
@@ -218,42 +185,42 @@ fn model_exchange_states_round_trip_and_the_other_interface_is_refused() {
         a.get(Var::Force) > 0.0,
         "in event mode: contact and snap-through are told"
     );
-    let in_event_mode = get_state(&a);
+    let in_event_mode = a.get_state();
     assert_eq!(unsafe { fmi2EnterContinuousTimeMode(a.c) }, fmi2OK);
     a.set(Var::Stroke, 0.6);
     assert!(
         a.get(Var::Force) > 0.0,
         "computed in continuous time, not yet told"
     );
-    let in_continuous_time = get_state(&a);
+    let in_continuous_time = a.get_state();
     for (saved, stroke) in [(in_event_mode, 0.2), (in_continuous_time, 0.6)] {
-        let bytes = serialize(&a, saved);
+        let bytes = a.serialize_state(saved);
         let b = Shape::NOMINAL.me();
-        let (s, restored) = deserialize(&b, &bytes);
+        let (s, restored) = b.deserialize_state(&bytes);
         assert_eq!(s, fmi2OK, "{:?}", b.take_log());
         assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
         assert_eq!(b.get(Var::Stroke), stroke);
-        assert_eq!(serialize(&b, restored), bytes);
-        free_state(&b, restored);
+        assert_eq!(b.serialize_state(restored), bytes);
+        b.free_state(restored);
     }
     // The latched flags come along: in continuous time the host still reads those of the event.
     let b = Shape::NOMINAL.me();
-    let (_, restored) = deserialize(&b, &serialize(&a, in_continuous_time));
+    let (_, restored) = b.deserialize_state(&a.serialize_state(in_continuous_time));
     assert_eq!(unsafe { fmi2SetFMUstate(b.c, restored) }, fmi2OK);
     assert_eq!(flags(&b), [true, true, false]);
     assert_eq!(unsafe { fmi2EnterEventMode(b.c) }, fmi2OK);
     assert_eq!(common::new_discrete_states(&b), fmi2OK);
     assert_eq!(flags(&b), [true, true, true]);
     let cs = Fmu::initialized();
-    let (s, foreign) = deserialize(&cs, &serialize(&a, in_event_mode));
+    let (s, foreign) = cs.deserialize_state(&a.serialize_state(in_event_mode));
     assert_eq!(s, fmi2OK, "the bytes themselves are sound");
     assert_eq!(unsafe { fmi2SetFMUstate(cs.c, foreign) }, fmi2Error);
     assert!(cs
         .last()
         .raw
         .contains("taken from a Model Exchange instance"));
-    free_state(&cs, foreign);
-    free_state(&b, restored);
-    free_state(&a, in_event_mode);
-    free_state(&a, in_continuous_time);
+    cs.free_state(foreign);
+    b.free_state(restored);
+    a.free_state(in_event_mode);
+    a.free_state(in_continuous_time);
 }
