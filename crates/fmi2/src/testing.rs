@@ -12,6 +12,23 @@ use std::sync::Mutex;
 
 pub mod harness;
 
+/// Every Real unknown of a model's table (its Real outputs and calculated
+/// parameters), so that a test over them checks a new output without a list.
+pub fn real_unknowns<V: Variable>() -> Vec<V> {
+    use crate::vars::{Causality, VarType};
+    V::TABLE
+        .iter()
+        .filter(|v| {
+            v.ty == VarType::Real
+                && matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                )
+        })
+        .map(|v| v.var)
+        .collect()
+}
+
 /// What every generated variable table must satisfy, for each model crate's tests:
 /// the discriminants index the table, every variable is found by its type and value
 /// reference and by nothing else, and the log categories are the layer's.

@@ -6,22 +6,12 @@ mod common;
 use common::{vr, Fmu};
 use gear_load::export::*;
 use gear_load::types::*;
-use gear_load::vars::{Causality, Var, VarType, VARIABLES};
+use gear_load::vars::Var;
 
-/// Every Real unknown of the variable table (the outputs and the calculated capacity), so a new
-/// output is checked here without being listed.
+/// Every Real unknown of the variable table (the outputs and the calculated parameters), so a
+/// new output is checked here without being listed.
 fn unknowns() -> Vec<Var> {
-    VARIABLES
-        .iter()
-        .filter(|v| {
-            v.ty == VarType::Real
-                && matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-        })
-        .map(|v| v.var)
-        .collect()
+    fmi2::testing::real_unknowns()
 }
 
 #[test]

@@ -6,23 +6,13 @@ mod common;
 use common::{vr, Fmu, Shape};
 use gear_stroke::export::*;
 use gear_stroke::types::*;
-use gear_stroke::vars::{Causality, Var, VarType, VARIABLES};
+use gear_stroke::vars::Var;
 use landing_gear_model::ForceLaw;
 
 /// Every Real unknown of the variable table (the outputs and the calculated parameters), so a
 /// new output is checked here without being listed.
 fn unknowns() -> Vec<Var> {
-    VARIABLES
-        .iter()
-        .filter(|v| {
-            v.ty == VarType::Real
-                && matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-        })
-        .map(|v| v.var)
-        .collect()
+    fmi2::testing::real_unknowns()
 }
 
 #[test]
