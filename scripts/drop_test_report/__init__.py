@@ -3,7 +3,7 @@ through the packaged FMUs (DropTestRig on FourBarLandingGearStroke).
 
 Modules, one job each:
 - balance: the undamped landing's energy balance from the closed forms of
-  physics.md, independent of the FMUs;
+  docs/model.md, independent of the FMUs;
 - cosim: the fixed-step master over fmpy's FMU2Slave (one landing, and the
   gear's static curve);
 - metrics: peak force, load factor, stroke, absorbed and dissipated energy,

@@ -1,5 +1,5 @@
 """The energy balance of an undamped landing, from the closed forms of
-physics.md ("Stroke-driven gear", exact law), independently of the FMUs.
+docs/model.md ("Stroke-driven gear", exact law), independently of the FMUs.
 
 With p = b - 3a/2 and q = b + 3a/2 the pin distance is h = |EF|,
 h^2 = p^2 cos^2(alpha) + q^2 sin^2(alpha), and the spring DB has
@@ -90,7 +90,7 @@ def max_stroke(gear=Gear(), mass=40.0, sink_speed=2.0, g=9.81, lift_factor=0.0, 
 
 
 def frozen_force(gear=Gear()):
-    """The linkage's force beyond the end of travel, where physics.md freezes
+    """The linkage's force beyond the end of travel, where docs/model.md freezes
     it at its value with the links flat: T h / (3L) at h = |p|, L = b + a/2
     (0 for b = 1.5 a, whose pins E and F then coincide in height)."""
     L = gear.b + gear.a / 2

@@ -138,7 +138,7 @@ def check_claims(r):
             _claim([c for c in said if c.startswith(name)] == expected, f"one message per episode at {v0:g} m/s")
     steps = [row["step"] for row in r["stop"][1]]
     _claim(1e-4 in steps and 1e-5 in steps, "the stop table has 1e-4 and 1e-5 s")
-    _claim(abs(r["convergence"][0] - 0.07062) < 5e-6, "the nominal balance is physics.md's 70.62 mm")
+    _claim(abs(r["convergence"][0] - 0.07062) < 5e-6, "the nominal balance is the 70.62 mm of docs/model.md")
     convergence = r["convergence"][1]
     _claim(all(1.9 < row["ratio"] < 2.1 for row in convergence if "ratio" in row), "halving the step halves the error")
 

@@ -213,7 +213,7 @@ fn the_landing_on_the_undamped_gear_meets_the_energy_balance() {
     let want = gear.max_stroke(40.0, 2.0, G, 0.0, 0.0);
     assert!(
         close(want, 0.070_62, 1e-4),
-        "physics.md: 70.62 mm, got {want}"
+        "docs/model.md: 70.62 mm, got {want}"
     );
     let (x_max, drift) = landing(&gear, 2e-5, 0.1, false);
     let error = (x_max - want) / want;

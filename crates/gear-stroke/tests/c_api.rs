@@ -62,7 +62,7 @@ fn initialized_with_the_defaults_the_wheel_is_just_off_the_ground() {
     assert_eq!(f.get(Var::Capacity), gear.capacity());
     assert_eq!(f.get(Var::StrokeAtCapacity), gear.stroke_at_capacity());
     assert_eq!(f.get(Var::Travel), gear.travel());
-    // physics.md: peak at 182.05 mm, links flat at 554.26 mm, 3580.9 N.
+    // docs/model.md: peak at 182.05 mm, links flat at 554.26 mm, 3580.9 N.
     assert_close(f.get(Var::StrokeAtCapacity), 0.18205, 1e-4, "peak");
     assert_close(f.get(Var::Travel), 0.55426, 1e-5, "travel");
     assert_close(f.get(Var::Capacity), 3580.9, 1e-5, "capacity");

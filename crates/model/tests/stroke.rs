@@ -1,5 +1,5 @@
 //! The stroke-driven gear against what does not come from its own formulas: the numbers of
-//! physics.md (re-derived by hand from the joint positions), the load-driven solver, central
+//! the physics contract (docs/model.md; re-derived by hand from the joint positions), the load-driven solver, central
 //! differences, numerical quadrature and brute-force sampling.
 
 use landing_gear_model::{
@@ -108,7 +108,7 @@ fn the_landing_thresholds_of_physics_md() {
     // Snap-through above about 4.49 m/s, bottoming above about 7.29 m/s.
     assert!(gear.max_stroke(M, 4.48, G, 0.0, 0.0) < x_peak);
     assert!(gear.max_stroke(M, 4.50, G, 0.0, 0.0) > x_peak);
-    // physics.md's 7.29 m/s is the speed whose energy the spring holds at the end of travel,
+    // The 7.29 m/s once quoted is the speed whose energy the spring holds at the end of travel,
     // but past x = 524.8 mm the force falls below the weight (it is 0 with the links flat), so
     // the mass stops earlier: it bottoms only above 7.3085 m/s, where m v^2 / 2 reaches the
     // largest `k_s (L - L0)^2 / 2 - m g x` over the travel (1068.29 J at x = 524.79 mm).
