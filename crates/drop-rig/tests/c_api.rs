@@ -9,26 +9,8 @@ use drop_rig::types::*;
 use drop_rig::vars::{Start, Var, GUID, VARIABLES};
 
 #[test]
-fn instantiate_refuses_another_interface_and_says_why() {
-    let (f, log) = Fmu::try_new(
-        "x",
-        "{00000000-0000-0000-0000-000000000000}",
-        fmi2CoSimulation,
-    );
-    assert!(f.is_none());
-    assert!(
-        log[0].raw.contains("does not match") && log[0].status == fmi2Error,
-        "{log:?}"
-    );
-    let (f, log) = Fmu::try_new("x", GUID, 7);
-    assert!(f.is_none());
-    assert!(
-        log[0]
-            .raw
-            .contains("fmi2CoSimulation (1) and fmi2ModelExchange (0)"),
-        "{log:?}"
-    );
-    assert!(Fmu::try_new("me", GUID, fmi2ModelExchange).0.is_some());
+fn instantiate_refuses_what_it_cannot_run_and_says_why() {
+    fmi2::testing::check_instantiation::<drop_rig::DropTestRig>();
 }
 
 #[test]

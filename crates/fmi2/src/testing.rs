@@ -12,6 +12,61 @@ use std::sync::Mutex;
 
 pub mod harness;
 
+/// What fmi2Instantiate must refuse, with an fmi2Error message naming the reason,
+/// for any model: another GUID, an unknown fmuType, an empty instance name; and
+/// what it must accept: each interface the modelDescription declares.
+pub fn check_instantiation<M: Model>() {
+    let refusals = [
+        (
+            "x",
+            "{00000000-0000-0000-0000-000000000000}",
+            fmi2CoSimulation,
+            "does not match this binary's",
+        ),
+        ("x", M::Var::GUID, 7, "fmuType 7 is not supported"),
+        (
+            "",
+            M::Var::GUID,
+            fmi2CoSimulation,
+            "instanceName must be a non-empty string",
+        ),
+    ];
+    for (name, guid, fmu_type, reason) in refusals {
+        let (f, log) = Fmu::<M>::try_new(name, guid, fmu_type);
+        assert!(
+            f.is_none(),
+            "instantiated with {name:?}, {guid}, fmuType {fmu_type}"
+        );
+        assert!(
+            log.iter()
+                .any(|m| m.status == fmi2Error && m.raw.contains(reason)),
+            "{reason}: {log:?}"
+        );
+    }
+    // The refusal of an unknown type names the ones this FMU implements.
+    let (_, log) = Fmu::<M>::try_new("x", M::Var::GUID, 7);
+    let implemented = if M::Var::CAPABILITIES.provides_model_exchange {
+        "fmi2CoSimulation (1) and fmi2ModelExchange (0)"
+    } else {
+        "fmi2CoSimulation (1) only"
+    };
+    assert!(
+        log.iter().any(|m| m.raw.contains(implemented)),
+        "{implemented}: {log:?}"
+    );
+    assert!(Fmu::<M>::try_new("cs", M::Var::GUID, fmi2CoSimulation)
+        .0
+        .is_some());
+    let me = Fmu::<M>::try_new("me", M::Var::GUID, fmi2ModelExchange)
+        .0
+        .is_some();
+    assert_eq!(
+        me,
+        M::Var::CAPABILITIES.provides_model_exchange,
+        "Model Exchange as declared"
+    );
+}
+
 /// Every Real unknown of a model's table (its Real outputs and calculated
 /// parameters), so that a test over them checks a new output without a list.
 pub fn real_unknowns<V: Variable>() -> Vec<V> {

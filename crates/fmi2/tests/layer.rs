@@ -271,14 +271,6 @@ fn a_panic_is_caught_reported_as_fatal_and_the_instance_refuses_further_work() {
 }
 
 #[test]
-fn instantiation_refuses_a_wrong_guid_or_type_with_the_reason() {
-    let (f, log) = F::try_new("x", "{not-it}", fmi2CoSimulation);
-    assert!(f.is_none());
-    assert!(
-        log[0].raw.contains("does not match this binary's"),
-        "{log:?}"
-    );
-    let (f, log) = F::try_new("x", <Var as fmi2::vars::Variable>::GUID, 7);
-    assert!(f.is_none());
-    assert!(log[0].raw.contains("fmuType 7 is not supported"), "{log:?}");
+fn instantiation_refuses_a_wrong_guid_type_or_name_with_the_reason() {
+    fmi2::testing::check_instantiation::<Mock>();
 }

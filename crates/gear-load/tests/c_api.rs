@@ -25,22 +25,7 @@ fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
 
 #[test]
 fn instantiate_refuses_what_it_cannot_run_and_says_why() {
-    let (f, log) = Fmu::try_new(
-        "x",
-        "{00000000-0000-0000-0000-000000000000}",
-        fmi2CoSimulation,
-    );
-    assert!(f.is_none());
-    assert!(
-        log[0].raw.contains("does not match") && log[0].status == fmi2Error,
-        "{log:?}"
-    );
-    let (f, log) = Fmu::try_new("x", GUID, 7);
-    assert!(f.is_none());
-    assert!(log[0].raw.contains("fmuType 7 is not supported"), "{log:?}");
-    let (f, log) = Fmu::try_new("", GUID, fmi2CoSimulation);
-    assert!(f.is_none());
-    assert!(log[0].raw.contains("instanceName"), "{log:?}");
+    fmi2::testing::check_instantiation::<gear_load::GearLoad>();
     // No callbacks, or no logger: nobody to tell, so NULL and no crash.
     let name = c"x".as_ptr();
     let guid = std::ffi::CString::new(GUID).unwrap();

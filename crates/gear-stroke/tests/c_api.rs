@@ -7,7 +7,7 @@ mod common;
 use common::{flags, Fmu, Shape};
 use gear_stroke::export::*;
 use gear_stroke::types::*;
-use gear_stroke::vars::{Var, Variable, GUID, VARIABLES};
+use gear_stroke::vars::{Var, Variable, VARIABLES};
 use landing_gear_model::{ForceLaw, Gear, Params, StrokeOutputs};
 
 fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
@@ -39,16 +39,8 @@ fn read_outputs(f: &Fmu) -> StrokeOutputs {
 }
 
 #[test]
-fn instantiate_refuses_another_interface_and_says_why() {
-    let (f, log) = Fmu::try_new(
-        "x",
-        "{00000000-0000-0000-0000-000000000000}",
-        fmi2CoSimulation,
-    );
-    assert!(f.is_none());
-    assert!(log[0].raw.contains("does not match"), "{log:?}");
-    let (f, _) = Fmu::try_new("x", GUID, fmi2ModelExchange);
-    assert!(f.is_some(), "both interfaces are declared");
+fn instantiate_refuses_what_it_cannot_run_and_says_why() {
+    fmi2::testing::check_instantiation::<gear_stroke::GearStroke>();
 }
 
 #[test]
