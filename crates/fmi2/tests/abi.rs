@@ -1,7 +1,9 @@
 //! Compile-time proof that the table of FMI 2.0 functions (`fmi2_functions!`),
 //! from which `export_fmu!` generates the 44 exports, has the signatures of the
 //! standard header as bound by `fmi-sys`, and that our C types are the header's:
-//! a mismatch in any argument or return type fails to compile.
+//! a mismatch in any argument or return type fails to compile. At run time: the
+//! table covers every function of the header, each export is a function of its
+//! own, and the structs have the header's layout.
 mod mock;
 
 use fmi2::types as ours;
@@ -42,20 +44,93 @@ mod header {
     fmi2::fmi2_functions!(check);
 }
 
-#[test]
-fn every_function_of_the_table_has_the_header_signature_and_is_exported() {
-    let _ = header::signatures;
-    let _: unsafe extern "C" fn(_, _, _, _) -> _ = export::fmi2GetReal;
+/// Each row's name and its export, taken as a pointer of the row's signature
+/// in our types (the header's, by `header::signatures` and the layout tests
+/// below): an export of another signature does not compile.
+mod table {
+    use fmi2::types::*;
+
+    macro_rules! exports {
+        (
+            free { $(fn $free:ident ($($farg:ident: $fty:ty),*) -> $fret:ty $fbody:block)* }
+            calls { $(
+                $call:ident [$allowed:expr, $interface:ident]
+                fn $name:ident ($($arg:ident: $ty:ty),*) => |$inst:pat_param| $body:block
+            )* }
+        ) => {
+            pub fn exports() -> Vec<(&'static str, usize)> {
+                vec![
+                    $((stringify!($free), {
+                        let f: unsafe extern "C" fn($($fty),*) -> $fret = crate::export::$free;
+                        f as usize
+                    }),)*
+                    $((stringify!($name), {
+                        let f: unsafe extern "C" fn($($ty),*) -> fmi2Status = crate::export::$name;
+                        f as usize
+                    }),)*
+                ]
+            }
+        };
+    }
+
+    fmi2::fmi2_functions!(exports);
+}
+
+/// The number of functions of the header: the fields of fmi-sys's
+/// `Fmi2Binding`, one `Result<fn, libloading::Error>` per function of
+/// fmi2Functions.h (all of one size and alignment) beside the library handle.
+fn header_function_count() -> usize {
+    fn field_size<T>(_: fn(&sys::Fmi2Binding) -> &T) -> usize {
+        size_of::<T>()
+    }
+    let function = field_size(|h| &h.fmi2GetReal);
+    assert_eq!(function, field_size(|h| &h.fmi2GetTypesPlatform));
+    assert_eq!(function, field_size(|h| &h.fmi2DoStep));
+    let handle = size_of::<*mut std::ffi::c_void>(); // libloading's Library
+    let functions = size_of::<sys::Fmi2Binding>() - handle;
+    assert_eq!(
+        functions % function,
+        0,
+        "Fmi2Binding is not a handle and functions"
+    );
+    functions / function
 }
 
 #[test]
 fn the_table_has_the_44_functions_of_the_header_once_each() {
-    // Each name is a function of the header (above); fmi2Functions.h declares 44.
+    // Each name is a function of the header (`header::signatures`): as many
+    // distinct names as the header has functions is all of them.
     let mut names = fmi2::export::FUNCTIONS.to_vec();
     names.sort();
     names.dedup();
-    assert_eq!(names.len(), 44);
-    assert_eq!(fmi2::export::FUNCTIONS.len(), 44);
+    assert_eq!(names.len(), fmi2::export::FUNCTIONS.len(), "a name twice");
+    assert_eq!(names.len(), header_function_count());
+    assert_eq!(names.len(), 44, "fmi2Functions.h declares 44");
+}
+
+#[test]
+fn every_row_is_exported_with_the_header_signature_as_a_function_of_its_own() {
+    let exports = table::exports();
+    let names: Vec<&str> = exports.iter().map(|&(name, _)| name).collect();
+    assert_eq!(names, fmi2::export::FUNCTIONS);
+    let mut addresses: Vec<usize> = exports.iter().map(|&(_, f)| f).collect();
+    addresses.sort();
+    addresses.dedup();
+    assert_eq!(
+        addresses.len(),
+        exports.len(),
+        "two names export one function"
+    );
+    // Through the header's types, the two calls that need no instance.
+    let version: unsafe extern "C" fn() -> *const std::ffi::c_char = export::fmi2GetVersion;
+    let platform: unsafe extern "C" fn() -> *const std::ffi::c_char = export::fmi2GetTypesPlatform;
+    let text = |f: unsafe extern "C" fn() -> *const std::ffi::c_char| {
+        unsafe { std::ffi::CStr::from_ptr(f()) }
+            .to_bytes_with_nul()
+            .to_vec()
+    };
+    assert_eq!(text(version), sys::fmi2Version);
+    assert_eq!(text(platform), sys::fmi2TypesPlatform);
 }
 
 #[test]
@@ -101,8 +176,21 @@ fn callback_struct_and_event_info_have_the_header_layout() {
         size_of::<sys::fmi2EventInfo>()
     );
     assert_eq!(
-        offset_of!(ours::fmi2EventInfo, nextEventTime),
-        offset_of!(sys::fmi2EventInfo, nextEventTime)
+        align_of::<ours::fmi2EventInfo>(),
+        align_of::<sys::fmi2EventInfo>()
+    );
+    macro_rules! same_offsets {
+        ($t:ident: $($field:ident),*) => {
+            $(assert_eq!(offset_of!(ours::$t, $field), offset_of!(sys::$t, $field), stringify!($field));)*
+        };
+    }
+    same_offsets!(fmi2EventInfo:
+        newDiscreteStatesNeeded,
+        terminateSimulation,
+        nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged,
+        nextEventTimeDefined,
+        nextEventTime
     );
 }
 
