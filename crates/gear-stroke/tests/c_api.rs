@@ -168,7 +168,8 @@ fn ramp(f: &Fmu, strokes: &[f64], rate: f64, h: f64) -> (Vec<common::Message>, f
         worst = worst.max(f.set(Var::StrokeRate, rate));
         worst = worst.max(f.step(t, h));
         t += h;
-        let _ = f.get(Var::Force);
+        let force = f.get(Var::Force);
+        assert!(force.is_finite(), "stroke {x} m: force {force} N");
         events.extend(f.take_log());
     }
     (events, worst)

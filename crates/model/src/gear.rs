@@ -254,7 +254,8 @@ impl Gear {
     }
 
     /// Linkage configuration at `alpha`. Any f64 is accepted; outside (0, pi/2] the formulas
-    /// are merely extrapolated.
+    /// are merely extrapolated, and a NaN or infinite `alpha` gives NaN (here and in
+    /// [`Gear::state_at`], [`Gear::load_at`], [`Gear::stiffness_at`]).
     pub fn kinematics(&self, alpha: f64) -> Kinematics {
         self.geo.kinematics(alpha)
     }

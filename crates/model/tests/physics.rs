@@ -434,12 +434,67 @@ fn state_matches_its_parts() {
     }
 }
 
+fn state_fields(st: &landing_gear_model::State) -> [f64; 9] {
+    [
+        st.beta,
+        st.theta3,
+        st.theta4,
+        st.spring_length,
+        st.spring_force,
+        st.height,
+        st.deflection,
+        st.load,
+        st.stiffness,
+    ]
+}
+
 #[test]
-fn nothing_panics_off_the_branch() {
-    let g = nominal(ForceLaw::Paper);
-    for alpha in [0.0, -1.0, 3.0, 1e300, f64::NAN, f64::INFINITY, -0.0] {
-        let _ = g.kinematics(alpha);
-        let _ = g.state_at(alpha);
-        let _ = (g.load_at(alpha), g.stiffness_at(alpha));
+fn off_the_branch_the_laws_are_extrapolated_and_a_non_finite_angle_gives_nan() {
+    for law in [ForceLaw::Exact, ForceLaw::Paper] {
+        let g = nominal(law);
+        let (l0, k_s, a) = (g.params().l0, g.params().k_s, g.params().a);
+        // A finite angle outside (0, pi/2]: the formulas of docs/model.md, finite, with
+        // lengths measured between the joints.
+        for alpha in [0.0, -0.0, -1.0, 3.0, 1e300] {
+            let k = g.kinematics(alpha);
+            let st = g.state_at(alpha);
+            assert!(
+                state_fields(&st).iter().all(|x| x.is_finite()),
+                "{law:?} {alpha}: {st:?}"
+            );
+            let length = dist(k.joints.d, k.joints.b);
+            let pins = dist(k.joints.e, k.joints.f);
+            assert!(close(k.spring_length, length, 1e-14), "{law:?} {alpha}");
+            let tension = k_s * (length - l0);
+            let expected = match law {
+                ForceLaw::Exact => tension * pins / (3.0 * length),
+                ForceLaw::Paper => tension * a * alpha.sin() / (2.0 * length),
+            };
+            let load = g.load_at(alpha);
+            assert!(
+                close(load, expected, 1e-9 * g.capacity()),
+                "{law:?} {alpha}: W = {load}, closed form {expected}"
+            );
+            assert_eq!(st.load, load);
+            assert_eq!(st.stiffness, g.stiffness_at(alpha));
+            assert!(close(st.spring_length, length, 1e-14));
+            assert!(close(st.height, k.height, 1e-15));
+        }
+        // NaN or an infinite angle: NaN out, no panic.
+        for alpha in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let k = g.kinematics(alpha);
+            let st = g.state_at(alpha);
+            assert!(g.load_at(alpha).is_nan() && g.stiffness_at(alpha).is_nan());
+            for x in [k.spring_length, k.height, k.theta3, k.theta4, k.joints.f.x] {
+                assert!(x.is_nan(), "{law:?} {alpha}: {k:?}");
+            }
+            // beta = pi - alpha is the only one that stays infinite for an infinite alpha.
+            let derived = &state_fields(&st)[1..];
+            assert!(
+                derived.iter().all(|x| x.is_nan()),
+                "{law:?} {alpha}: {st:?}"
+            );
+            assert_eq!(st.beta.is_nan(), alpha.is_nan(), "{st:?}");
+        }
     }
 }
