@@ -22,14 +22,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+try:
+    import fourbar_campaign._engine  # noqa: F401
+    import pyarrow.parquet as pq
+except ImportError as error:
+    raise ImportError(
+        f"{error}: run scripts/python-env (it installs pyarrow and builds the campaign engine)"
+    ) from error
+
 REPO = Path(__file__).resolve().parents[2]
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 VENV = REPO / ".venv" / "bin"
 SMOKE = REPO / "tests" / "campaign" / "smoke.toml"
 sys.path.insert(0, str(REPO / "scripts"))
-
-pytest.importorskip("fourbar_campaign._engine", reason="run scripts/python-env (builds the engine)")
-pq = pytest.importorskip("pyarrow.parquet")
 
 CI = os.environ.get("CI") == "true"
 PYTHON = str(VENV / "python")
@@ -299,7 +304,7 @@ def test_worker_killed_mid_run(cluster, tmp_path):
         done_at_kill = len(list((out / "parts").glob("batch-*.parquet")))
         cluster.kill("victim")
     assert busy, "the victim had a batch when killed"
-    assert victim.poll() is not None
+    assert victim.returncode == -signal.SIGKILL, f"the victim ended by itself ({victim.returncode})"
     stdout, stderr = p.communicate(timeout=300)
     assert p.returncode == 0, stdout + stderr
     assert done_at_kill < 40, "the worker was killed before the campaign ended"

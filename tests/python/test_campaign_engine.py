@@ -11,13 +11,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+try:
+    from fourbar_campaign import _engine as engine
+except ImportError as error:
+    raise ImportError(f"{error}: run scripts/python-env (it builds the campaign engine)") from error
+
 REPO = Path(__file__).resolve().parents[2]
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 sys.path.insert(0, str(REPO / "scripts"))
 from drop_test_report.cosim import Session  # noqa: E402
 from drop_test_report.metrics import summary  # noqa: E402
-
-engine = pytest.importorskip("fourbar_campaign._engine", reason="run scripts/python-env (builds the engine)")
 
 STEP, STOP = 1e-5, 0.3
 # Landings of docs/drop-test.md: undamped, damped (lifting off and staying on
