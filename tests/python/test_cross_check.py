@@ -72,7 +72,10 @@ def packages(request, reference_bin, tmp_path_factory):
     elif DIST_FMU.is_file():
         fmu = DIST_FMU
     else:
-        pytest.skip(f"{DIST_FMU.relative_to(REPO)} is not built (run scripts/dist)")
+        reason = f"{DIST_FMU.relative_to(REPO)} is not built (run scripts/dist)"
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"{reason} (CI=true: nothing may be skipped)", pytrace=False)
+        pytest.skip(reason)
     root = tmp_path_factory.mktemp("cross-check")
     proc = subprocess.run(
         [reference_bin, "cross-check", "--out", str(root), str(fmu)], capture_output=True, text=True, timeout=120
@@ -261,12 +264,18 @@ def test_validate_result_rejects_a_wrong_result(packages):
     )
     flipped = ref.copy()
     flipped["overloaded"] = 1 - flipped["overloaded"]
-    assert "overloaded" in validate_result(result, flipped, t0, t1)
+    assert validate_result(result, flipped, t0, t1) == (
+        'More than 10% of the samples outside epsilon band for variable "overloaded"'
+    )
     # A result three steps late misses the jump into the snap-through configuration.
     late = at_times(result, ref["time"]).copy()
     for name in ref.dtype.names[1:]:
         late[name] = np.concatenate([late[name][:1].repeat(3), late[name][:-3]])
-    assert validate_result(late, ref, t0, t1) is not None
+    # fmpy names the first column, in the result's order, with more than 10 %
+    # outliers: the earlier ones (verticalLoad to theta3) stay within its band.
+    assert validate_result(late, ref, t0, t1) == (
+        'More than 10% of the samples outside epsilon band for variable "theta4"'
+    )
     missing = ref[[n for n in ref.dtype.names if n != "stiffness"]]
     assert validate_result(missing, ref, t0, t1) == 'Variable "stiffness" is missing'
 
