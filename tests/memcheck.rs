@@ -1,11 +1,16 @@
 //! The C-API driver under valgrind memcheck: zero errors, zero definite or
 //! indirect leaks. Runs when valgrind is installed (scripts/system-deps
-//! installs it where it can); says so when it is not.
+//! installs it where it can); says so when it is not, and fails under CI=true.
 use std::process::Command;
 
 #[test]
 fn the_c_api_driver_is_clean_under_valgrind_memcheck() {
     if Command::new("valgrind").arg("--version").output().is_err() {
+        assert_ne!(
+            std::env::var("CI").as_deref(),
+            Ok("true"),
+            "CI=true and valgrind is not installed (scripts/system-deps installs it)"
+        );
         eprintln!("valgrind is not installed: memcheck skipped (scripts/system-deps installs it)");
         return;
     }

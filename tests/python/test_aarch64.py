@@ -28,14 +28,6 @@ TRACE_X86_64 = REPO / "target" / "release" / "fmu-trace"
 TRACE3_X86_64 = REPO / "target" / "release" / "fmu-trace3"
 EM_AARCH64 = 183
 
-# The tracer needs the importer (src/host.rs) to pick a binary on aarch64: until
-# it does, there is nothing to build, on CI too.
-if 'target_arch = "aarch64"' not in (REPO / "src" / "host.rs").read_text():
-    pytest.skip(
-        "src/host.rs picks no FMU binary on aarch64 Linux yet: fmu-trace cannot be built for it",
-        allow_module_level=True,
-    )
-
 
 @pytest.fixture(scope="module")
 def aarch64_so(tmp_path_factory) -> Path:

@@ -53,14 +53,20 @@ def run_example(code, tmp_path):
     return run.stdout
 
 
+@pytest.fixture(scope="module")
+def readme_fmu():
+    """The FMU the README's examples name, target/fmu's whatever FMU_DIR says."""
+    fmu = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
+    if not fmu.is_file():
+        pytest.fail(f"{fmu} not found: run `cargo build --release` first", pytrace=False)
+    return fmu
+
+
 def shown_lines(shown):
     return [line for line in shown.splitlines() if line.strip()]
 
 
-@pytest.mark.skipif(
-    os.environ.get("FMU_DIR") not in (None, "target/fmu"), reason="the README's examples name target/fmu"
-)
-def test_the_first_fmpy_run_prints_what_the_readme_shows(fmu_path, tmp_path):
+def test_the_first_fmpy_run_prints_what_the_readme_shows(readme_fmu, tmp_path):
     [(code, shown)] = python_examples("A first run with fmpy")
     assert shown, "the README shows no output for its first example"
     assert len(code.strip().splitlines()) <= 10, "the first example is meant to stay ten lines"
@@ -68,9 +74,6 @@ def test_the_first_fmpy_run_prints_what_the_readme_shows(fmu_path, tmp_path):
     assert printed == shown_lines(shown), f"the README shows\n{shown}\nbut the example printed\n{printed}"
 
 
-@pytest.mark.skipif(
-    os.environ.get("FMU_DIR") not in (None, "target/fmu"), reason="the README's examples name target/fmu"
-)
 def test_the_ssp_example_prints_what_the_readme_shows(tmp_path):
     ssp = REPO / "target" / "ssp" / "DropTest.ssp"
     if not ssp.is_file():
@@ -82,10 +85,7 @@ def test_the_ssp_example_prints_what_the_readme_shows(tmp_path):
     assert printed[-len(shown_lines(shown)) :] == shown_lines(shown), printed
 
 
-@pytest.mark.skipif(
-    os.environ.get("FMU_DIR") not in (None, "target/fmu"), reason="the README's examples name target/fmu"
-)
-def test_the_load_ramp_and_its_matplotlib_plot_run(fmu_path, tmp_path):
+def test_the_load_ramp_and_its_matplotlib_plot_run(readme_fmu, tmp_path):
     code = "\n".join(code for code, _ in python_examples("More with fmpy: a load ramp and a plot"))
     code = code.replace('fig.savefig("load_deflection.png")', f"fig.savefig({str(tmp_path / 'load_deflection.png')!r})")
     printed = run_example(code, tmp_path)
