@@ -10,7 +10,7 @@
   fmiVersion="2.0"
   modelName="FourBarLandingGearStroke"
   guid="{@GUID@}"
-  description="The four-bar UAV landing gear of Son, Adipta and Bur (Int. J. Technology 10(8), 2019) as a force element for an airframe model: the stroke and its rate go in, the vertical force, its partial derivatives and the linkage configuration come out, in closed form; with a viscous damper on the spring axis and a stop beyond the end of travel"
+  description="The four-bar UAV landing gear of Son, Adipta and Bur (Int. J. Technology 10(8), 2019) as a force element for an airframe model: the stroke and its rate go in, the vertical force, its partial derivatives and the linkage configuration come out, in closed form; with a viscous or orifice damper on the spring axis (stiffer on rebound by a factor) and a stop beyond the end of travel"
   author="fourbar-landing-gear developers"
   version="@VERSION@"
   generationTool="fourbar-landing-gear packaging (build.rs)"
@@ -53,6 +53,8 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="N.s2/m2"><BaseUnit kg="1" m="-1"/></Unit>
+    <Unit name="1"/>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
@@ -64,6 +66,12 @@
       <Enumeration>
         <Item name="exact" value="1" description="Virtual work: W = T h / (3 L), h = |EF| (default)"/>
         <Item name="paper" value="2" description="The paper's eq. 8: W = T a sin(alpha) / (2 L), half the exact load for b = 1.5 a"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="DamperLaw" description="How the damper force along the spring axis DB follows the spring's rate dL/dt">
+      <Enumeration>
+        <Item name="linear" value="1" description="Viscous: c_d dL/dt (default)"/>
+        <Item name="orifice" value="2" description="Orifice (NACA Report 1154): c_q dL/dt |dL/dt|"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -101,7 +109,7 @@
       <Real unit="m" min="2.2250738585072014e-308" start="0.24"/></ScalarVariable>
     <!-- 4 --><ScalarVariable name="k_s" valueReference="4" causality="parameter" variability="tunable" initial="exact" description="Spring constant of the coil spring (must be positive: min is the least positive normal number, FMI having no exclusive bound)">
       <Real unit="N/m" min="2.2250738585072014e-308" start="100000"/></ScalarVariable>
-    <!-- 5 --><ScalarVariable name="c_d" valueReference="5" causality="parameter" variability="tunable" initial="exact" description="Viscous damper on the spring axis DB (coil-over): damper force c_d dL/dt along DB; 0 (default): no damper, as in the paper">
+    <!-- 5 --><ScalarVariable name="c_d" valueReference="5" causality="parameter" variability="tunable" initial="exact" description="Viscous damper on the spring axis DB (coil-over, damperLaw 1): damper force c_d dL/dt along DB in compression, reboundFactor times that in extension; 0 (default): no damper, as in the paper">
       <Real unit="N.s/m" min="0" start="0"/></ScalarVariable>
     <!-- 6 --><ScalarVariable name="k_stop" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Stiffness of the stop beyond the end of travel: the force grows by k_stop (stroke - travel) on it (must be positive: min is the least positive normal number, FMI having no exclusive bound). With the airframe mass m it sets the period 2 pi sqrt(m / k_stop) that a coupled master's communication step must resolve, so it is fixed for a run">
       <Real unit="N/m" min="2.2250738585072014e-308" start="1e7"/></ScalarVariable>
@@ -115,7 +123,7 @@
       <Real unit="N"/></ScalarVariable>
     <!-- 11 --><ScalarVariable name="stiffness" valueReference="11" causality="output" variability="continuous" initial="calculated" description="d force / d stroke at the current stroke and rate: negative past the snap-through peak, k_stop on the stop, 0 off the ground">
       <Real unit="N/m"/></ScalarVariable>
-    <!-- 12 --><ScalarVariable name="damping" valueReference="12" causality="output" variability="continuous" initial="calculated" description="d force / d strokeRate: c_d (dL/d stroke) (dW/dT), which is c_d (dL/d stroke)^2 under the exact law, while the ground pushes; 0 off the ground, at lift-off and on the stop">
+    <!-- 12 --><ScalarVariable name="damping" valueReference="12" causality="output" variability="continuous" initial="calculated" description="d force / d strokeRate while the ground pushes: c_d (dL/d stroke) (dW/dT), which is c_d (dL/d stroke)^2 under the exact law, or for the orifice law 2 c_q |dL/dt| (dL/d stroke) (dW/dT) (2 c_q G^3 |strokeRate| under the exact law), reboundFactor times that where strokeRate &lt; 0; 0 off the ground, at lift-off and on the stop">
       <Real unit="N.s/m"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="alpha" valueReference="13" causality="output" variability="continuous" initial="calculated" description="Angle of links DE and BF to the horizontal (the unloaded angle off the ground, 0 on the stop)">
       <Real unit="rad" displayUnit="deg"/></ScalarVariable>
@@ -131,7 +139,7 @@
       <Real unit="m"/></ScalarVariable>
     <!-- 19 --><ScalarVariable name="springForce" valueReference="19" causality="output" variability="continuous" initial="calculated" description="Spring tension k_s (L - L0)">
       <Real unit="N"/></ScalarVariable>
-    <!-- 20 --><ScalarVariable name="damperForce" valueReference="20" causality="output" variability="continuous" initial="calculated" description="Damper force along DB, c_d dL/dt, tension positive (0 off the ground and on the stop)">
+    <!-- 20 --><ScalarVariable name="damperForce" valueReference="20" causality="output" variability="continuous" initial="calculated" description="Damper force along DB, tension positive: c_d dL/dt (damperLaw 1) or c_q dL/dt |dL/dt| (damperLaw 2), times reboundFactor where dL/dt &lt; 0 (0 off the ground and on the stop)">
       <Real unit="N"/></ScalarVariable>
     <!-- 21 --><ScalarVariable name="contact" valueReference="21" causality="output" variability="discrete" initial="calculated" description="True while the wheel touches the ground: stroke > 0 and the linkage pushes, W > 0 (a damper pulling on rebound lifts the massless wheel off); with strutOnly: the force is not 0. In Model Exchange it changes only at events">
       <Boolean/></ScalarVariable>
@@ -147,6 +155,12 @@
       <Real unit="m"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="strutOnly" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="false: the gear on a massless wheel on rigid ground (force = max(0, W)). true: the strut between the airframe and a wheel that the airframe model carries (DropTestRig with wheelMass > 0): two-sided, W inside the travel, the top-out stop k_stop stroke below stroke = 0, contact = force != 0. With a rig or airframe without a wheel of its own, true would pull an airborne mass down">
       <Boolean start="false"/></ScalarVariable>
+    <!-- 28 --><ScalarVariable name="damperLaw" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Damper law on the spring axis DB: 1 linear, c_d dL/dt (default); 2 orifice, c_q dL/dt |dL/dt| (NACA Report 1154). The other law's coefficient is not used">
+      <Enumeration declaredType="DamperLaw" start="1"/></ScalarVariable>
+    <!-- 29 --><ScalarVariable name="c_q" valueReference="41" causality="parameter" variability="tunable" initial="exact" description="Orifice damper coefficient in compression (damperLaw 2): damper force c_q dL/dt |dL/dt| along DB; 0 (default): no damper">
+      <Real unit="N.s2/m2" min="0" start="0"/></ScalarVariable>
+    <!-- 30 --><ScalarVariable name="reboundFactor" valueReference="42" causality="parameter" variability="tunable" initial="exact" description="The damper's coefficient in extension (dL/dt &lt; 0, rebound) over the one in compression, under either law: c_d or c_q times this factor on rebound. 1 (default): the same both ways; real dampers 1 to about 10 (a stiffer rebound against the bounce); up to 100">
+      <Real unit="1" min="0" max="100" start="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -199,7 +199,11 @@ fn check(
                 ));
             }
             let d = &recording.instance;
-            let params = replay::stroke_params(&|n| d.real(n), d.integer("forceLaw")?)?;
+            let params = replay::stroke_params(
+                &|n| d.real(n),
+                d.integer("forceLaw")?,
+                d.integer("damperLaw")?,
+            )?;
             let r = replay::replay_stroke(
                 bench,
                 params,

@@ -7,7 +7,9 @@ use crate::in_process::InProcessFmu;
 use gear_load::export as fmi;
 use gear_load::types::*;
 use gear_load::vars::{Var, Variable, VARIABLES};
-use landing_gear_model::{ForceLaw, Gear, State, StrokeGear, StrokeOutputs, StrokeParams};
+use landing_gear_model::{
+    DamperLaw, ForceLaw, Gear, State, StrokeGear, StrokeOutputs, StrokeParams,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
@@ -227,6 +229,7 @@ pub fn replay_load(bench: &StepBench, sequence: Sequence, n: usize) -> Result<Lo
 pub fn stroke_params(
     real: &dyn Fn(&str) -> Result<f64, String>,
     force_law: i32,
+    damper_law: i32,
 ) -> Result<StrokeParams, String> {
     Ok(StrokeParams {
         a: real("a")?,
@@ -237,6 +240,10 @@ pub fn stroke_params(
         k_stop: real("k_stop")?,
         law: ForceLaw::from_code(force_law)
             .ok_or_else(|| format!("the FMU reports forceLaw = {force_law}"))?,
+        damper_law: DamperLaw::from_code(damper_law)
+            .ok_or_else(|| format!("the FMU reports damperLaw = {damper_law}"))?,
+        c_q: real("c_q")?,
+        rebound_factor: real("reboundFactor")?,
     })
 }
 

@@ -8,7 +8,8 @@ use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::{num, refusal};
 use fmi2::{Model, ModelError};
 use landing_gear_model::{
-    ForceLaw, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial, StrokePartials,
+    DamperLaw, ForceLaw, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial, StrokePartials,
+    MAX_REBOUND_FACTOR,
 };
 
 fmi2::output_map!(pub mod outputs for StrokeOutputs {
@@ -88,17 +89,31 @@ const FLAG_GEAR: u32 = 1;
 const FLAG_DIRTY: u32 = 2;
 
 /// The knowns of directional derivatives, in the order of [`StrokePartial`]'s fields.
-const KNOWNS: [Var; 4] = [Var::Stroke, Var::StrokeRate, Var::KS, Var::CD];
+const KNOWNS: [Var; 6] = [
+    Var::Stroke,
+    Var::StrokeRate,
+    Var::KS,
+    Var::CD,
+    Var::CQ,
+    Var::ReboundFactor,
+];
 
 /// `p . seeds` (in the order of `KNOWNS`), or the known whose partial is unbounded. A
 /// zero seed adds nothing, even to an unbounded partial: d(alpha)/d(k_s) is 0 at the
 /// end of travel, where d(alpha)/d(stroke) is not finite.
-fn along(p: &StrokePartial, seeds: &[f64; 4]) -> Result<f64, Option<usize>> {
+fn along(p: &StrokePartial, seeds: &[f64; 6]) -> Result<f64, Option<usize>> {
     let mut d = 0.0;
-    for (i, (partial, &seed)) in [p.stroke, p.stroke_rate, p.k_s, p.c_d]
-        .into_iter()
-        .zip(seeds)
-        .enumerate()
+    for (i, (partial, &seed)) in [
+        p.stroke,
+        p.stroke_rate,
+        p.k_s,
+        p.c_d,
+        p.c_q,
+        p.rebound_factor,
+    ]
+    .into_iter()
+    .zip(seeds)
+    .enumerate()
     {
         if seed == 0.0 {
             continue;
@@ -119,8 +134,9 @@ fn along(p: &StrokePartial, seeds: &[f64; 4]) -> Result<f64, Option<usize>> {
 /// Error state after a failed initialization) and finite.
 #[derive(Clone, Debug, Default)]
 pub struct GearStroke {
-    /// a, b, L0 (m), k_s (N/m), c_d (N.s/m), k_stop (N/m) and the load law, as set
-    /// (checked together at fmi2ExitInitializationMode).
+    /// a, b, L0 (m), k_s (N/m), c_d (N.s/m), k_stop (N/m), the load law and the damper
+    /// (law, c_q in N.s2/m2, rebound factor), as set (checked together at
+    /// fmi2ExitInitializationMode).
     pub p: StrokeParams,
     /// The strut between the airframe and a wheel of its own (two-sided force).
     pub strut_only: bool,
@@ -153,6 +169,30 @@ impl GearStroke {
         Ok(())
     }
 
+    #[inline(never)]
+    fn tune_orifice(&mut self, c_q: f64) -> Result<(), ModelError> {
+        if let Some(gear) = &self.gear {
+            self.gear = Some(
+                gear.with_orifice_coefficient(c_q)
+                    .map_err(|e| e.to_string())?,
+            );
+        }
+        self.p.c_q = c_q;
+        Ok(())
+    }
+
+    #[inline(never)]
+    fn tune_rebound(&mut self, factor: f64) -> Result<(), ModelError> {
+        if let Some(gear) = &self.gear {
+            self.gear = Some(
+                gear.with_rebound_factor(factor)
+                    .map_err(|e| e.to_string())?,
+            );
+        }
+        self.p.rebound_factor = factor;
+        Ok(())
+    }
+
     #[cold]
     #[inline(never)]
     fn overflow(&self, o: &StrokeOutputs) -> ModelError {
@@ -163,12 +203,16 @@ impl GearStroke {
             .map(|(var, _)| var.name())
             .collect();
         format!(
-            "at stroke = {} m and strokeRate = {} m/s the outputs {} overflow (k_s = {} N/m, c_d = {} N.s/m, k_stop = {} N/m); outputs unchanged",
+            "at stroke = {} m and strokeRate = {} m/s the outputs {} overflow (k_s = {} N/m, {}, reboundFactor = {}, k_stop = {} N/m); outputs unchanged",
             num(self.stroke),
             num(self.stroke_rate),
             bad.join(", "),
             num(self.p.k_s),
-            num(self.p.c_d),
+            match self.p.damper_law {
+                DamperLaw::Linear => format!("c_d = {} N.s/m", num(self.p.c_d)),
+                DamperLaw::Orifice => format!("orifice c_q = {} N.s2/m2", num(self.p.c_q)),
+            },
+            num(self.p.rebound_factor),
             num(self.p.k_stop)
         )
     }
@@ -196,7 +240,7 @@ impl GearStroke {
         &self,
         p: &StrokePartials,
         var: Var,
-        seeds: &[f64; 4],
+        seeds: &[f64; 6],
     ) -> Result<f64, ModelError> {
         let partial = select(p, var)
             .ok_or_else(|| format!("{} is not an output or calculated parameter", var.name()))?;
@@ -276,6 +320,8 @@ impl Model for GearStroke {
             Var::L0 => self.p.l0,
             Var::KS => self.p.k_s,
             Var::CD => self.p.c_d,
+            Var::CQ => self.p.c_q,
+            Var::ReboundFactor => self.p.rebound_factor,
             Var::KStop => self.p.k_stop,
             Var::Stroke => self.stroke,
             Var::StrokeRate => self.stroke_rate,
@@ -302,6 +348,14 @@ impl Model for GearStroke {
             Var::CD if value < 0.0 => Err(refusal(format_args!(
                 "c_d = {value} N.s/m must be zero (no damper) or positive"
             ))),
+            Var::CQ if value < 0.0 => Err(refusal(format_args!(
+                "c_q = {value} N.s2/m2 must be zero (no orifice damper) or positive"
+            ))),
+            Var::ReboundFactor if !(0.0..=MAX_REBOUND_FACTOR).contains(&value) => {
+                Err(refusal(format_args!(
+                    "reboundFactor = {value} must be from 0 to {MAX_REBOUND_FACTOR}: the damper's coefficient in extension is this factor times the one in compression"
+                )))
+            }
             Var::KStop if value <= 0.0 => Err(refusal(format_args!(
                 "k_stop = {value} N/m must be positive"
             ))),
@@ -324,6 +378,8 @@ impl Model for GearStroke {
             Var::KStop => (self.p.k_stop, self.gear) = (value, None),
             Var::KS => self.tune_spring(value)?,
             Var::CD => self.tune_damper(value)?,
+            Var::CQ => self.tune_orifice(value)?,
+            Var::ReboundFactor => self.tune_rebound(value)?,
             _ => return Err(format!("{} cannot be set", var.info().name)),
         }
         self.dirty = true;
@@ -331,12 +387,22 @@ impl Model for GearStroke {
     }
 
     fn get_integer(&self, var: Var) -> Option<i32> {
-        (var == Var::ForceLaw).then_some(self.p.law.code())
+        match var {
+            Var::ForceLaw => Some(self.p.law.code()),
+            Var::DamperLaw => Some(self.p.damper_law.code()),
+            _ => None,
+        }
     }
 
-    /// forceLaw is the one Integer.
-    fn set_integer(&mut self, _var: Var, value: i32) -> Result<(), ModelError> {
-        (self.p.law, self.gear, self.dirty) = (ForceLaw::parse(value)?, None, true);
+    /// forceLaw and damperLaw, the Integers (Enumerations): fixed, so the gear waits for
+    /// `initialize`.
+    fn set_integer(&mut self, var: Var, value: i32) -> Result<(), ModelError> {
+        match var {
+            Var::ForceLaw => self.p.law = ForceLaw::parse(value)?,
+            Var::DamperLaw => self.p.damper_law = DamperLaw::parse(value)?,
+            _ => return Err(format!("{} cannot be set", var.name())),
+        }
+        (self.gear, self.dirty) = (None, true);
         Ok(())
     }
 
@@ -464,7 +530,8 @@ impl Model for GearStroke {
     }
 
     /// Outputs and calculated parameters with respect to the inputs stroke and
-    /// strokeRate and the tunable k_s and c_d, analytic, at the current inputs.
+    /// strokeRate and the tunable k_s, c_d, c_q and reboundFactor, analytic, at the
+    /// current inputs.
     fn directional_derivative(
         &mut self,
         unknowns: &[Var],
@@ -472,11 +539,11 @@ impl Model for GearStroke {
         seed: &[f64],
         out: &mut [f64],
     ) -> Result<(), ModelError> {
-        let mut seeds = [0.0; 4];
+        let mut seeds = [0.0; 6];
         for (&var, &dv) in knowns.iter().zip(seed) {
             let Some(i) = KNOWNS.iter().position(|&k| k == var) else {
                 return Err(format!(
-                    "{} cannot be a known: derivatives are with respect to stroke, strokeRate, k_s and c_d",
+                    "{} cannot be a known: derivatives are with respect to stroke, strokeRate, k_s, c_d, c_q and reboundFactor",
                     var.name()
                 ));
             };

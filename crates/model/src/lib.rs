@@ -15,6 +15,7 @@
 #![forbid(unsafe_code)]
 
 mod atan;
+mod damper;
 mod gear;
 mod geometry;
 mod params;
@@ -23,6 +24,7 @@ mod rig;
 mod sensitivity;
 mod stroke;
 
+pub use damper::{DamperLaw, MAX_REBOUND_FACTOR};
 pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
 pub use params::{ForceLaw, ParamError, Params};

@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! L^2 - L0^2 = kappa_l (H0^2 - H^2) = kappa_l x (H0 + H)      so  L' = dL/dx = kappa_l H/L
-//! W = T g,   g = kappa_g H/L,   T = k_s (L - L0) + c_d L' xdot
+//! W = T g,   g = kappa_g H/L,   T = k_s (L - L0) + T_d,   T_d = c_d L' xdot (linear damper)
 //! H^2 = d0^2 + den sin^2(alpha) = sum^2 - den cos^2(alpha),   den = sum^2 - d0^2, sum = 3a/2 + b
 //! exact law:  kappa_l = kappa_g = 1/3,              d0 = |3a/2 - b|, den = 6ab
 //! eq. 8:      kappa_l = 2ab/sum^2, kappa_g = a/(2 sum), d0 = 0,        den = sum^2
@@ -16,12 +16,14 @@
 //! With `r = H/L` every output and derivative is a rational function of r, L and x:
 //! `r' = -(1 + kappa_l r^2)/L`, `r'' = -3 kappa_l r r'/L`. One evaluation is one square root
 //! for L, two for sin and cos of alpha and two arctangents for the angles (`atan.rs`: a
-//! rational approximation, a third of the cost of libm's); no iteration.
+//! rational approximation, a third of the cost of libm's); no iteration. The damper force T_d
+//! along DB is linear or orifice (`damper.rs`), with its own coefficient on rebound.
 //! See `docs/model.md`, "Stroke-driven gear".
 
 use std::f64::consts::PI;
 
 use crate::atan::atan2_first_quadrant;
+use crate::damper::{self, Damper, DamperLaw};
 use crate::geometry::Geometry;
 use crate::params::{bound, num, positive_finite, ForceLaw, ParamError, Params};
 
@@ -36,12 +38,20 @@ pub struct StrokeParams {
     pub l0: f64,
     /// Spring constant, N/m.
     pub k_s: f64,
-    /// Viscous damper on the spring axis DB (coil-over), N s/m; 0: no damper.
+    /// Viscous damper on the spring axis DB (coil-over), N s/m; 0: no damper. Used by the
+    /// linear damper law only.
     pub c_d: f64,
     /// Stiffness of the stop beyond the end of travel, N/m.
     pub k_stop: f64,
     /// Load law.
     pub law: ForceLaw,
+    /// Damper law: linear (`c_d dL/dt`) or orifice (`c_q dL/dt |dL/dt|`).
+    pub damper_law: DamperLaw,
+    /// Orifice coefficient in compression, N s^2/m^2; used by the orifice law only.
+    pub c_q: f64,
+    /// The damper's coefficient in extension (dL/dt < 0) over the one in compression, under
+    /// either law; 1: the same both ways.
+    pub rebound_factor: f64,
 }
 
 impl StrokeParams {
@@ -54,6 +64,9 @@ impl StrokeParams {
         c_d: 0.0,
         k_stop: 1e7,
         law: ForceLaw::Exact,
+        damper_law: DamperLaw::Linear,
+        c_q: 0.0,
+        rebound_factor: 1.0,
     };
 
     /// The linkage part, as the load-driven gear takes it.
@@ -82,22 +95,12 @@ impl StrokeParams {
                 ),
             ));
         }
-        check_damping(self.c_d)?;
+        damper::check(self.c_d, self.c_q, self.rebound_factor)?;
         positive_finite("k_stop", self.k_stop, "N/m")
     }
-}
 
-fn check_damping(c_d: f64) -> Result<(), ParamError> {
-    if c_d.is_finite() && c_d >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            "c_d",
-            format!(
-                "c_d = {} N s/m must be zero or positive and finite",
-                num(c_d)
-            ),
-        ))
+    fn damper(&self) -> Damper {
+        Damper::new(self.damper_law, self.c_d, self.c_q, self.rebound_factor)
     }
 }
 
@@ -108,7 +111,7 @@ pub struct StrokeOutputs {
     pub force: f64,
     /// `d force / d stroke`, negative past the peak, N/m.
     pub stiffness: f64,
-    /// `d force / d strokeRate`, N s/m.
+    /// `d force / d strokeRate`, N s/m (the orifice law's grows with |strokeRate|).
     pub damping: f64,
     /// Angle of DE and BF to the horizontal, rad.
     pub alpha: f64,
@@ -124,7 +127,8 @@ pub struct StrokeOutputs {
     pub spring_length: f64,
     /// Spring tension `k_s (L - L0)`, N.
     pub spring_force: f64,
-    /// Damper force along DB, `c_d dL/dt`, N (tension positive).
+    /// Damper force along DB, N (tension positive): `c dL/dt` (linear) or `c dL/dt |dL/dt|`
+    /// (orifice), c the compression coefficient or, for dL/dt < 0, the rebound one.
     pub damper_force: f64,
     /// The wheel touches the ground: stroke > 0 and W > 0 (beyond the travel: always). As a
     /// strut ([`StrokeGear::with_strut_only`]): the force is not 0.
@@ -146,6 +150,10 @@ pub struct StrokePartial {
     pub k_s: f64,
     /// per N s/m of c_d
     pub c_d: f64,
+    /// per N s^2/m^2 of c_q
+    pub c_q: f64,
+    /// per unit of the rebound factor
+    pub rebound_factor: f64,
 }
 
 /// Partial derivatives of every Real output and calculated parameter. A non-finite entry is a
@@ -227,12 +235,29 @@ struct Law {
     den: f64,
 }
 
+/// The damper's terms of [`StrokeGear::partials`] at one stroke and rate: `T_d` along DB,
+/// its stroke derivatives over kappa_l, the derivatives of W in the rate, of the damper force,
+/// and of force, stiffness, damping and damper force per unit of the side's coefficient.
+#[derive(Clone, Copy, Debug)]
+struct DamperShare {
+    tension: f64,
+    tension_x: f64,
+    tension_xx: f64,
+    w_v: f64,
+    w_xv: f64,
+    w_vv: f64,
+    damper_force_x: f64,
+    damper_force_v: f64,
+    per_c: [f64; 4],
+}
+
 /// A validated stroke-driven gear, with its unloaded state, end of travel and capacity cached.
 /// Cheap to copy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrokeGear {
     params: StrokeParams,
     law: Law,
+    damper: Damper,
     /// 3a/2 + b, m.
     sum: f64,
     /// b + a/2 and b - a/2, m.
@@ -297,6 +322,7 @@ impl StrokeGear {
         let mut gear = StrokeGear {
             params,
             law,
+            damper: params.damper(),
             sum,
             bp,
             bm,
@@ -391,13 +417,34 @@ impl StrokeGear {
         }
     }
 
-    /// The same gear with another damper coefficient, N s/m (tunable).
+    /// The same gear with another linear damper coefficient, N s/m (tunable).
     pub fn with_damping(&self, c_d: f64) -> Result<StrokeGear, ParamError> {
-        check_damping(c_d)?;
-        Ok(StrokeGear {
-            params: StrokeParams { c_d, ..self.params },
+        damper::check_coefficient("c_d", c_d, "N s/m")?;
+        Ok(self.with_damper(StrokeParams { c_d, ..self.params }))
+    }
+
+    /// The same gear with another orifice coefficient, N s^2/m^2 (tunable).
+    pub fn with_orifice_coefficient(&self, c_q: f64) -> Result<StrokeGear, ParamError> {
+        damper::check_coefficient("c_q", c_q, "N s2/m2")?;
+        Ok(self.with_damper(StrokeParams { c_q, ..self.params }))
+    }
+
+    /// The same gear with another rebound factor (tunable): the damper's coefficient in
+    /// extension over the one in compression.
+    pub fn with_rebound_factor(&self, rebound_factor: f64) -> Result<StrokeGear, ParamError> {
+        damper::check_rebound_factor(rebound_factor)?;
+        Ok(self.with_damper(StrokeParams {
+            rebound_factor,
+            ..self.params
+        }))
+    }
+
+    fn with_damper(&self, params: StrokeParams) -> StrokeGear {
+        StrokeGear {
+            params,
+            damper: params.damper(),
             ..*self
-        })
+        }
     }
 
     /// The same gear as a strut between the airframe and a wheel that the airframe model
@@ -538,7 +585,7 @@ impl StrokeGear {
             }
             return self.free;
         }
-        let StrokeParams { k_s, c_d, .. } = self.params;
+        let k_s = self.params.k_s;
         let Law {
             kappa_l, kappa_g, ..
         } = self.law;
@@ -565,7 +612,8 @@ impl StrokeGear {
         }
         let k = self.linkage_at(x);
         let spring_force = k_s * k.extension;
-        let damper_force = c_d * kappa_l * k.r * stroke_rate;
+        // The damper force along DB and its slope in dL/dt (c_d itself for the linear law).
+        let (damper_force, slope) = self.damper.tension(kappa_l, k.r, stroke_rate);
         let tension = spring_force + damper_force;
         let w = kappa_g * k.r * tension;
         // W = 0 still pushes (the end of travel of a b = 1.5a gear): its derivatives are the
@@ -574,11 +622,12 @@ impl StrokeGear {
             // Rebound faster than the spring extends: the massless wheel lifts off.
             (0.0, 0.0, 0.0)
         } else {
-            let tension_x = kappa_l * (k_s * k.r + c_d * k.r_x * stroke_rate);
+            // d(dL/dt)/dx = kappa_l r_x xdot, d(dL/dt)/dxdot = kappa_l r.
+            let tension_x = kappa_l * (k_s * k.r + slope * k.r_x * stroke_rate);
             (
                 w + 0.0,
                 kappa_g * (k.r_x * tension + k.r * tension_x),
-                c_d * kappa_g * kappa_l * k.r * k.r,
+                slope * kappa_g * kappa_l * k.r * k.r,
             )
         };
         let alpha = atan2_first_quadrant(k.sin, k.cos);
@@ -609,7 +658,7 @@ impl StrokeGear {
     pub fn partials(&self, stroke: f64, stroke_rate: f64) -> StrokePartials {
         let x = stroke;
         let xdot = stroke_rate;
-        let StrokeParams { k_s, c_d, .. } = self.params;
+        let k_s = self.params.k_s;
         let Law {
             kappa_l, kappa_g, ..
         } = self.law;
@@ -648,35 +697,59 @@ impl StrokeGear {
                 let k = self.linkage_at(x);
                 let (r, r_x) = (k.r, k.r_x);
                 let r_xx = -3.0 * kappa_l * r * r_x / k.length;
-                let tension = k_s * k.extension + c_d * kappa_l * r * xdot;
-                let tension_x = kappa_l * (k_s * r + c_d * r_x * xdot);
-                let tension_xx = kappa_l * (k_s * r_x + c_d * r_xx * xdot);
+                let d = self.damper_share(r, r_x, r_xx, xdot);
+                let tension = k_s * k.extension + d.tension;
+                let tension_x = kappa_l * (k_s * r + d.tension_x);
+                let tension_xx = kappa_l * (k_s * r_x + d.tension_xx);
                 let w = kappa_g * r * tension;
+                // d c / d (the law's coefficient) and d c / d reboundFactor, c the side's
+                // coefficient: each parameter's partial is that times the one per unit of c.
+                let (by_coefficient, by_factor) = if xdot < 0.0 {
+                    (self.params.rebound_factor, self.damper.compression)
+                } else {
+                    (1.0, 0.0)
+                };
+                let parameters = |per_c: f64| {
+                    let of_law = by_coefficient * per_c;
+                    let (c_d, c_q) = match self.damper.law {
+                        DamperLaw::Linear => (of_law, 0.0),
+                        DamperLaw::Orifice => (0.0, of_law),
+                    };
+                    (c_d, c_q, by_factor * per_c)
+                };
                 let (force, stiffness, damping) = if w < 0.0 && !self.strut_only {
                     Default::default()
                 } else {
                     let w_x = kappa_g * (r_x * tension + r * tension_x);
                     let w_xx = kappa_g * (r_xx * tension + 2.0 * r_x * tension_x + r * tension_xx);
-                    let w_xv = 2.0 * c_d * kappa_g * kappa_l * r * r_x;
-                    let g2 = kappa_g * kappa_l * r * r;
+                    let [force_c, stiffness_c, damping_c, _] = d.per_c;
+                    let (force_d, force_q, force_f) = parameters(force_c);
+                    let (stiffness_d, stiffness_q, stiffness_f) = parameters(stiffness_c);
+                    let (damping_d, damping_q, damping_f) = parameters(damping_c);
                     (
                         StrokePartial {
                             stroke: w_x,
-                            stroke_rate: c_d * g2,
+                            stroke_rate: d.w_v,
                             k_s: kappa_g * r * k.extension,
-                            c_d: g2 * xdot,
+                            c_d: force_d,
+                            c_q: force_q,
+                            rebound_factor: force_f,
                         },
                         StrokePartial {
                             stroke: w_xx,
-                            stroke_rate: w_xv,
+                            stroke_rate: d.w_xv,
                             k_s: kappa_g * (r_x * k.extension + kappa_l * r * r),
-                            c_d: 2.0 * kappa_g * kappa_l * r * r_x * xdot,
+                            c_d: stiffness_d,
+                            c_q: stiffness_q,
+                            rebound_factor: stiffness_f,
                         },
                         StrokePartial {
-                            stroke: w_xv,
-                            stroke_rate: 0.0,
+                            stroke: d.w_xv,
+                            stroke_rate: d.w_vv,
                             k_s: 0.0,
-                            c_d: g2,
+                            c_d: damping_d,
+                            c_q: damping_q,
+                            rebound_factor: damping_f,
                         },
                     )
                 };
@@ -704,14 +777,74 @@ impl StrokeGear {
                         k_s: k.extension,
                         ..StrokePartial::default()
                     },
-                    damper_force: StrokePartial {
-                        stroke: c_d * kappa_l * r_x * xdot,
-                        stroke_rate: c_d * kappa_l * r,
-                        k_s: 0.0,
-                        c_d: kappa_l * r * xdot,
+                    damper_force: {
+                        let (c_d, c_q, rebound_factor) = parameters(d.per_c[3]);
+                        StrokePartial {
+                            stroke: d.damper_force_x,
+                            stroke_rate: d.damper_force_v,
+                            k_s: 0.0,
+                            c_d,
+                            c_q,
+                            rebound_factor,
+                        }
                     },
                     capacity,
                     ..StrokePartials::default()
+                }
+            }
+        }
+    }
+
+    /// The damper's terms at `r = H/L`, its stroke derivatives `r_x`, `r_xx` and the stroke
+    /// rate (with the side's coefficient c), for [`StrokeGear::partials`]. The linear law's are
+    /// formed as the step forms them, so that its partials keep their bits.
+    fn damper_share(&self, r: f64, r_x: f64, r_xx: f64, xdot: f64) -> DamperShare {
+        let Law {
+            kappa_l, kappa_g, ..
+        } = self.law;
+        let c = self.damper.coefficient(xdot);
+        match self.damper.law {
+            DamperLaw::Linear => {
+                let g2 = kappa_g * kappa_l * r * r;
+                DamperShare {
+                    tension: c * kappa_l * r * xdot,
+                    tension_x: c * r_x * xdot,
+                    tension_xx: c * r_xx * xdot,
+                    w_v: c * g2,
+                    w_xv: 2.0 * c * kappa_g * kappa_l * r * r_x,
+                    w_vv: 0.0,
+                    damper_force_x: c * kappa_l * r_x * xdot,
+                    damper_force_v: c * kappa_l * r,
+                    per_c: [
+                        g2 * xdot,
+                        2.0 * kappa_g * kappa_l * r * r_x * xdot,
+                        g2,
+                        kappa_l * r * xdot,
+                    ],
+                }
+            }
+            DamperLaw::Orifice => {
+                // T_d = c kappa_l^2 r^2 q with q = xdot |xdot|; W's share kappa_g r T_d.
+                let (speed, q) = (xdot.abs(), xdot * xdot.abs());
+                let k2 = kappa_l * kappa_l;
+                let r2 = r * r;
+                let sign = if xdot < 0.0 { -1.0 } else { 1.0 };
+                DamperShare {
+                    tension: c * k2 * r2 * q,
+                    // Both divided by kappa_l, as `partials` multiplies them by it.
+                    tension_x: 2.0 * c * kappa_l * r * r_x * q,
+                    tension_xx: 2.0 * c * kappa_l * (r_x * r_x + r * r_xx) * q,
+                    w_v: 2.0 * c * kappa_g * k2 * r2 * r * speed,
+                    w_xv: 6.0 * c * kappa_g * k2 * r2 * r_x * speed,
+                    w_vv: 2.0 * c * kappa_g * k2 * r2 * r * sign,
+                    damper_force_x: 2.0 * c * k2 * r * r_x * q,
+                    damper_force_v: 2.0 * c * k2 * r2 * speed,
+                    per_c: [
+                        kappa_g * k2 * r2 * r * q,
+                        3.0 * kappa_g * k2 * r2 * r_x * q,
+                        2.0 * kappa_g * k2 * r2 * r * speed,
+                        k2 * r2 * q,
+                    ],
                 }
             }
         }
@@ -742,7 +875,8 @@ impl StrokeGear {
 
     /// The force the linkage would carry at `stroke` and `stroke_rate` (N), of either sign:
     /// W inside the travel, the force on the stop beyond it, and below x = 0 the limit at
-    /// x = 0+, `c_d G0^2 xdot`. The wheel on the ground (contact of the one-sided gear) is
+    /// x = 0+, the damper's alone (`c G0^2 xdot` linear, `c G0^3 xdot |xdot|` orifice under
+    /// the exact law). The wheel on the ground (contact of the one-sided gear) is
     /// `stroke > 0` and this `> 0`: Model Exchange's event indicator for lift-off.
     pub fn linkage_force(&self, stroke: f64, stroke_rate: f64) -> f64 {
         let Law {
@@ -751,12 +885,20 @@ impl StrokeGear {
         match self.regime(stroke) {
             Regime::Free => {
                 let r0 = self.height0 / self.params.l0;
-                self.params.c_d * kappa_g * kappa_l * r0 * r0 * stroke_rate
+                match self.damper.law {
+                    DamperLaw::Linear => {
+                        let c = self.damper.coefficient(stroke_rate);
+                        c * kappa_g * kappa_l * r0 * r0 * stroke_rate
+                    }
+                    DamperLaw::Orifice => {
+                        kappa_g * r0 * self.damper.tension(kappa_l, r0, stroke_rate).0
+                    }
+                }
             }
             Regime::Linkage => {
                 let k = self.linkage_at(stroke);
-                let tension =
-                    self.params.k_s * k.extension + self.params.c_d * kappa_l * k.r * stroke_rate;
+                let damper_force = self.damper.tension(kappa_l, k.r, stroke_rate).0;
+                let tension = self.params.k_s * k.extension + damper_force;
                 kappa_g * k.r * tension
             }
             Regime::Bottomed => self.evaluate(stroke, stroke_rate).force,

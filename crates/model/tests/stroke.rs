@@ -605,6 +605,7 @@ fn partials_match_central_differences_on_random_gears() {
             c_d: rng.uniform(1.0, 5000.0),
             k_stop: 1e7,
             law,
+            ..StrokeParams::NOMINAL
         })
         .unwrap();
         for _ in 0..5 {
