@@ -74,6 +74,7 @@ fn every_output_is_the_model_cores_at_the_stroke_and_rate() {
             l0: 0.35,
             law: ForceLaw::Paper,
             c_d: 800.0,
+            ..Shape::NOMINAL
         },
     ] {
         let f = shape.cs();
@@ -124,6 +125,7 @@ fn at_the_load_driven_deflection_the_force_is_the_load() {
                 l0,
                 law,
                 c_d: 0.0,
+                ..Shape::NOMINAL
             }
             .cs();
             let cap = load_driven.capacity();

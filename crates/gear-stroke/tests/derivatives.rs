@@ -7,7 +7,7 @@ use common::{vr, Fmu, Shape};
 use gear_stroke::export::*;
 use gear_stroke::types::*;
 use gear_stroke::vars::Var;
-use landing_gear_model::ForceLaw;
+use landing_gear_model::{DamperLaw, ForceLaw};
 
 /// Every Real unknown of the variable table (the outputs and the calculated parameters), so a
 /// new output is checked here without being listed.
@@ -64,6 +64,8 @@ impl Point {
             Var::StrokeRate => p.rate += d,
             Var::KS => p.k_s += d,
             Var::CD => p.shape.c_d += d,
+            Var::CQ => p.shape.c_q += d,
+            Var::ReboundFactor => p.shape.rebound_factor += d,
             _ => unreachable!(),
         }
         p
@@ -89,8 +91,10 @@ fn directional(f: &Fmu, unknowns: &[Var], knowns: &[Var], seeds: &[f64]) -> (fmi
 }
 
 fn points() -> Vec<(&'static str, Point)> {
+    // c_q > 0 so that its central difference stays valid; the linear law does not use it.
     let nominal = Shape {
         c_d: 2000.0,
+        c_q: 500.0,
         ..Shape::NOMINAL
     };
     let wide = Shape {
@@ -99,6 +103,14 @@ fn points() -> Vec<(&'static str, Point)> {
         l0: 0.35,
         law: ForceLaw::Exact,
         c_d: 800.0,
+        ..nominal
+    };
+    // The orifice damper, 3 times stiffer on rebound (c_d is then not used).
+    let orifice = Shape {
+        damper_law: DamperLaw::Orifice,
+        c_q: 2500.0,
+        rebound_factor: 3.0,
+        ..nominal
     };
     let at = |shape: Shape, stroke: f64, rate: f64| Point {
         shape,
@@ -132,6 +144,33 @@ fn points() -> Vec<(&'static str, Point)> {
                 -0.3,
             ),
         ),
+        ("orifice, compressing", at(orifice, 0.05, 0.8)),
+        ("orifice, rebounding past the peak", at(orifice, 0.3, -0.3)),
+        (
+            "orifice, eq. 8, b != 1.5a",
+            at(
+                Shape {
+                    law: ForceLaw::Paper,
+                    damper_law: DamperLaw::Orifice,
+                    c_q: 1200.0,
+                    rebound_factor: 2.0,
+                    ..wide
+                },
+                0.15,
+                -0.4,
+            ),
+        ),
+        (
+            "linear, stiffer on rebound",
+            at(
+                Shape {
+                    rebound_factor: 2.5,
+                    ..nominal
+                },
+                0.1,
+                -0.6,
+            ),
+        ),
         ("on the stop", at(nominal, 0.6, 0.3)),
         ("off the ground", at(nominal, -0.01, -0.5)),
         (
@@ -139,7 +178,7 @@ fn points() -> Vec<(&'static str, Point)> {
             at(
                 Shape {
                     c_d: 5000.0,
-                    ..Shape::NOMINAL
+                    ..nominal
                 },
                 0.05,
                 -5.0,
@@ -158,6 +197,8 @@ fn directional_derivatives_match_central_differences_for_every_output() {
             (Var::StrokeRate, 1e-5),
             (Var::KS, 1.0),
             (Var::CD, 0.1),
+            (Var::CQ, 0.1),
+            (Var::ReboundFactor, 1e-6),
         ] {
             let (s, got) = directional(&f, &unknowns(), &[known], &[1.0]);
             assert_eq!(s, fmi2OK, "{name}: {:?}", f.take_log());
@@ -178,25 +219,42 @@ fn directional_derivatives_match_central_differences_for_every_output() {
 
 #[test]
 fn seeds_combine_linearly_and_other_knowns_are_refused() {
-    let (_, point) = points()[0];
-    let f = point.fmu();
-    let knowns = [Var::Stroke, Var::StrokeRate, Var::KS, Var::CD];
-    let seeds = [0.5, -2.0, 3.0, 7.0];
-    let (s, combined) = directional(&f, &unknowns(), &knowns, &seeds);
-    assert_eq!(s, fmi2OK);
-    for (i, var) in unknowns().iter().enumerate() {
-        let mut sum = 0.0;
-        for (known, seed) in knowns.iter().zip(seeds) {
-            sum += seed * directional(&f, &[*var], &[*known], &[1.0]).1[0];
+    let named = |name: &str| points().into_iter().find(|p| p.0 == name).unwrap().1;
+    let knowns = [
+        Var::Stroke,
+        Var::StrokeRate,
+        Var::KS,
+        Var::CD,
+        Var::CQ,
+        Var::ReboundFactor,
+    ];
+    let seeds = [0.5, -2.0, 3.0, 7.0, -1.5, 4.0];
+    for point in [
+        named("compressing"),
+        named("orifice, rebounding past the peak"),
+    ] {
+        let f = point.fmu();
+        let (s, combined) = directional(&f, &unknowns(), &knowns, &seeds);
+        assert_eq!(s, fmi2OK);
+        for (i, var) in unknowns().iter().enumerate() {
+            let mut sum = 0.0;
+            for (known, seed) in knowns.iter().zip(seeds) {
+                sum += seed * directional(&f, &[*var], &[*known], &[1.0]).1[0];
+            }
+            assert!(
+                (combined[i] - sum).abs() <= 1e-12 * sum.abs().max(1.0),
+                "{var:?}"
+            );
         }
-        assert!(
-            (combined[i] - sum).abs() <= 1e-12 * sum.abs().max(1.0),
-            "{var:?}"
-        );
     }
+    let point = named("compressing");
     for (unknown, known, words) in [
         (Var::Force, Var::A, "a cannot be a known"),
-        (Var::Force, Var::KStop, "k_stop cannot be a known"),
+        (
+            Var::Force,
+            Var::KStop,
+            "k_stop cannot be a known: derivatives are with respect to stroke, strokeRate, k_s, c_d, c_q and reboundFactor",
+        ),
         (Var::Stroke, Var::Stroke, "stroke is not an output"),
         (Var::KS, Var::Stroke, "k_s is not an output"),
     ] {

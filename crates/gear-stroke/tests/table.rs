@@ -41,6 +41,9 @@ fn the_interface_is_the_issues() {
             "strokeAtCapacity",
             "travel",
             "strutOnly",
+            "damperLaw",
+            "c_q",
+            "reboundFactor",
         ]
     );
     let caps = Var::CAPABILITIES;
@@ -53,7 +56,14 @@ fn the_interface_is_the_issues() {
         (Var::CD, Variability::Tunable),
         (Var::KStop, Variability::Fixed),
         (Var::A, Variability::Fixed),
+        (Var::DamperLaw, Variability::Fixed),
+        (Var::CQ, Variability::Tunable),
+        (Var::ReboundFactor, Variability::Tunable),
     ] {
         assert_eq!(var.info().variability, variability, "{var:?}");
     }
+    // The value references of issue 19's damper.
+    let vrs = [Var::DamperLaw, Var::CQ, Var::ReboundFactor].map(|v| v.info().vr);
+    assert_eq!(vrs, [40, 41, 42]);
+    assert_eq!(Var::DamperLaw.info().ty, VarType::Integer);
 }

@@ -6,7 +6,7 @@ use gear_stroke::export::*;
 use gear_stroke::types::*;
 use gear_stroke::vars::{Var, Variable};
 use gear_stroke::GearStroke;
-use landing_gear_model::{ForceLaw, StrokeGear, StrokeParams};
+use landing_gear_model::{DamperLaw, ForceLaw, StrokeGear, StrokeParams};
 
 #[allow(unused_imports)]
 pub use fmi2::testing::{callbacks, Message};
@@ -25,6 +25,9 @@ pub struct Shape {
     pub l0: f64,
     pub law: ForceLaw,
     pub c_d: f64,
+    pub damper_law: DamperLaw,
+    pub c_q: f64,
+    pub rebound_factor: f64,
 }
 
 impl Shape {
@@ -34,6 +37,9 @@ impl Shape {
         l0: 0.24,
         law: ForceLaw::Exact,
         c_d: 0.0,
+        damper_law: DamperLaw::Linear,
+        c_q: 0.0,
+        rebound_factor: 1.0,
     };
 
     pub fn params(&self) -> StrokeParams {
@@ -43,6 +49,9 @@ impl Shape {
             l0: self.l0,
             law: self.law,
             c_d: self.c_d,
+            damper_law: self.damper_law,
+            c_q: self.c_q,
+            rebound_factor: self.rebound_factor,
             ..StrokeParams::NOMINAL
         }
     }
@@ -59,10 +68,13 @@ impl Shape {
             (Var::B, self.b),
             (Var::L0, self.l0),
             (Var::CD, self.c_d),
+            (Var::CQ, self.c_q),
+            (Var::ReboundFactor, self.rebound_factor),
         ] {
             assert_eq!(f.set(var, value), fmi2OK, "{var:?}");
         }
         assert_eq!(f.set_int(Var::ForceLaw, self.law.code()), fmi2OK);
+        assert_eq!(f.set_int(Var::DamperLaw, self.damper_law.code()), fmi2OK);
     }
 
     /// A Co-Simulation instance with these parameters, initialized.
