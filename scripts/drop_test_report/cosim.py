@@ -148,11 +148,14 @@ class _Slave:
             self.call("fmi2SetDebugLogging", True, len(LOG_CATEGORIES), categories)
             self.call("fmi2SetupExperiment", False, 0.0, 0.0, False, 0.0)
             booleans = {k: v for k, v in params.items() if k in BOOLEAN_PARAMETERS}
-            reals = {k: v for k, v in params.items() if k not in BOOLEAN_PARAMETERS}
+            integers = {k: v for k, v in params.items() if k in INTEGER_PARAMETERS}
+            reals = {k: v for k, v in params.items() if k not in BOOLEAN_PARAMETERS + INTEGER_PARAMETERS}
             if reals:
                 self.set_real(list(reals), list(reals.values()))
             if booleans:
                 self.set_boolean(list(booleans), list(booleans.values()))
+            if integers:
+                self.set_integer(list(integers), list(integers.values()))
             self.call("fmi2EnterInitializationMode")
             self.call("fmi2ExitInitializationMode")
         except Exception:
@@ -167,6 +170,12 @@ class _Slave:
 
         vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
         self.call("fmi2SetBoolean", vr, len(names), (fmi2Boolean * len(names))(*[bool(v) for v in values]))
+
+    def set_integer(self, names, values):
+        from fmpy.fmi2 import fmi2Integer, fmi2ValueReference
+
+        vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
+        self.call("fmi2SetInteger", vr, len(names), (fmi2Integer * len(names))(*[int(v) for v in values]))
 
     def set_real(self, names, values):
         from fmpy.fmi2 import fmi2Real, fmi2ValueReference
@@ -195,8 +204,9 @@ class _Slave:
 
 
 RIG_PARAMETERS = ("mass", "g", "liftFactor", "sinkSpeed", "dropHeight", "wheelMass", "tyreStiffness", "tyreDamping")
-GEAR_PARAMETERS = ("a", "b", "L0", "k_s", "c_d", "k_stop", "strutOnly")
+GEAR_PARAMETERS = ("a", "b", "L0", "k_s", "c_d", "k_stop", "strutOnly", "damperLaw", "c_q", "reboundFactor")
 BOOLEAN_PARAMETERS = ("strutOnly",)
+INTEGER_PARAMETERS = ("damperLaw",)  # an Enumeration: 1 linear, 2 orifice
 
 
 class Session:
@@ -237,9 +247,10 @@ class Session:
         """A landing from t = 0 to stop_time at the communication step
         step_size (s). params: the rig's (mass, g, liftFactor, sinkSpeed,
         dropHeight, wheelMass, tyreStiffness, tyreDamping) and the gear's (a, b,
-        L0, k_s, c_d, k_stop, strutOnly); the FMUs' defaults otherwise (40 kg at
-        2 m/s on the nominal gear, c_d = 0, no wheel). A wheel (wheelMass > 0)
-        needs strutOnly = True: as the two-mass SSP pairs them."""
+        L0, k_s, c_d, k_stop, strutOnly, damperLaw, c_q, reboundFactor); the
+        FMUs' defaults otherwise (40 kg at 2 m/s on the nominal gear, c_d = 0, no
+        wheel). A wheel (wheelMass > 0) needs strutOnly = True: as the two-mass
+        SSP pairs them."""
         from fmpy.fmi2 import fmi2Boolean, fmi2Real
 
         rig_params, gear_params = self._split(params)

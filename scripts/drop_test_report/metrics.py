@@ -12,15 +12,22 @@ co-simulated landing (cosim.Landing).
   stops falling. It is the damper's dissipation plus the spring energy still
   held at the cycle's end (a damped gear that keeps the mass on the ground ends
   the cycle loaded): not the dissipation; 0 for an undamped gear that lifts off;
-- damperDissipation (J): what the damper turns into heat,
-  the integral of c_d G^2 xdot^2 dt over the whole run, computed as
-  damping * strokeRate^2 with `damping` the gear's output d force / d strokeRate
-  (c_d G^2 in contact, 0 off the ground and on the stop);
+- damperDissipation (J): what the damper turns into heat, the integral of its
+  power over the whole run: c_d G^2 xdot^2 (linear) or c_q |G xdot|^3 (orifice,
+  damperLaw 2), the rebound factor's coefficient on extension, computed as
+  damping * strokeRate^2 / n with `damping` the gear's output
+  d force / d strokeRate (0 off the ground and on the stop) and n the degree of
+  the damper force in the rate, 1 linear, 2 orifice (Euler's theorem: the
+  damper's share of the force times the rate is damping * rate^2 / n);
 - shock-absorber efficiency E / (F_max x_max): how fully the gear uses its
   peak force over its stroke (1 for a constant force, 0.5 for a linear spring);
 - lift-off speed (m/s, upwards): the mass's speed at the first communication
   point after x_max where the force is back to 0 (None when a damper keeps
-  the mass on the ground).
+  the mass on the ground);
+- bounce height (m): how high above its touchdown point the mass rises after
+  that lift-off, with the lift on, z_lo + max(v_lo, 0)^2 / (2 g (1 - lambda))
+  (None where it stays on the ground, where lambda >= 1, and on the two-mass
+  rig, whose stroke is the strut's, not the carriage's height).
 
 Integrals are trapezoidal over the communication points."""
 
@@ -31,9 +38,19 @@ def _work(force, stroke):
     return float(np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(stroke)))
 
 
+def damper_degree(landing):
+    """The degree of the gear's damper force in the stroke rate: 2 for the
+    orifice law (damperLaw = 2), 1 for the linear one."""
+    return 2 if int(landing.params.get("damperLaw", 1)) == 2 else 1
+
+
 def damper_dissipation(landing):
-    """The integral of damping * strokeRate^2 dt over the run (J, trapezoidal)."""
+    """The integral of the damper's power damping * strokeRate^2 / n dt over the
+    run (J, trapezoidal; n = damper_degree)."""
     power = landing.damping * landing.strokeRate**2
+    degree = damper_degree(landing)
+    if degree != 1:
+        power = power / degree
     return float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(landing.t)))
 
 
@@ -53,6 +70,11 @@ def summary(landing, mass, g=9.81, lift_factor=0.0):
             raise ValueError("the first rebound does not end before stop_time: run the landing longer")
         i_end = i_max + 1 + int(rising[0])
     lifts_off = bool(len(after))
+    descent = g * (1 - lift_factor)
+    bounce = None
+    if lifts_off and descent > 0 and float(landing.params.get("wheelMass", 0.0)) == 0.0:
+        rise = max(float(-xd[i_end]), 0.0)
+        bounce = float(-x[i_end]) + rise**2 / (2 * descent)
     contact = f > 0.0
     first = int(np.argmax(contact))
     f_max = float(f.max())
@@ -70,6 +92,7 @@ def summary(landing, mass, g=9.81, lift_factor=0.0):
         "efficiency": absorbed / (f_max * x_max),
         "lifts_off": lifts_off,
         "lift_off_speed": float(-xd[i_end]) if lifts_off else None,
+        "bounce_height": bounce,
         "end_of_cycle_time": float(landing.t[i_end]),
         "stroke_at_end_of_cycle": float(x[i_end]),
         # what the gear must absorb by the balance of the mass (kinetic energy

@@ -33,8 +33,11 @@ pub const MASS: &str = "rig.mass";
 pub const GRAVITY: &str = "rig.g";
 pub const LIFT_FACTOR: &str = "rig.liftFactor";
 /// A rig that carries a wheel (wheelMass > 0) has a strut stroke, not a
-/// height: the lift-off stop needs the single mass.
+/// height: the lift-off stop and the bounce height need the single mass.
 pub const WHEEL_MASS: &str = "rig.wheelMass";
+/// The gear's damper law (1 linear, 2 orifice: the degree of its force in the
+/// stroke rate), for the damper's dissipation; a gear without it is linear.
+pub const DAMPER_LAW: &str = "gear.damperLaw";
 
 const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
 
@@ -514,6 +517,34 @@ impl System {
         Ok(())
     }
 
+    /// The degree of the gear's damper force in the stroke rate, from
+    /// [`DAMPER_LAW`]: 1 (linear, or no such parameter) or 2 (orifice).
+    fn damper_degree(&mut self) -> Result<f64, String> {
+        let (comp, var) = split(DAMPER_LAW)?;
+        let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
+            return Ok(1.0);
+        };
+        let node = &mut self.nodes[n];
+        let Some(v) = node.md.variable(var) else {
+            return Ok(1.0);
+        };
+        let vr = [v.value_reference];
+        let mut out = [0];
+        let st = node
+            .instance
+            .as_mut()
+            .expect("instance")
+            .get_integer(&vr, &mut out);
+        check!(node, st, &format!("fmi2GetInteger of {var}"), None);
+        match out[0] {
+            1 => Ok(1.0),
+            2 => Ok(2.0),
+            law => Err(format!(
+                "{DAMPER_LAW} = {law}: the damper's dissipation knows the laws 1 (linear) and 2 (orifice)"
+            )),
+        }
+    }
+
     fn parameter(&mut self, name: &str) -> Result<Option<f64>, String> {
         let (comp, var) = split(name)?;
         let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
@@ -574,6 +605,7 @@ impl System {
             .ok_or("the figures need rig.liftFactor")?;
         let single_mass = !matches!(self.parameter(WHEEL_MASS)?, Some(m) if m != 0.0);
         let descent = g * (1.0 - lift_factor);
+        let damper_degree = self.damper_degree()?;
 
         // t = 0
         for k in 0..self.nodes.len() {
@@ -606,7 +638,7 @@ impl System {
             );
         }
         let p0 = self.point();
-        let mut acc = Accumulator::new(h, p0);
+        let mut acc = Accumulator::with_damper_degree(h, p0, damper_degree);
         if let Some(t) = trace.as_deref_mut() {
             t.push(&p0);
         }
@@ -664,7 +696,7 @@ impl System {
                 break;
             }
         }
-        let figures = acc.figures();
+        let figures = acc.figures(single_mass.then_some(descent));
         let finite = [
             figures.max_stroke,
             figures.peak_force,

@@ -8,7 +8,15 @@
 //! - efficiency = absorbedEnergy / (F_max x_max);
 //! - liftOffSpeed = -strokeRate at the first point at or after i_max where
 //!   F <= 0 (NaN where the mass stays on the ground);
-//! - damperDissipation = ∫ damping strokeRate² dt over the whole run;
+//! - bounceHeight = z_lo + max(v_lo, 0)² / (2 g (1 - λ)): the height above its
+//!   touchdown point the carriage rises to after that lift-off (z_lo = -stroke
+//!   and v_lo = liftOffSpeed there), with the lift on; NaN where it never lifts
+//!   off, where it lifts off with λ >= 1 (it never comes back) or where the rig
+//!   has no carriage height (a wheel of its own: the stroke is the strut's);
+//! - damperDissipation = ∫ damping strokeRate² / n dt over the whole run, the
+//!   damper's power: its share of the force is homogeneous of degree n in the
+//!   stroke rate (1 linear, 2 orifice), so by Euler's theorem that share times
+//!   strokeRate is damping strokeRate² / n;
 //! - snapThrough, bottomed: whether the flag was ever set.
 //!
 //! The sums run in time order, so they can differ from numpy's pairwise sums in
@@ -29,6 +37,8 @@ pub struct Point {
 #[derive(Clone, Debug)]
 pub struct Accumulator {
     h: f64,
+    /// The damper force's degree in the stroke rate: 1 linear, 2 orifice.
+    damper_degree: f64,
     n: usize,
     prev: Point,
     max_stroke: f64,
@@ -37,7 +47,8 @@ pub struct Accumulator {
     contact_from: Option<usize>,
     work: f64,
     absorbed: f64,
-    lift_off: Option<f64>,
+    /// (speed, stroke) at the lift-off.
+    lift_off: Option<(f64, f64)>,
     dissipation: f64,
     snap_through: bool,
     bottomed: bool,
@@ -52,16 +63,24 @@ pub struct Figures {
     pub absorbed_energy: f64,
     pub efficiency: f64,
     pub lift_off_speed: f64,
+    pub bounce_height: f64,
     pub damper_dissipation: f64,
     pub snap_through: bool,
     pub bottomed: bool,
 }
 
 impl Accumulator {
-    /// Starts at t = 0 with the first point.
+    /// Starts at t = 0 with the first point, for a linear damper.
     pub fn new(h: f64, p: Point) -> Accumulator {
+        Accumulator::with_damper_degree(h, p, 1.0)
+    }
+
+    /// Starts at t = 0 with the first point; the damper force is homogeneous of
+    /// `damper_degree` in the stroke rate (1 linear, 2 orifice).
+    pub fn with_damper_degree(h: f64, p: Point, damper_degree: f64) -> Accumulator {
         Accumulator {
             h,
+            damper_degree,
             n: 0,
             prev: p,
             max_stroke: p.stroke,
@@ -70,7 +89,7 @@ impl Accumulator {
             contact_from: (p.force > 0.0).then_some(0),
             work: 0.0,
             absorbed: 0.0,
-            lift_off: (p.force <= 0.0).then_some(-p.stroke_rate),
+            lift_off: (p.force <= 0.0).then_some((-p.stroke_rate, p.stroke)),
             dissipation: 0.0,
             snap_through: p.snap_through,
             bottomed: p.bottomed,
@@ -87,7 +106,9 @@ impl Accumulator {
         } else if p.force > 0.0 {
             self.contact_from = Some(self.n);
         }
-        let power = |x: &Point| x.damping * (x.stroke_rate * x.stroke_rate);
+        // Divided by 1 (linear) the same bits as the product.
+        let degree = self.damper_degree;
+        let power = |x: &Point| x.damping * (x.stroke_rate * x.stroke_rate) / degree;
         self.dissipation += 0.5 * (power(&q) + power(&p)) * self.h;
         if p.force > self.peak_force {
             self.peak_force = p.force;
@@ -99,7 +120,7 @@ impl Accumulator {
             self.lift_off = None;
         }
         if self.lift_off.is_none() && p.force <= 0.0 {
-            self.lift_off = Some(-p.stroke_rate);
+            self.lift_off = Some((-p.stroke_rate, p.stroke));
         }
         self.snap_through |= p.snap_through;
         self.bottomed |= p.bottomed;
@@ -111,19 +132,40 @@ impl Accumulator {
         self.lift_off.is_some()
     }
 
-    pub fn figures(&self) -> Figures {
+    /// The figures; `descent` = g (1 - λ), m/s², where the stroke is the
+    /// carriage's depth below its touchdown point (the single-mass rig), None
+    /// otherwise (no bounce height).
+    pub fn figures(&self, descent: Option<f64>) -> Figures {
+        let bounce = match (self.lift_off, descent) {
+            (Some((speed, stroke)), Some(a)) => bounce_height(-stroke, speed, a),
+            _ => f64::NAN,
+        };
         Figures {
             max_stroke: self.max_stroke,
             time_of_max_stroke: self.i_max as f64 * self.h,
             peak_force: self.peak_force,
             absorbed_energy: self.absorbed,
             efficiency: self.absorbed / (self.peak_force * self.max_stroke),
-            lift_off_speed: self.lift_off.unwrap_or(f64::NAN),
+            lift_off_speed: self.lift_off.map_or(f64::NAN, |(speed, _)| speed),
+            bounce_height: bounce,
             damper_dissipation: self.dissipation,
             snap_through: self.snap_through,
             bottomed: self.bottomed,
         }
     }
+}
+
+/// The highest point above the touchdown point of a carriage that leaves the
+/// ground at height `z` (m, up positive) rising at `v` (m/s) under the net
+/// downward acceleration `descent` = g (1 - λ) (m/s²): `z + v² / (2 descent)`,
+/// or `z` itself when it already falls; NaN where `descent` <= 0 (it never
+/// comes back down).
+pub fn bounce_height(z: f64, v: f64, descent: f64) -> f64 {
+    if !(descent > 0.0) {
+        return f64::NAN;
+    }
+    let up = v.max(0.0);
+    z + up * up / (2.0 * descent)
 }
 
 #[cfg(test)]
@@ -157,7 +199,7 @@ mod tests {
         for n in 1..=steps {
             m.push(at(n));
         }
-        let f = m.figures();
+        let f = m.figures(Some(9.81));
         assert!(
             (f.max_stroke - a).abs() < 1e-8,
             "sampled at h: within a (w h)² / 2"
@@ -170,6 +212,38 @@ mod tests {
         // ∫ c (A w cos)² dt over steps h = c A² w² (T/2 + ...) ~ trapezoid of the samples
         let exact = 3.0 * (a * w).powi(2) * (steps as f64 * h) / 2.0;
         assert!((f.damper_dissipation / exact - 1.0).abs() < 0.01);
+        // It leaves at x = 0 rising at A w: the ballistic height (A w)² / (2 g).
+        let ballistic = (a * w).powi(2) / (2.0 * 9.81);
+        assert!(
+            (f.bounce_height / ballistic - 1.0).abs() < 1e-3,
+            "{}",
+            f.bounce_height
+        );
+        assert!(m.figures(None).bounce_height.is_nan(), "no carriage height");
+        assert!(
+            m.figures(Some(0.0)).bounce_height.is_nan(),
+            "lift 1: it never comes back"
+        );
+        // An orifice damper's damping 2 c |v| v: the power c |v|³ is half of damping v².
+        let mut q = Accumulator::with_damper_degree(h, at(0), 2.0);
+        let mut linear = Accumulator::new(h, at(0));
+        for n in 1..=steps {
+            q.push(at(n));
+            linear.push(at(n));
+        }
+        let (fq, fl) = (q.figures(None), linear.figures(None));
+        assert_eq!(fq.damper_dissipation, fl.damper_dissipation / 2.0);
+    }
+
+    #[test]
+    fn bounce_height_is_the_ballistic_apex() {
+        // 2 m/s up from the touchdown point under 9.81: 0.2039 m.
+        assert!((bounce_height(0.0, 2.0, 9.81) - 4.0 / 19.62).abs() < 1e-15);
+        // Lifting off 1 cm below the touchdown point (a damper pulling the wheel off).
+        assert!((bounce_height(-0.01, 1.0, 9.81) - (-0.01 + 1.0 / 19.62)).abs() < 1e-15);
+        // Already falling: its apex is where it is.
+        assert_eq!(bounce_height(-0.01, -0.3, 9.81), -0.01);
+        assert!(bounce_height(0.0, 1.0, -1.0).is_nan());
     }
 
     #[test]
@@ -179,10 +253,11 @@ mod tests {
         for (x, f) in [(0.1, 1.0), (0.2, 2.0), (0.2, 1.5), (0.15, 1.0), (0.2, 0.5)] {
             m.push(point(x, 0.0, f, 0.0));
         }
-        let f = m.figures();
+        let f = m.figures(Some(9.81));
         assert_eq!(f.max_stroke, 0.2);
         assert_eq!(f.time_of_max_stroke, 2.0 * h, "the first of equal maxima");
         assert!(f.lift_off_speed.is_nan());
+        assert!(f.bounce_height.is_nan(), "never lifts off");
         // from the first point with a force (n = 1) to the first maximum (n = 2)
         assert_eq!(f.absorbed_energy, 0.5 * (2.0 + 1.0) * (0.2 - 0.1));
     }

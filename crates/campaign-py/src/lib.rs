@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// The row's figures, in the order of the results file.
-const FIGURES: [&str; 9] = [
+const FIGURES: [&str; 10] = [
     "maxStroke",
     "timeOfMaxStroke",
     "peakForce",
@@ -21,6 +21,7 @@ const FIGURES: [&str; 9] = [
     "efficiency",
     "liftOffSpeed",
     "damperDissipation",
+    "bounceHeight",
 ];
 const FLAGS: [&str; 2] = ["snapThrough", "bottomed"];
 
@@ -109,11 +110,12 @@ impl System {
                         f.efficiency,
                         f.lift_off_speed,
                         f.damper_dissipation,
+                        f.bounce_height,
                     ],
                     [f.snap_through, f.bottomed],
                 )
             }
-            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 9], [false; 2]),
+            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 10], [false; 2]),
         };
         d.set_item("status", status)?;
         d.set_item("message", message)?;

@@ -26,6 +26,10 @@ from . import __version__, sampling, worker
 
 PARTS = "parts"
 RESULTS = "results.parquet"
+# Figures stored as null, not NaN, where they have no value: the bounce height of
+# a landing that never lifts off (no bounce) or lifts off with the lift at or
+# above the weight (it never comes back), or of a rig with a wheel of its own.
+NULL_WHEN_MISSING = ("bounceHeight",)
 
 
 class CampaignError(Exception):
@@ -56,6 +60,11 @@ def passes(spec, cols, i):
         if limit is False:
             if v:
                 return False
+        elif k == "bounceHeight" and v != v:
+            # No bounce height: a landing that never lifts off does not bounce (it
+            # passes); one that lifts off and never comes back fails.
+            if cols["liftOffSpeed"][i] == cols["liftOffSpeed"][i]:
+                return False
         elif not (v <= limit):
             return False
     return True
@@ -69,7 +78,7 @@ def batch_table(spec, names, values, lo, hi, cols):
     for j, k in enumerate(names):
         data[k] = pa.array(values[lo:hi, j])
     for k in worker.FIGURES:
-        data[k] = pa.array(np.asarray(cols[k], dtype=np.float64))
+        data[k] = pa.array(np.asarray(cols[k], dtype=np.float64), from_pandas=k in NULL_WHEN_MISSING)
     for k in worker.FLAGS:
         data[k] = pa.array(cols[k], type=pa.bool_())
     if spec.limits:
