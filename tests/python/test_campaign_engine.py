@@ -97,8 +97,11 @@ def test_figures_as_metrics_py(system, reference, i):
     after = np.nonzero(f[i_max:] <= 0)[0]
     if len(after):
         assert r["liftOffSpeed"] == -ref.strokeRate[i_max + after[0]]
+        # the same formula as metrics.py, from the same point: the same bits
+        assert r["bounceHeight"] == m["bounce_height"]
     else:
         assert np.isnan(r["liftOffSpeed"])
+        assert np.isnan(r["bounceHeight"]) and m["bounce_height"] is None
     # sums: in time order, bit for bit; numpy's pairwise sum within rounding
     first = int(np.argmax(f > 0))
     assert r["absorbedEnergy"] == sequential_work(f[first : i_max + 1], x[first : i_max + 1])
@@ -116,6 +119,50 @@ def test_figures_as_metrics_py(system, reference, i):
     for k, v in r.items():
         if k not in ("steps", "stroke", "strokeRate", "force", "damping", "snapThroughFlag", "bottomedFlag"):
             assert v == full[k] or (v != v and full[k] != full[k]), k
+
+
+@pytest.mark.parametrize("lift", [0.0, 0.5])
+def test_the_bounce_height_of_an_undamped_landing_is_the_touchdown_speeds_flight(system, lift):
+    """The oracle: the undamped gear gives back what it took, so the mass leaves the ground at
+    its touchdown speed v0 and rises v0^2 / (2 g (1 - lambda)) with the lift on. The master's
+    hold is first order: 5.6e-4 high at 1e-5 s, twice that at 2e-5 s."""
+    params = [("rig.liftFactor", lift), ("rig.sinkSpeed", 2.0)]
+    exact = 2.0**2 / (2 * 9.81 * (1 - lift))
+    fine = system.run(params, STOP, STEP)["bounceHeight"] / exact - 1
+    coarse = system.run(params, STOP, 2 * STEP)["bounceHeight"] / exact - 1
+    assert abs(fine) < 1e-3, fine
+    assert 1.7 < coarse / fine < 2.3, (fine, coarse)
+
+
+def test_no_bounce_height_where_the_mass_stays_down_or_never_comes_back(system, tmp_path):
+    stays = system.run(names({"sinkSpeed": 2.0, "c_d": 3000.0}), STOP, STEP)
+    assert np.isnan(stays["liftOffSpeed"]) and np.isnan(stays["bounceHeight"])
+    floats = system.run([("rig.liftFactor", 1.0)], STOP, STEP)
+    assert floats["liftOffSpeed"] > 1.9 and np.isnan(floats["bounceHeight"]), "lift 1: no way down"
+    if TWO_MASS_SSP.is_file():
+        two = engine.System(str(TWO_MASS_SSP), str(tmp_path / "unpacked"))
+        r = two.run([], 0.05, STEP)
+        assert r["status"] == "ok" and np.isnan(r["bounceHeight"]), "the strut's stroke is no height"
+
+
+def test_a_missing_bounce_height_is_null_in_the_parquet_and_passes_only_without_lift_off():
+    """No NaN for bounceHeight in the results: null. A limit on it passes a landing that stays
+    on the ground (no bounce) and fails one that lifts off and never comes back."""
+    from types import SimpleNamespace
+
+    from fourbar_campaign import campaign
+
+    spec = SimpleNamespace(fixed={}, limits={"bounceHeight": 0.05})
+    cols = {k: [1.0, 1.0, 1.0, float("nan")] for k in engine.FIGURES}
+    cols["bounceHeight"] = [0.02, float("nan"), float("nan"), float("nan")]
+    cols["liftOffSpeed"] = [0.6, float("nan"), 2.0, float("nan")]
+    cols.update(snapThrough=[False] * 4, bottomed=[False] * 4, status=["ok", "ok", "ok", "failed"], message=[""] * 4)
+    values = np.array([[1.0], [2.0], [3.0], [4.0]])
+    t = campaign.batch_table(spec, ["rig.sinkSpeed"], values, 0, 4, cols)
+    bounce = t.column("bounceHeight")
+    assert bounce.null_count == 3 and bounce.to_pylist() == [0.02, None, None, None]
+    assert t.column("pass").to_pylist() == [True, True, False, False]
+    assert np.isnan(t.column("liftOffSpeed").to_pylist()[1]), "the other figures keep their NaN"
 
 
 def test_early_stop_after_lift_off_for_good(system):

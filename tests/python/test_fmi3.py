@@ -253,10 +253,11 @@ def test_the_fmi3_cross_check_packages_validate_and_the_fmu_meets_the_reference(
             assert abs(float(got[name]) - e) <= 1e-9 * max(abs(e), 1.0), (row["time"], name, got[name], e)
 
 
-def land(version, step=1e-4, stop=0.3):
+def land(version, step=1e-4, stop=0.3, gear_params=None):
     """The drop test (DropTestRig on FourBarLandingGearStroke, 40 kg at 2 m/s, no lift)
     through fmpy's FMU{2,3}Slave, Gauss-Seidel with the rig first as
-    scripts/drop_test_report/cosim.py: every sample of both FMUs' outputs."""
+    scripts/drop_test_report/cosim.py: every sample of both FMUs' outputs. gear_params:
+    the gear's Reals, and damperLaw (an Enumeration: fmi3SetInt64, fmi2SetInteger)."""
     from fmpy.fmi2 import FMU2Slave
     from fmpy.fmi3 import FMU3Slave
 
@@ -270,15 +271,18 @@ def land(version, step=1e-4, stop=0.3):
         if version == 3:
             s = FMU3Slave(guid=md.instantiationToken, unzipDirectory=unzipped, modelIdentifier=model, instanceName=name)
             s.instantiate()
-            set_, get = s.setFloat64, s.getFloat64
+            set_, get, set_enum = s.setFloat64, s.getFloat64, s.setInt64
         else:
             s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=model, instanceName=name)
             s.instantiate()
             s.setupExperiment(startTime=0.0)
-            set_, get = s.setReal, s.getReal
+            set_, get, set_enum = s.setReal, s.getReal, s.setInteger
         s.enterInitializationMode()
         if name == "rig":
             set_([vr["mass"], vr["sinkSpeed"], vr["liftFactor"]], [40.0, 2.0, 0.0])
+        else:
+            for k, v in (gear_params or {}).items():
+                (set_enum if k == "damperLaw" else set_)([vr[k]], [v])
         s.exitInitializationMode()
         slaves[name] = (s, vr, set_, get)
     (rig, rvr, rset, rget), (gear, gvr, gset, gget) = slaves["rig"], slaves["gear"]
@@ -308,3 +312,13 @@ def test_the_landing_with_both_fmi3_fmus_equals_the_fmi2_landing():
     assert two.shape == three.shape == (3000, 9)
     assert two[:, 0].max() > 0.05, "the gear strokes (about 70 mm at 2 m/s)"
     assert np.array_equal(two, three), np.argwhere(two != three)[:5]
+
+
+def test_the_orifice_landing_with_both_fmi3_fmus_equals_the_fmi2_landing():
+    """damperLaw = 2 set with fmi3SetInt64 (an FMI 3.0 Enumeration), c_q and a stiffer
+    rebound: the same samples as FMI 2.0's, and not the linear damper's."""
+    gear = {"damperLaw": 2, "c_q": 1500.0, "reboundFactor": 4.0}
+    two, three = land(2, gear_params=gear), land(3, gear_params=gear)
+    assert np.array_equal(two, three), np.argwhere(two != three)[:5]
+    linear = land(2, gear_params={"c_d": 1500.0, "reboundFactor": 4.0})
+    assert two[:, 0].max() < 0.05 and not np.array_equal(two, linear), "the orifice damps the drop"

@@ -119,6 +119,14 @@ def test_model_description(stroke_md):
     assert variables["c_d"].unit == "N.s/m" and variables["damping"].unit == "N.s/m"
     assert variables["k_s"].variability == variables["c_d"].variability == "tunable"
     assert variables["k_stop"].variability == "fixed"
+    # issue 19's damper: the law (an Enumeration), the orifice coefficient and the rebound factor
+    law, c_q, rebound = variables["damperLaw"], variables["c_q"], variables["reboundFactor"]
+    assert (law.valueReference, c_q.valueReference, rebound.valueReference) == (40, 41, 42)
+    assert (law.type, law.declaredType.name, law.start) == ("Enumeration", "DamperLaw", "1")
+    assert [(i.name, i.value) for i in law.declaredType.items] == [("linear", "1"), ("orifice", "2")]
+    assert (law.variability, c_q.variability, rebound.variability) == ("fixed", "tunable", "tunable")
+    assert (c_q.unit, c_q.min, c_q.start) == ("N.s2/m2", "0", "0")
+    assert (rebound.min, rebound.max, rebound.start) == ("0", "100", "1")
 
 
 @pytest.mark.parametrize("solver", ["CVode", "Euler"])
