@@ -157,6 +157,17 @@ def oracles():
     return {p: landing_oracle(*p) for p in ORIFICES}
 
 
+def test_the_numbers_the_docs_quote(oracles):
+    """docs/model.md and the FMU's page: c_q = 1500 lands 40 kg at 2 m/s in 45.69 mm at
+    2737.1 N (6.98 g); the rebound factor 4 lowers the bounce from 39.7 mm to 4.17 mm and the
+    lift-off speed from 0.993 to 0.643 m/s."""
+    stiff, soft = oracles[(1500.0, 4.0)], landing_oracle(1500.0, 1.0)
+    assert round(stiff["max_stroke"] * 1e3, 2) == 45.69 == round(soft["max_stroke"] * 1e3, 2)
+    assert round(stiff["peak_force"], 1) == 2737.1 and round(stiff["peak_force"] / (M * G), 2) == 6.98
+    assert round(soft["bounce_height"] * 1e3, 1) == 39.7 and round(stiff["bounce_height"] * 1e3, 2) == 4.17
+    assert round(soft["lift_off_speed"], 3) == 0.993 and round(stiff["lift_off_speed"], 3) == 0.643
+
+
 @pytest.mark.parametrize("c_q, rebound", ORIFICES)
 def test_single_mass_orifice_landing_against_the_oracle(session, oracles, c_q, rebound):
     """The reference master at 1e-5 s within the zero-order hold's first-order error (the

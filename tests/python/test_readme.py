@@ -144,7 +144,7 @@ def test_every_real_parameter_has_bounds_and_the_readme_gives_them(letter):
         assert bounds.split(";")[0].strip() == said(minimum, maximum), (v.name, letter, bounds, v.min, v.max)
         assert v.start is None or minimum is None or float(v.start) >= minimum
     names = {v.name for v in parameters}
-    assert {name for name, fmu in table if fmu == letter} <= names | {"forceLaw", "warnOnOverload"}
+    assert {name for name, fmu in table if fmu == letter} <= names | {"forceLaw", "warnOnOverload", "damperLaw"}
 
 
 def test_the_citation_names_the_workspace_version_and_the_paper():
