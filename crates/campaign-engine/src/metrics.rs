@@ -161,11 +161,12 @@ impl Accumulator {
 /// or `z` itself when it already falls; NaN where `descent` <= 0 (it never
 /// comes back down).
 pub fn bounce_height(z: f64, v: f64, descent: f64) -> f64 {
-    if !(descent > 0.0) {
-        return f64::NAN;
+    if descent > 0.0 {
+        let up = v.max(0.0);
+        z + up * up / (2.0 * descent)
+    } else {
+        f64::NAN
     }
-    let up = v.max(0.0);
-    z + up * up / (2.0 * descent)
 }
 
 #[cfg(test)]
