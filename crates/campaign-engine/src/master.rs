@@ -35,6 +35,18 @@ pub const LIFT_FACTOR: &str = "rig.liftFactor";
 /// A rig that carries a wheel (wheelMass > 0) has a strut stroke, not a
 /// height: the lift-off stop needs the single mass.
 pub const WHEEL_MASS: &str = "rig.wheelMass";
+/// The gear's end of travel, capacity and stop stiffness: the physical range
+/// of the stroke (see [`STOP_REACH_CAPACITIES`]). A system without them is
+/// checked for finite values only.
+pub const TRAVEL: &str = "gear.travel";
+pub const CAPACITY: &str = "gear.capacity";
+pub const K_STOP: &str = "gear.k_stop";
+/// The stop's reach: the stroke beyond the travel at which the stop's force
+/// k_stop (stroke - travel) reaches this many times the capacity (on a strut,
+/// also the top-out stop's k_stop |stroke| below stroke = 0). A landing whose
+/// stroke goes past the travel plus the reach has left the physical range: a
+/// communication step too coarse for the stop is the usual cause.
+pub const STOP_REACH_CAPACITIES: f64 = 100.0;
 
 const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
 
@@ -66,6 +78,7 @@ pub struct VariableInfo {
     pub start: Option<f64>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    pub unit: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -103,7 +116,9 @@ impl Trace {
 /// What one landing gave.
 #[derive(Clone, Debug)]
 pub struct Outcome {
-    /// Err: the FMU's refusal, with its messages.
+    /// Err: why the landing failed: the FMU's refusal, with its messages, a
+    /// parameter outside its declared bounds, or a state that left the
+    /// physical range (the landing stopped there).
     pub result: Result<Landing, String>,
     /// The FMUs' warnings of an ok run.
     pub warnings: String,
@@ -390,10 +405,24 @@ impl System {
                     start: v.start,
                     min: v.min,
                     max: v.max,
+                    unit: v.unit.clone(),
                 });
             }
         }
         out
+    }
+
+    /// The SSP's parameter bindings: (component, variable, value), in
+    /// execution order.
+    pub fn bindings(&self) -> Vec<(String, String, Bound)> {
+        self.nodes
+            .iter()
+            .flat_map(|n| {
+                n.bindings
+                    .iter()
+                    .map(|(name, b)| (n.name.clone(), name.clone(), *b))
+            })
+            .collect()
     }
 
     /// (component, model name, GUID) in execution order.
@@ -497,6 +526,11 @@ impl System {
                     &format!("fmi2Set{} of {}", v.var_type.name(), v.name),
                     None
                 );
+                // What the FMU accepted but its modelDescription excludes
+                // (a bound it does not check, e.g. of an unused parameter).
+                if v.min.is_some_and(|m| value < m) || v.max.is_some_and(|m| value > m) {
+                    return Err(out_of_bounds(&node.name, v, value));
+                }
             }
             let st = node
                 .instance
@@ -574,6 +608,12 @@ impl System {
             .ok_or("the figures need rig.liftFactor")?;
         let single_mass = !matches!(self.parameter(WHEEL_MASS)?, Some(m) if m != 0.0);
         let descent = g * (1.0 - lift_factor);
+        let range = Range::of(
+            self.parameter(TRAVEL)?,
+            self.parameter(CAPACITY)?,
+            self.parameter(K_STOP)?,
+            !single_mass,
+        );
 
         // t = 0
         for k in 0..self.nodes.len() {
@@ -606,6 +646,7 @@ impl System {
             );
         }
         let p0 = self.point();
+        range.check(&p0, 0.0)?;
         let mut acc = Accumulator::new(h, p0);
         if let Some(t) = trace.as_deref_mut() {
             t.push(&p0);
@@ -642,6 +683,7 @@ impl System {
                 );
             }
             let p = self.point();
+            range.check(&p, (n + 1) as f64 * h)?;
             acc.push(p);
             if let Some(tr) = trace.as_deref_mut() {
                 tr.push(&p);
@@ -686,6 +728,92 @@ impl System {
     }
 }
 
+fn out_of_bounds(component: &str, v: &crate::md::Variable, value: f64) -> String {
+    let unit = v.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
+    let (relation, bound) = match (v.min, v.max) {
+        (Some(m), _) if value < m => ("below its declared min", m),
+        (_, Some(m)) => ("above its declared max", m),
+        _ => ("outside its declared bounds", f64::NAN),
+    };
+    format!(
+        "{component}.{} = {value}{unit} is {relation} {bound}{unit} (modelDescription)",
+        v.name
+    )
+}
+
+/// The physical range of a landing's state (see [`STOP_REACH_CAPACITIES`]).
+struct Range {
+    travel: f64,
+    capacity: f64,
+    reach: f64,
+    strut: bool,
+}
+
+impl Range {
+    fn of(travel: Option<f64>, capacity: Option<f64>, k_stop: Option<f64>, strut: bool) -> Range {
+        let (travel, capacity, reach) = match (travel, capacity, k_stop) {
+            (Some(x), Some(c), Some(k)) if k > 0.0 => (x, c, STOP_REACH_CAPACITIES * c / k),
+            _ => (f64::INFINITY, f64::NAN, f64::INFINITY),
+        };
+        Range {
+            travel,
+            capacity,
+            reach,
+            strut,
+        }
+    }
+
+    /// Err with the reason where the point at time `t` is out of the range.
+    #[inline]
+    fn check(&self, p: &Point, t: f64) -> Result<(), String> {
+        let finite = p.stroke.is_finite()
+            && p.stroke_rate.is_finite()
+            && p.force.is_finite()
+            && p.damping.is_finite();
+        let inside =
+            p.stroke <= self.travel + self.reach && !(self.strut && p.stroke < -self.reach);
+        if finite && inside {
+            Ok(())
+        } else {
+            Err(self.reason(p, t))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn reason(&self, p: &Point, t: f64) -> String {
+        let t = (t * 1e9).round() / 1e9;
+        let tail = "the landing left the physical range (a communication step too coarse for \
+                    the stop, see the step rule, is the usual cause)";
+        let values = [
+            (STROKE, p.stroke),
+            (STROKE_RATE, p.stroke_rate),
+            (FORCE, p.force),
+            (DAMPING, p.damping),
+        ];
+        if let Some((name, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
+            return format!("t = {t} s: {name} = {v} is not finite: {tail}");
+        }
+        let reach = format!(
+            "the stop's reach {:.6} m, where its force reaches {STOP_REACH_CAPACITIES} times the \
+             capacity {:.1} N",
+            self.reach, self.capacity
+        );
+        if p.stroke > self.travel {
+            format!(
+                "t = {t} s: {STROKE} = {} m is past the gear's travel {:.6} m plus {reach}: {tail}",
+                p.stroke, self.travel
+            )
+        } else {
+            format!(
+                "t = {t} s: {STROKE} = {} m is below the strut's top-out (stroke 0) by more than \
+                 {reach}: {tail}",
+                p.stroke
+            )
+        }
+    }
+}
+
 /// Whether a free mass at height `z` > 0 rising at `v` (up positive) under the
 /// downward acceleration `a` comes back to the ground within `remaining`
 /// seconds, with a margin of a few steps `h` for rounding.
@@ -705,7 +833,53 @@ pub fn returns_before(z: f64, v: f64, a: f64, remaining: f64, h: f64) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::returns_before;
+    use super::{returns_before, Point, Range, STOP_REACH_CAPACITIES};
+
+    fn at(stroke: f64) -> Point {
+        Point {
+            stroke,
+            stroke_rate: 0.0,
+            force: 0.0,
+            damping: 0.0,
+            snap_through: false,
+            bottomed: false,
+        }
+    }
+
+    /// The nominal gear: travel 0.554 m, capacity 3581 N, k_stop 1e7 N/m:
+    /// the stop reaches 100 capacities 35.8 mm past the travel.
+    #[test]
+    fn physical_range_of_the_stroke() {
+        let (travel, capacity, k_stop) = (0.554, 3581.0, 1e7);
+        let reach = STOP_REACH_CAPACITIES * capacity / k_stop;
+        assert!((reach - 0.03581).abs() < 1e-12);
+        let single = Range::of(Some(travel), Some(capacity), Some(k_stop), false);
+        assert!(single.check(&at(travel + 0.99 * reach), 0.1).is_ok());
+        let e = single.check(&at(travel + 1.01 * reach), 0.1).unwrap_err();
+        assert!(e.starts_with("t = 0.1 s: rig.stroke = 0.5901"), "{e}");
+        assert!(
+            e.contains("past the gear's travel 0.554000 m plus the stop's reach 0.035810 m"),
+            "{e}"
+        );
+        // in the air, the single mass is anywhere above the ground
+        assert!(single.check(&at(-10.0), 0.0).is_ok());
+        let strut = Range::of(Some(travel), Some(capacity), Some(k_stop), true);
+        assert!(strut.check(&at(-0.99 * reach), 0.0).is_ok());
+        let e = strut.check(&at(-1.01 * reach), 0.0).unwrap_err();
+        assert!(e.contains("below the strut's top-out"), "{e}");
+        let mut p = at(0.01);
+        p.force = f64::INFINITY;
+        let e = single.check(&p, 0.2).unwrap_err();
+        assert!(
+            e.starts_with("t = 0.2 s: gear.force = inf is not finite"),
+            "{e}"
+        );
+        // without the gear's travel: finite values only
+        let open = Range::of(None, None, None, false);
+        assert!(open.check(&at(1e9), 0.0).is_ok());
+        p.force = f64::NAN;
+        assert!(open.check(&p, 0.0).is_err());
+    }
 
     #[test]
     fn flight_time() {

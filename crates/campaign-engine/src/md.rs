@@ -1,6 +1,6 @@
 //! What the master needs from an FMU's modelDescription.xml: the GUID, the
-//! Co-Simulation model identifier, the scalar variables and which inputs each
-//! output depends on directly (ModelStructure).
+//! Co-Simulation model identifier, the scalar variables (with their units) and
+//! which inputs each output depends on directly (ModelStructure).
 
 use crate::xml::{self, Element};
 
@@ -36,6 +36,8 @@ pub struct Variable {
     pub start: Option<f64>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// The unit: the type element's, else its declaredType's (Real only).
+    pub unit: Option<String>,
 }
 
 #[derive(Clone, Debug)]
@@ -102,6 +104,17 @@ pub fn parse(text: &str) -> Result<ModelDescription, String> {
         .and_then(|c| c.attr("modelIdentifier"))
         .ok_or("the FMU does not implement Co-Simulation")?
         .to_string();
+    // The units of the declared Real types, for variables that name one.
+    let mut type_units = Vec::new();
+    if let Some(types) = root.child("TypeDefinitions") {
+        for t in types.children_named("SimpleType") {
+            if let (Some(name), Some(unit)) =
+                (t.attr("name"), t.child("Real").and_then(|r| r.attr("unit")))
+            {
+                type_units.push((name.to_string(), unit.to_string()));
+            }
+        }
+    }
     let mut variables = Vec::new();
     if let Some(list) = root.child("ModelVariables") {
         for sv in list.children_named("ScalarVariable") {
@@ -134,6 +147,17 @@ pub fn parse(text: &str) -> Result<ModelDescription, String> {
             } else {
                 (None, None, None)
             };
+            let unit = (var_type == VarType::Real)
+                .then(|| {
+                    ty.attr("unit").map(str::to_string).or_else(|| {
+                        let declared = ty.attr("declaredType")?;
+                        type_units
+                            .iter()
+                            .find(|(n, _)| n == declared)
+                            .map(|(_, u)| u.clone())
+                    })
+                })
+                .flatten();
             variables.push(Variable {
                 name: name.to_string(),
                 value_reference,
@@ -143,6 +167,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, String> {
                 start,
                 min,
                 max,
+                unit,
             });
         }
     }
@@ -190,9 +215,10 @@ mod tests {
     const MD: &str = r#"<?xml version="1.0"?>
 <fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}">
   <CoSimulation modelIdentifier="m"/>
+  <TypeDefinitions><SimpleType name="Force"><Real unit="N"/></SimpleType></TypeDefinitions>
   <ModelVariables>
-    <ScalarVariable name="p" valueReference="1" causality="parameter" variability="fixed"><Real start="2" min="0"/></ScalarVariable>
-    <ScalarVariable name="u" valueReference="2" causality="input"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="p" valueReference="1" causality="parameter" variability="fixed"><Real start="2" min="0" unit="kg"/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="2" causality="input"><Real start="0" declaredType="Force"/></ScalarVariable>
     <ScalarVariable name="y" valueReference="3" causality="output"><Real/></ScalarVariable>
     <ScalarVariable name="z" valueReference="4" causality="output"><Boolean/></ScalarVariable>
     <ScalarVariable name="s" valueReference="5" causality="local"><Real/></ScalarVariable>
@@ -207,6 +233,9 @@ mod tests {
         assert_eq!(md.model_identifier, "m");
         let p = md.variable("p").unwrap();
         assert_eq!((p.start, p.min, p.max), (Some(2.0), Some(0.0), None));
+        assert_eq!(p.unit.as_deref(), Some("kg"));
+        assert_eq!(md.variable("u").unwrap().unit.as_deref(), Some("N"));
+        assert_eq!(md.variable("y").unwrap().unit, None);
         assert_eq!(md.variable("z").unwrap().var_type, VarType::Boolean);
         assert!(md.feeds_through(2, &[1]));
         assert!(!md.feeds_through(3, &[1]));

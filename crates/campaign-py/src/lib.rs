@@ -5,6 +5,7 @@
 #![deny(unsafe_code)]
 
 use campaign_engine::master::{Options, System as Master};
+use campaign_engine::ssp::Bound as Binding;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -40,7 +41,7 @@ impl System {
     }
 
     /// Every variable: dicts of component, name, type, causality,
-    /// variability, start, min, max.
+    /// variability, start, min, max, unit.
     fn variables<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.inner
             .variables()
@@ -55,6 +56,7 @@ impl System {
                 d.set_item("start", v.start)?;
                 d.set_item("min", v.min)?;
                 d.set_item("max", v.max)?;
+                d.set_item("unit", v.unit)?;
                 Ok(d)
             })
             .collect()
@@ -65,9 +67,27 @@ impl System {
         self.inner.components()
     }
 
+    /// The SSP's parameter bindings: (component.variable, value) with the
+    /// value as the file types it (float, int or bool).
+    fn bindings<'py>(&self, py: Python<'py>) -> PyResult<Vec<(String, Bound<'py, PyAny>)>> {
+        self.inner
+            .bindings()
+            .into_iter()
+            .map(|(c, n, b)| {
+                let value = match b {
+                    Binding::Real(x) => x.into_pyobject(py)?.into_any(),
+                    Binding::Integer(i) => i.into_pyobject(py)?.into_any(),
+                    Binding::Boolean(v) => v.into_pyobject(py)?.to_owned().into_any(),
+                };
+                Ok((format!("{c}.{n}"), value))
+            })
+            .collect()
+    }
+
     /// One landing. `params`: (component.variable, value) pairs over the SSP's
-    /// bindings. Returns the row: status "ok" or "failed", message, steps and
-    /// the figures (NaN where failed); with record=True also the points.
+    /// bindings. Returns the row: status "ok" or "failed", message (on a
+    /// failed row, why), steps and the figures (NaN and the flags None where
+    /// failed: nothing was computed); with record=True also the points.
     #[pyo3(signature = (params, stop_time, step, early_stop = true, record = false))]
     fn run<'py>(
         &mut self,
@@ -90,7 +110,7 @@ impl System {
             inner.run(&named, &opts)
         });
         let d = PyDict::new(py);
-        // The row's figures, NaN (and the flags false) for a failed landing.
+        // The row's figures, NaN (and the flags None) for a failed landing.
         let (status, message, steps, figures, flags) = match &outcome.result {
             Ok(l) => {
                 let f = &l.figures;
@@ -110,10 +130,10 @@ impl System {
                         f.lift_off_speed,
                         f.damper_dissipation,
                     ],
-                    [f.snap_through, f.bottomed],
+                    [Some(f.snap_through), Some(f.bottomed)],
                 )
             }
-            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 9], [false; 2]),
+            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 9], [None; 2]),
         };
         d.set_item("status", status)?;
         d.set_item("message", message)?;
