@@ -9,8 +9,13 @@ parts merged into results.parquet.
   per batch: a batch Dask reruns after a lost worker still gives one part, so
   no row is missing or doubled.
 - results.parquet is the parts' rows sorted by sample, with the FMUs' GUIDs,
-  the project version and the spec in its metadata; it depends on the spec
-  alone, so an interrupted and resumed campaign writes the same file."""
+  the project version and the spec in its metadata and each field's unit in
+  the field's; it depends on the spec alone, so an interrupted and resumed
+  campaign writes the same file.
+- Before anything runs, every landing's step is checked against the step rule
+  (fourbar_campaign.step_rule, with that landing's parameters): a campaign
+  with a landing past it is refused (CoarseStep) unless allow_coarse_step,
+  and every row says its omegaH and coarseStep."""
 
 import json
 import os
@@ -22,7 +27,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from . import __version__, sampling, worker
+from . import __version__, columns, sampling, step_rule, worker
 
 PARTS = "parts"
 RESULTS = "results.parquet"
@@ -32,48 +37,145 @@ class CampaignError(Exception):
     """A campaign that cannot go on: one line for the user."""
 
 
+class CoarseStep(CampaignError):
+    """A spec whose step the step rule refuses: bad input, one line."""
+
+
 def batches(n, size):
     return [(b, lo, min(lo + size, n)) for b, lo in enumerate(range(0, n, size))]
 
 
+def bound_parameters(spec):
+    """The parameters the SSP binds and the spec neither fixes nor varies:
+    [(name, the file's value)], in the order of the system's variables."""
+    return [
+        (k, v["bound"])
+        for k, v in spec.variables.items()
+        if "bound" in v and k not in spec.fixed and k not in spec.vary
+    ]
+
+
+def _arrow_type(value):
+    if isinstance(value, bool):
+        return pa.bool_()
+    if isinstance(value, int):
+        return pa.int64()
+    return pa.float64()
+
+
+def _field(spec, name, type_):
+    u = columns.unit(name, spec.variables)
+    return pa.field(name, type_, metadata={b"unit": u.encode()} if u else None)
+
+
 def schema(spec, names):
     fields = [pa.field("sample", pa.int64())]
-    fields += [pa.field(k, pa.float64()) for k in spec.fixed]
-    fields += [pa.field(k, pa.float64()) for k in names]
-    fields += [pa.field(k, pa.float64()) for k in worker.FIGURES]
+    fields += [_field(spec, k, _arrow_type(v)) for k, v in bound_parameters(spec)]
+    fields += [_field(spec, k, pa.float64()) for k in spec.fixed]
+    fields += [_field(spec, k, pa.float64()) for k in names]
+    fields += [_field(spec, columns.OMEGA_H, pa.float64()), pa.field(columns.COARSE_STEP, pa.bool_())]
+    fields += [_field(spec, k, pa.float64()) for k in worker.FIGURES]
     fields += [pa.field(k, pa.bool_()) for k in worker.FLAGS]
     if spec.limits:
-        fields.append(pa.field("pass", pa.bool_()))
+        fields += [pa.field("pass", pa.bool_()), pa.field("failedLimits", pa.list_(pa.string()))]
     fields += [pa.field("status", pa.string()), pa.field("message", pa.string())]
     return pa.schema(fields)
 
 
-def passes(spec, cols, i):
+def exceeded(spec, cols, i):
+    """The names of the limits landing i exceeds, in the spec's order (a
+    flag's limit: the flag set); None for a failed landing (nothing computed)."""
     if cols["status"][i] != "ok":
-        return False
+        return None
+    out = []
     for k, limit in spec.limits.items():
         v = cols[k][i]
         if limit is False:
             if v:
-                return False
+                out.append(k)
         elif not (v <= limit):
-            return False
-    return True
+            out.append(k)
+    return out
 
 
-def batch_table(spec, names, values, lo, hi, cols):
+def parameter_values(spec, names, values, name):
+    """Parameter `name` in each landing: its column where varied, else the
+    spec's fixed value, the SSP's binding or the modelDescription's start;
+    None where the system has no such variable."""
+    if name in names:
+        return values[:, names.index(name)]
+    if name in spec.fixed:
+        return spec.fixed[name]
+    v = spec.variables.get(name)
+    if v is None:
+        return None
+    return float(v["bound"]) if "bound" in v else v["start"]
+
+
+def step_check(spec, names, values):
+    """(omega h, index into step_rule.PAIRS) of every landing's fastest pair;
+    NaN where the system lacks the rule's parameters, or a landing's values
+    have no frequency (a mass the FMU will refuse)."""
+    n = len(values)
+    args = {k: parameter_values(spec, names, values, name) for k, name in step_rule.PARAMETERS.items()}
+    if args["mass"] is None or args["k_stop"] is None:
+        return np.full(n, np.nan), np.zeros(n, dtype=np.int64)
+    args = {k: 0.0 if v is None else v for k, v in args.items()}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        omega, which = step_rule.fastest(**args)
+    shape = (n,)
+    return np.broadcast_to(omega * spec.step, shape).copy(), np.broadcast_to(which, shape).copy()
+
+
+def _down(x, digits=3):
+    """x rounded down to `digits` significant digits."""
+    e = int(np.floor(np.log10(x))) - digits + 1
+    return float(np.floor(x / 10.0**e) * 10.0**e)
+
+
+def coarse_step_line(spec, omega_h, which, allowed):
+    """The one line that says how many landings are past the step rule and
+    the largest step that it allows for all of them."""
+    coarse = omega_h > step_rule.OMEGA_H_MAX
+    i = int(np.nanargmax(omega_h))
+    largest = spec.step * step_rule.OMEGA_H_MAX / omega_h[i]
+    nice = step_rule.nice_step(largest, spec.stop_time)
+    where = (
+        f"the step rule (omega h <= {step_rule.OMEGA_H_MAX}) allows at most {_down(largest):.3g} s "
+        f"(sample {i}: {step_rule.PAIRS[which[i]]} at {omega_h[i] / spec.step:.0f} rad/s, omega h = {omega_h[i]:.3g})"
+    )
+    head = f"step = {spec.step:g} s is too coarse for {int(coarse.sum())} of {len(coarse)} landings: {where}"
+    if allowed:
+        return head + "; run anyway (--allow-coarse-step): their rows say coarseStep = true"
+    return (
+        head
+        + (f"; use step = {nice:g} or less" if nice else "")
+        + ", or --allow-coarse-step to run them anyway (their rows say coarseStep = true)"
+    )
+
+
+def batch_table(spec, names, values, lo, hi, cols, omega_h):
     n = hi - lo
+    failed = np.array([s != "ok" for s in cols["status"]], dtype=bool)
     data = {"sample": pa.array(np.arange(lo, hi, dtype=np.int64))}
+    for k, v in bound_parameters(spec):
+        data[k] = pa.array([v] * n, type=_arrow_type(v))
     for k, v in spec.fixed.items():
         data[k] = pa.array(np.full(n, v, dtype=np.float64))
     for j, k in enumerate(names):
         data[k] = pa.array(values[lo:hi, j])
+    w = omega_h[lo:hi]
+    data[columns.OMEGA_H] = pa.array(w, mask=np.isnan(w))
+    data[columns.COARSE_STEP] = pa.array(w > step_rule.OMEGA_H_MAX, type=pa.bool_())
+    # A failed landing computed nothing: its figures and flags are null.
     for k in worker.FIGURES:
-        data[k] = pa.array(np.asarray(cols[k], dtype=np.float64))
+        data[k] = pa.array(np.asarray(cols[k], dtype=np.float64), mask=failed)
     for k in worker.FLAGS:
         data[k] = pa.array(cols[k], type=pa.bool_())
     if spec.limits:
-        data["pass"] = pa.array([passes(spec, cols, i) for i in range(n)], type=pa.bool_())
+        over = [exceeded(spec, cols, i) for i in range(n)]
+        data["pass"] = pa.array([o == [] for o in over], type=pa.bool_())
+        data["failedLimits"] = pa.array(over, type=pa.list_(pa.string()))
     data["status"] = pa.array(cols["status"], type=pa.string())
     data["message"] = pa.array(cols["message"], type=pa.string())
     return pa.table(data, schema=schema(spec, names))
@@ -87,6 +189,7 @@ def metadata(spec, components):
                 "project_version": __version__,
                 "components": [{"name": c, "model": m, "guid": g} for c, m, g in components],
                 "spec": json.loads(spec.canonical()),
+                "step_rule": {"omega_h_max": step_rule.OMEGA_H_MAX, "pairs": list(step_rule.PAIRS)},
             },
             sort_keys=True,
         ).encode()
@@ -149,10 +252,28 @@ def _dashboard(client):
     return None
 
 
-def run(spec, out_dir, workers=None, scheduler=None, log=print, progress_out=sys.stderr, stop_after=None):
+def run(
+    spec,
+    out_dir,
+    workers=None,
+    scheduler=None,
+    log=print,
+    progress_out=sys.stderr,
+    stop_after=None,
+    allow_coarse_step=False,
+):
     """Runs (or finishes) the campaign into out_dir; returns the results
-    table and the run's facts (workers, wall time, batches run).
-    stop_after: stop after that many new batches (tests of an interruption)."""
+    table and the run's facts (workers, wall time, batches run, coarse-step
+    landings). Refuses a step past the step rule (CoarseStep, before anything
+    is written) unless allow_coarse_step.
+    stop_after: stop after that many new batches as if interrupted (tests)."""
+    names, values = sampling.draw(spec)
+    omega_h, which = step_check(spec, names, values)
+    coarse = int((omega_h > step_rule.OMEGA_H_MAX).sum())
+    if coarse and not allow_coarse_step:
+        raise CoarseStep(coarse_step_line(spec, omega_h, which, allowed=False))
+    if coarse:
+        log("warning: " + coarse_step_line(spec, omega_h, which, allowed=True))
     out = Path(out_dir)
     parts = out / PARTS
     parts.mkdir(parents=True, exist_ok=True)
@@ -167,7 +288,6 @@ def run(spec, out_dir, workers=None, scheduler=None, log=print, progress_out=sys
     else:
         manifest.write_text(json.dumps({"spec": json.loads(canonical)}, indent=1, sort_keys=True) + "\n")
 
-    names, values = sampling.draw(spec)
     n = len(values)
     all_batches = batches(n, spec.batch_size)
     todo = [b for b in all_batches if not (parts / f"batch-{b[0]:06d}.parquet").is_file()]
@@ -182,6 +302,7 @@ def run(spec, out_dir, workers=None, scheduler=None, log=print, progress_out=sys
         "wall_time": 0.0,
         "compute_time": 0.0,
         "dashboard": None,
+        "coarse_step": coarse,
     }
     log(
         f"campaign {spec.name}: {n} landings in {len(all_batches)} batches of {spec.batch_size}, "
@@ -226,7 +347,7 @@ def run(spec, out_dir, workers=None, scheduler=None, log=print, progress_out=sys
                     cols = f.result()
                 except Exception as e:
                     raise CampaignError(f"batch {b} (samples {lo}-{hi - 1}) failed on the cluster: {e}") from None
-                table = batch_table(spec, names, values, lo, hi, cols)
+                table = batch_table(spec, names, values, lo, hi, cols, omega_h)
                 path = parts / f"batch-{b:06d}.parquet"
                 tmp = path.with_suffix(f".tmp-{os.getpid()}")
                 pq.write_table(table, tmp)

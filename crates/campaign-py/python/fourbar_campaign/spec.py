@@ -1,11 +1,16 @@
 """The campaign spec (TOML) read and checked before anything runs.
 
 Every problem found is one line naming the key it is about; a spec with any
-problem is refused whole (SpecError carries the lines)."""
+problem is refused whole (SpecError carries the lines). A relative `system`
+is resolved from the spec file's folder. A fixed value, or a range wholly
+outside a parameter's declared bounds (the modelDescription's min and max), is
+refused; a range that only partly crosses them runs, and the landings outside
+are failed rows that say why."""
 
 import hashlib
 import json
 import math
+import sys
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,6 +22,9 @@ SAMPLERS = ("sobol", "random", "lhs", "grid")
 DISTRIBUTIONS = ("uniform", "normal", "values")
 FLAG_LIMITS = tuple(FLAGS)  # = false: the landing must not set it
 DEFAULT_BATCH = 50
+# The layout of the rows (columns, nulls, units): part of what a campaign's
+# folder holds, so that a folder of an older layout is not resumed into this one.
+RESULTS_FORMAT = 2
 
 
 class SpecError(Exception):
@@ -42,6 +50,9 @@ class Spec:
     limits: dict  # figure -> float or bool
     batch_size: int = DEFAULT_BATCH
     ssp_bytes: bytes = field(default=b"", repr=False)
+    # component.variable -> the engine's variable dict (type, causality,
+    # start, min, max, unit; "bound": the SSP's value where it binds one)
+    variables: dict = field(default_factory=dict, repr=False)
 
     def canonical(self):
         """What decides the rows: the same text for the same campaign."""
@@ -58,6 +69,7 @@ class Spec:
                 "vary": {k: [kind, v] for k, (kind, v) in self.vary.items()},
                 "limits": self.limits,
                 "batch_size": self.batch_size,
+                "results_format": RESULTS_FORMAT,
             },
             sort_keys=True,
         )
@@ -72,6 +84,37 @@ def _number(x):
 
 def _finite(x):
     return _number(x) and math.isfinite(x)
+
+
+def _bound(x):
+    return "> 0" if x == sys.float_info.min else f"{x:g}"
+
+
+def declared_bounds(v):
+    """A variable's declared bounds as the modelDescription gives them, in words."""
+    unit = f" {v['unit']}" if v.get("unit") else ""
+    lo, hi = v.get("min"), v.get("max")
+    if lo is not None and hi is not None:
+        return f"{_bound(lo)} to {_bound(hi)}{unit}"
+    if lo is not None:
+        return f"min {_bound(lo)}{unit}" if lo != sys.float_info.min else f"> 0{unit}"
+    return f"max {_bound(hi)}{unit}"
+
+
+def outside(v, x):
+    """Whether x is outside the declared bounds of variable v."""
+    return (v.get("min") is not None and x < v["min"]) or (v.get("max") is not None and x > v["max"])
+
+
+def _wholly_outside(v, kind, values):
+    """Whether a range has no value within v's declared bounds: a uniform's
+    [lo, hi], every listed value, a normal's mean +- 3 sigma."""
+    if v.get("min") is None and v.get("max") is None:
+        return False
+    if kind == "values":
+        return all(outside(v, x) for x in values)
+    lo, hi = values if kind == "uniform" else (values[0] - 3 * values[1], values[0] + 3 * values[1])
+    return (v.get("max") is not None and lo > v["max"]) or (v.get("min") is not None and hi < v["min"])
 
 
 def load(path, variables_of):
@@ -125,7 +168,7 @@ def load(path, variables_of):
     samples = get(
         "samples",
         lambda v: isinstance(v, int) and not isinstance(v, bool) and v > 0,
-        "a positive integer",
+        "a positive integer (the number of landings)",
         required=False,
         default=None,
     )
@@ -148,8 +191,8 @@ def load(path, variables_of):
         n = round(stop_time / step)
         if n < 1 or abs(n * step - stop_time) > 1e-9 * stop_time:
             errors.append(f"stop_time = {stop_time} is not a whole number of steps of {step}")
-    if samples is None and sampler != "grid":
-        errors.append("samples: missing (a positive integer)")
+    if "samples" not in doc and sampler != "grid":
+        errors.append("samples: missing (a positive integer, the number of landings)")
 
     ssp_bytes = b""
     system = None
@@ -159,10 +202,7 @@ def load(path, variables_of):
         if not system.is_absolute():
             system = (path.parent / system).resolve()
         if not system.is_file():
-            errors.append(
-                f"system: {system_text}: no such file ({system})"
-                + (": run `cargo build --release` first" if "target" in system.parts else "")
-            )
+            errors.append(f"system: {system_text}: no such file: looked for {system}{_missing_hint(system_text, path)}")
         else:
             ssp_bytes = system.read_bytes()
             try:
@@ -201,6 +241,11 @@ def load(path, variables_of):
             value = float(value)
         if not _finite(value):
             errors.append(f"fixed: {key} = {value!r}: must be a finite number")
+            continue
+        if v is not None and outside(v, value):
+            errors.append(
+                f"fixed: {key} = {value:g} is outside its declared bounds, {declared_bounds(v)} (modelDescription)"
+            )
             continue
         if v is not None:
             fixed[key] = float(value)
@@ -247,6 +292,15 @@ def load(path, variables_of):
             if v is not None and v["type"] != "Real":
                 errors.append(f"vary: {key} is a {v['type']}: a {kind} range needs a Real (use values = [...])")
                 continue
+        if v is not None and _wholly_outside(v, kind, values):
+            what = {"uniform": f"uniform {values}", "normal": f"normal {values} (mean +- 3 sigma)"}.get(
+                kind, f"values {values}"
+            )
+            errors.append(
+                f"vary: {key}: {what} lies wholly outside its declared bounds, {declared_bounds(v)} "
+                "(modelDescription): no landing could run"
+            )
+            continue
         if v is not None:
             vary[key] = (kind, [float(x) for x in values])
 
@@ -285,4 +339,19 @@ def load(path, variables_of):
         limits=limits,
         batch_size=batch_size,
         ssp_bytes=ssp_bytes,
+        variables=variables or {},
     )
+
+
+def _missing_hint(system_text, spec_path):
+    """Why a system file may be missing: where a relative one is looked for,
+    and, for an SSP that a checkout's build makes, the command that makes it."""
+    system = Path(system_text)
+    hint = ""
+    if not system.is_absolute():
+        hint = f" (a relative system is resolved from the spec's folder, {spec_path.parent.resolve()})"
+    looked = system if system.is_absolute() else (spec_path.parent / system).resolve()
+    root = looked.parent.parent.parent
+    if looked.parent.name == "ssp" and looked.parent.parent.name == "target" and (root / "Cargo.toml").is_file():
+        hint += f"; `cargo run --release` in {root} builds it"
+    return hint

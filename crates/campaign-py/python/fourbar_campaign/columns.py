@@ -1,0 +1,44 @@
+"""The units of the results file's computed columns (the parameters' units
+come from the FMUs' modelDescription): each field of results.parquet carries
+its unit in its metadata (key b"unit"), and the report's tables and axes show
+it. A figure the engine adds needs its unit here (tests/python/test_campaign.py
+checks that every figure has one)."""
+
+# figure -> unit, as the modelDescription writes units ("1": dimensionless)
+FIGURE_UNITS = {
+    "maxStroke": "m",
+    "timeOfMaxStroke": "s",
+    "peakForce": "N",
+    "peakLoadFactor": "1",
+    "inertiaLoadFactor": "1",
+    "absorbedEnergy": "J",
+    "efficiency": "1",
+    "liftOffSpeed": "m/s",
+    "damperDissipation": "J",
+    "peakSpringForce": "N",
+    "peakPinForce": "N",
+    "bounceHeight": "m",
+}
+# the step rule's omega h of the landing's fastest pair (fourbar_campaign.step_rule)
+OMEGA_H = "omegaH"
+COARSE_STEP = "coarseStep"
+OTHER_UNITS = {OMEGA_H: "1"}
+
+
+def unit(name, variables=None):
+    """The unit of a column: a figure's, or a parameter's from its
+    modelDescription (variables: name -> the engine's variable dict); None
+    for a column without one (flags, status, a Boolean parameter)."""
+    if name in FIGURE_UNITS:
+        return FIGURE_UNITS[name]
+    if name in OTHER_UNITS:
+        return OTHER_UNITS[name]
+    if variables and name in variables:
+        return variables[name].get("unit")
+    return None
+
+
+def label(name, variables=None):
+    """`name (unit)` for a table header or an axis; `name` without a unit."""
+    u = unit(name, variables)
+    return f"{name} ({u})" if u else name
