@@ -92,7 +92,7 @@ def _bound(x):
 
 def declared_bounds(v):
     """A variable's declared bounds as the modelDescription gives them, in words."""
-    unit = f" {v['unit']}" if v.get("unit") else ""
+    unit = f" {v['unit']}" if v.get("unit") not in (None, "1") else ""
     lo, hi = v.get("min"), v.get("max")
     if lo is not None and hi is not None:
         return f"{_bound(lo)} to {_bound(hi)}{unit}"
@@ -244,7 +244,7 @@ def load(path, variables_of):
             continue
         if v is not None and outside(v, value):
             errors.append(
-                f"fixed: {key} = {value:g} is outside its declared bounds, {declared_bounds(v)} (modelDescription)"
+                f"fixed: {key} = {value:g} is outside its declared bounds ({declared_bounds(v)} in the modelDescription)"
             )
             continue
         if v is not None:
@@ -297,8 +297,8 @@ def load(path, variables_of):
                 kind, f"values {values}"
             )
             errors.append(
-                f"vary: {key}: {what} lies wholly outside its declared bounds, {declared_bounds(v)} "
-                "(modelDescription): no landing could run"
+                f"vary: {key}: {what} is wholly outside its declared bounds ({declared_bounds(v)} in the "
+                "modelDescription): no landing could run"
             )
             continue
         if v is not None:
