@@ -244,7 +244,8 @@ def load(path, variables_of):
             continue
         if v is not None and outside(v, value):
             errors.append(
-                f"fixed: {key} = {value:g} is outside its declared bounds ({declared_bounds(v)} in the modelDescription)"
+                f"fixed: {key} = {value:g} is outside its declared bounds "
+                f"({declared_bounds(v)} in the modelDescription)"
             )
             continue
         if v is not None:
