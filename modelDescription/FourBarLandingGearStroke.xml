@@ -69,7 +69,7 @@
   </TypeDefinitions>
 
   <LogCategories>
-    <Category name="logEvents" description="Where a contact, snap-through or bottoming episode begins and where it ends (one message each; a beginning is logged with warning status, the call still returns fmi2OK)"/>
+    <Category name="logEvents" description="Where a contact, snap-through or bottoming episode begins and where it ends (one message each; contact is an ordinary event, logged with status fmi2OK; where a snap-through or bottoming begins, a limit the user must see, the message has warning status; every call still returns fmi2OK)"/>
     <Category name="logStatusWarning" description="Warnings of the FMI layer (e.g. an unknown log category); the physics never warns: contact, snapThrough and bottomed are flags"/>
     <Category name="logStatusError" description="Errors: invalid parameters or inputs, illegal call sequences, bad arguments, unbounded derivatives"/>
     <Category name="logStatusFatal" description="Fatal errors: an internal failure (a caught panic); the instance is unusable"/>

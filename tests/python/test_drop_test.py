@@ -92,7 +92,12 @@ def unpacked(tmp_path_factory):
 def bound_ssp(tmp_path_factory):
     """A copy of DropTest.ssp binding rig.mass = 60 and rig.sinkSpeed = 3, as an
     SSP file and unpacked."""
-    folder = tmp_path_factory.mktemp("bound")
+    return rebound(tmp_path_factory.mktemp("bound"), BOUND)
+
+
+def rebound(folder, bound):
+    """A copy of DropTest.ssp in folder with the rig's bindings of `bound`
+    changed, as an SSP file and unpacked."""
     for prefix, uri in NS.items():
         ET.register_namespace(prefix, uri)
     with zipfile.ZipFile(SSP) as z:
@@ -100,10 +105,10 @@ def bound_ssp(tmp_path_factory):
         rig = root.find(".//ssd:Component[@name='rig']", NS)
         changed = set()
         for p in rig.iterfind(".//ssv:Parameter", NS):
-            if p.get("name") in BOUND:
-                p.find("ssv:Real", NS).set("value", repr(BOUND[p.get("name")]))
+            if p.get("name") in bound:
+                p.find("ssv:Real", NS).set("value", repr(bound[p.get("name")]))
                 changed.add(p.get("name"))
-        assert changed == set(BOUND), f"DropTest.ssp binds {changed} of {set(BOUND)}"
+        assert changed == set(bound), f"DropTest.ssp binds {changed} of {set(bound)}"
         ssd_text = ET.tostring(root, encoding="utf-8", xml_declaration=True)
         path = folder / "DropTestBound.ssp"
         with zipfile.ZipFile(path, "w") as out:
@@ -210,13 +215,15 @@ oms_delete(model)
 
 def check_omsimulator_log(proc, stop_time=0.3):
     """OMSimulator stops a run at any status other than fmi2OK and prints the
-    FMUs' warning-status messages: only the gear's 'contact begins' (logged with
-    warning status, the call returning fmi2OK) may be there."""
+    FMUs' warning-status messages: there are none. A touchdown is an ordinary
+    event (the gear's 'contact begins' has status fmi2OK, which a release
+    build of OMSimulator does not show); this landing neither snaps through nor
+    bottoms."""
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
-    assert "info:    0 errors" in out, out
-    warnings = [line for line in out.splitlines() if line.startswith("warning:")]
-    assert len(warnings) == 1 and "logEvents" in warnings[0] and "contact begins" in warnings[0], out
+    # With nothing to count, OMSimulator prints no closing "N warnings / N errors".
+    complaints = [line for line in out.splitlines() if line.startswith(("warning:", "error:"))]
+    assert complaints == [] and "errors" not in out.replace("info:    0 errors", ""), out
 
 
 def test_omsimulator_runs_the_ssp_at_its_own_step(tmp_path):
@@ -294,8 +301,7 @@ print(json.dumps({"ok": ok, "end_ns": ex.status().current_time, "samples": len(x
 
 def libcosim_run(folder, step_size, stop_time=0.3):
     """libcosim's from_ssp_file on the SSP folder at a fixed step (s): (max
-    stroke in m, end time in s); its log checked: the gear's one warning-status
-    message ('contact begins', the call returning fmi2OK) and no error."""
+    stroke in m, end time in s); its log checked: no FMU warning and no error."""
     step_ns = int(round(step_size * NS_PER_S))
     steps = int(round(stop_time / step_size))
     proc = subprocess.run(
@@ -310,9 +316,10 @@ def libcosim_run(folder, step_size, stop_time=0.3):
     r = json.loads(last)
     assert r["ok"], f"libcosim stopped: {out}"
     assert r["samples"] >= steps
+    # libcosim logs the FMUs' warnings and errors: none (a touchdown is an
+    # ordinary event, logged with fmi2OK, and this landing has no limit).
     fmi = [line for line in log if "FMI status=" in line]
-    assert len(fmi) == 1, out
-    assert "status=warning, category=logEvents" in fmi[0] and "contact begins" in fmi[0], out
+    assert fmi == [], out
     assert "error" not in out.lower(), out
     return r["max_stroke"], r["end_ns"] / NS_PER_S
 
@@ -333,6 +340,24 @@ def test_omsimulator_honours_a_non_default_binding(bound_ssp, tmp_path):
     assert r["DropTest.root.rig.strokeRate"][0] == 3.0, "the bound sink speed at t = 0"
     err = rel_error(r["DropTest.root.rig.stroke"].max(), X_BOUND)
     assert abs(err) < 0.01, f"OMSimulator, 60 kg at 3 m/s: x_max off the energy balance by {err:.2e}"
+
+
+def test_omsimulator_shows_a_snap_through_but_no_touchdown(tmp_path):
+    """A touchdown is an ordinary event (fmi2OK), a snap-through a limit the
+    user must see (logged with a warning's severity): OMSimulator, which shows
+    only an FMU's warnings and errors, shows one warning for the 5 m/s landing
+    (which snaps through, docs/drop-test.md), where the snap-through begins,
+    and nothing for its contact."""
+    tool = fmi_tools.require_tool(fmi_tools.OMSIMULATOR)
+    path, _ = rebound(tmp_path, {"sinkSpeed": 5.0})
+    proc, _ = omsimulator_lua(tool, path, tmp_path, 1e-5)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    warnings = [line for line in out.splitlines() if line.startswith("warning:")]
+    assert len(warnings) == 1, out
+    assert warnings[0].startswith("warning: [fmi2Warning] gear/logEvents: fmi2DoStep: t = "), warnings
+    assert ": snap-through begins: " in warnings[0], warnings
+    assert "contact begins" not in out and "error" not in out.replace("info:    0 errors", ""), out
 
 
 def test_libcosim_honours_a_non_default_binding(bound_ssp):
@@ -392,8 +417,10 @@ FLAG_NAMES = {"contact": "contact", "snapThrough": "snap-through", "bottomed": "
 def check_episodes(landing, expected):
     """The run went on to the end, each flag follows its limit (Co-Simulation:
     the plain sign at each step's end), and the gear logged one message where
-    each condition began (warning status, the call returning fmi2OK: the master
-    checks every status) and one where it ended."""
+    each condition began (status fmi2OK for contact, an ordinary event; warning
+    status for a snap-through or a bottoming, a limit the user must see; every
+    call returning fmi2OK: the master checks every status) and one where it
+    ended."""
     assert landing.t[-1] == pytest.approx(0.3) and len(landing.t) == 30001
     x, limits = landing.stroke, landing.limits
     np.testing.assert_array_equal(landing.flags["contact"], x > 0.0)
@@ -405,7 +432,8 @@ def check_episodes(landing, expected):
     assert all(instance == "gear" for (instance, _, _) in landing.events())
     for flag, name in FLAG_NAMES.items():
         mine = [(s, what) for (s, what) in events if what.startswith(name)]
-        assert mine == ([(1, f"{name} begins"), (0, f"{name} ends")] if expected[flag] else []), events
+        begins = 0 if flag == "contact" else 1
+        assert mine == ([(begins, f"{name} begins"), (0, f"{name} ends")] if expected[flag] else []), events
     others = [m for m in landing.messages if m[2] != "logEvents"]
     assert others == [], others
 

@@ -148,12 +148,14 @@ def test_model_exchange_stroke_ramp_crosses_contact_peak_and_end_of_travel_and_b
     tol = 1e-6 if solver == "CVode" else 2.5e-3  # fmpy's Euler sees the inputs one step late
     expected = sorted(t for level in (0.0, peak, travel) for t in crossing_times(level, top))
     np.testing.assert_allclose(result["time"][changes], expected, atol=tol)
-    # One logEvents message per change, a beginning logged as a warning; no other warning or error.
+    # One logEvents message per change; a snap-through's or bottoming's beginning (a limit)
+    # logged as a warning, a touchdown (an ordinary event) and every end as fmi2OK; no other
+    # warning or error.
     events = [(s, m.split(": ")[2]) for (s, c, m) in messages if c == "logEvents"]
     assert len(events) == 6, messages
-    for (status, text), what, begins in zip(events, MESSAGES, [True] * 3 + [False] * 3):
+    for (status, text), what, limit in zip(events, MESSAGES, [False, True, True, False, False, False]):
         assert text.startswith(what), text
-        assert status == (FMI2_WARNING if begins else FMI2_OK)
+        assert status == (FMI2_WARNING if limit else FMI2_OK)
     others = [(s, c, m) for (s, c, m) in messages if c != "logEvents" and s >= FMI2_WARNING]
     assert others == []
     # The force is continuous, 0 off the ground, and never negative.

@@ -274,7 +274,7 @@ impl<M: Model> Instance<M> {
             (self.time * 1e9).round() / 1e9,
             news.join("; ")
         );
-        if now & !was != 0 {
+        if now & !was & M::ALERTS != 0 {
             Outcome::Alert(message)
         } else {
             Outcome::Event(message)

@@ -74,12 +74,12 @@ macro_rules! output_map {
 pub enum Outcome {
     Ok,
     /// The call did its job (fmi2OK) and has news for the log, category logEvents:
-    /// a condition ended.
+    /// a condition ended, or an ordinary one began (not in [`Model::ALERTS`]).
     Event(String),
     /// The call did its job (fmi2OK) and has news that the log shows as a warning,
-    /// category logEvents: a condition began. Hosts that show only warnings and
-    /// errors (OMSimulator's release builds) show it; the status stays fmi2OK, so
-    /// no master stops.
+    /// category logEvents: a condition of [`Model::ALERTS`] began, a physics limit
+    /// the user must see. Hosts that show only warnings and errors (OMSimulator's
+    /// release builds) show it; the status stays fmi2OK, so no master stops.
     Alert(String),
     /// The call did its job but something is not quite right.
     Warning(String),
@@ -95,6 +95,12 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// reached a limit. Bit i of [`Model::conditions`] is `CONDITIONS[i]`. In Model
     /// Exchange their values change only at events.
     const CONDITIONS: &'static [Self::Var] = &[];
+
+    /// Bits of [`Model::conditions`] whose beginning is a limit the user must see:
+    /// logged with the severity of a warning ([`Outcome::Alert`]). The others (an
+    /// ordinary event, such as a touchdown) begin with an fmi2OK message. Every
+    /// condition by default.
+    const ALERTS: u32 = u32::MAX;
 
     /// Version of the model's hidden part of an FMU state ([`Model::write_hidden`]).
     const STATE_VERSION: u16 = 1;

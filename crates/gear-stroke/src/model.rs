@@ -255,6 +255,9 @@ impl Model for GearStroke {
     /// Lift-off, snap-through and bottoming are physics, not failures: flags,
     /// with one message where each begins and one where it ends.
     const CONDITIONS: &'static [Var] = &[Var::Contact, Var::SnapThrough, Var::Bottomed];
+    /// A touchdown is an ordinary event (fmi2OK); a snap-through or a bottoming
+    /// is a limit the user must see, logged with a warning's severity.
+    const ALERTS: u32 = SNAP_THROUGH | BOTTOMED;
     const STATE_VERSION: u16 = 3;
 
     /// Zeros: the layer sets the start values (`Model::instantiated`).

@@ -197,7 +197,7 @@ fn contact_snap_through_and_bottoming_are_told_once_each_and_never_as_a_warning(
         })
         .collect();
     let episode = [
-        (fmi2Warning, "logEvents", "contact begins"),
+        (fmi2OK, "logEvents", "contact begins"),
         (fmi2Warning, "logEvents", "snap-through begins"),
         (fmi2Warning, "logEvents", "bottomed begins"),
         (fmi2OK, "logEvents", "bottomed ends"),

@@ -121,7 +121,12 @@ fn a_stroke_ramp_crosses_contact_the_peak_and_the_end_of_travel_and_comes_back()
         .iter()
         .enumerate()
         {
-            let status = if i < 3 { fmi2Warning } else { fmi2OK };
+            // a touchdown is an ordinary event; a snap-through or a bottoming a limit
+            let status = if i == 1 || i == 2 {
+                fmi2Warning
+            } else {
+                fmi2OK
+            };
             assert_eq!(said[i].0, status, "{messages:?}");
             assert!(said[i].1.starts_with(what), "{} is not {what}", said[i].1);
             assert!(messages[i].raw.starts_with("fmi2NewDiscreteStates: t = "));
