@@ -17,9 +17,12 @@ parts merged into results.parquet.
   with a landing past it is refused (CoarseStep) unless allow_coarse_step,
   and every row says its omegaH and coarseStep."""
 
+import contextlib
 import json
 import os
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -337,27 +340,26 @@ def run(
                     retries=2,
                 )
                 futures[f] = (b, lo, hi)
-            from dask.distributed import as_completed
-
             bar = Progress(len(all_batches), len(all_batches) - len(todo), spec.batch_size, progress_out)
             written = 0
-            for f in as_completed(futures):
-                b, lo, hi = futures.pop(f)
-                try:
-                    cols = f.result()
-                except Exception as e:
-                    raise CampaignError(f"batch {b} (samples {lo}-{hi - 1}) failed on the cluster: {e}") from None
-                table = batch_table(spec, names, values, lo, hi, cols, omega_h)
-                path = parts / f"batch-{b:06d}.parquet"
-                tmp = path.with_suffix(f".tmp-{os.getpid()}")
-                pq.write_table(table, tmp)
-                os.replace(tmp, path)
-                bar.update()
-                written += 1
-                if stop_after is not None and written >= stop_after:
-                    for g in futures:
-                        g.cancel()
-                    raise KeyboardInterrupt
+            with _interrupt() as interrupted:
+                for f in _completed(futures, interrupted):
+                    b, lo, hi = futures.pop(f)
+                    try:
+                        cols = f.result()
+                    except Exception as e:
+                        raise CampaignError(f"batch {b} (samples {lo}-{hi - 1}) failed on the cluster: {e}") from None
+                    table = batch_table(spec, names, values, lo, hi, cols, omega_h)
+                    path = parts / f"batch-{b:06d}.parquet"
+                    tmp = path.with_suffix(f".tmp-{os.getpid()}")
+                    pq.write_table(table, tmp)
+                    os.replace(tmp, path)
+                    bar.update()
+                    written += 1
+                    if stop_after is not None and written >= stop_after:
+                        for g in futures:
+                            g.cancel()
+                        raise KeyboardInterrupt
             facts["batches_run"] = written
             facts["compute_time"] = time.monotonic() - t_submit
         finally:
@@ -367,6 +369,42 @@ def run(
     facts["wall_time"] = time.monotonic() - t0
     table = merge(spec, names, out, all_batches, components)
     return table, facts
+
+
+@contextlib.contextmanager
+def _interrupt():
+    """While the batches come back, Ctrl-C sets an event that the loop reads
+    at its next poll: a KeyboardInterrupt raised by the signal itself can land
+    inside a finalizer (a dask Future's __del__), where Python ignores it and
+    the campaign would go on waiting. A second Ctrl-C interrupts at once."""
+    interrupted = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield interrupted
+        return
+
+    def handler(signum, frame):
+        interrupted.set()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield interrupted
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _completed(futures, interrupted, poll=0.1):
+    """The futures as they complete; KeyboardInterrupt once `interrupted` is set."""
+    from dask.distributed import as_completed
+
+    pending = as_completed(futures)
+    while not pending.is_empty():
+        if interrupted.is_set():
+            raise KeyboardInterrupt
+        ready = pending.next_batch(block=False)
+        if not ready:
+            interrupted.wait(poll)
+        yield from ready
 
 
 def merge(spec, names, out, all_batches, components):

@@ -3,9 +3,10 @@
 Every problem found is one line naming the key it is about; a spec with any
 problem is refused whole (SpecError carries the lines). A relative `system`
 is resolved from the spec file's folder. A fixed value, or a range wholly
-outside a parameter's declared bounds (the modelDescription's min and max), is
-refused; a range that only partly crosses them runs, and the landings outside
-are failed rows that say why."""
+outside a parameter's declared bounds (the modelDescription's min and max: a
+uniform's [lo, hi], every value of a list), is refused; a range that only
+partly crosses them runs, and the landings outside are failed rows that say
+why. A normal has no ends: it is never refused for its bounds."""
 
 import hashlib
 import json
@@ -108,12 +109,12 @@ def outside(v, x):
 
 def _wholly_outside(v, kind, values):
     """Whether a range has no value within v's declared bounds: a uniform's
-    [lo, hi], every listed value, a normal's mean +- 3 sigma."""
-    if v.get("min") is None and v.get("max") is None:
+    [lo, hi] or every listed value (a normal reaches everywhere)."""
+    if kind == "normal" or (v.get("min") is None and v.get("max") is None):
         return False
     if kind == "values":
         return all(outside(v, x) for x in values)
-    lo, hi = values if kind == "uniform" else (values[0] - 3 * values[1], values[0] + 3 * values[1])
+    lo, hi = values
     return (v.get("max") is not None and lo > v["max"]) or (v.get("min") is not None and hi < v["min"])
 
 
@@ -294,9 +295,7 @@ def load(path, variables_of):
                 errors.append(f"vary: {key} is a {v['type']}: a {kind} range needs a Real (use values = [...])")
                 continue
         if v is not None and _wholly_outside(v, kind, values):
-            what = {"uniform": f"uniform {values}", "normal": f"normal {values} (mean +- 3 sigma)"}.get(
-                kind, f"values {values}"
-            )
+            what = f"{kind} {values}"
             errors.append(
                 f"vary: {key}: {what} is wholly outside its declared bounds ({declared_bounds(v)} in the "
                 "modelDescription): no landing could run"

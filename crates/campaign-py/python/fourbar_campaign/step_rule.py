@@ -16,6 +16,14 @@ SSP (`rig` the DropTestRig, `gear` the stroke-driven gear):
 - and the two masses ringing against each other on the top-out stop,
   sqrt(k_stop (1/m1 + 1/m2)).
 
+These are the contract's pairs (one mass between its springs, the other
+held, or the two masses on one spring): each is the exact frequency of its
+mode. Where the strut is bottomed with the tyre on the ground, the two masses
+couple through both springs and the mode is up to 7 % faster than the
+fastest pair for m1 >= 5 m2 (the nominal 1 kg under 40 kg: 3224 against
+3202 rad/s), well inside the rule's margin: omega h = 0.05 is an accuracy
+rule, some 40 times below where a held force goes unstable.
+
 The functions take numbers or numpy arrays (one value per landing: mass and
 stiffness vary over a campaign) and have no other dependency, so any script
 can use them (the campaign checks every landing before it runs)."""
