@@ -207,7 +207,7 @@ class Session:
 
         for path in (rig_fmu, gear_fmu):
             if not Path(path).is_file():
-                raise FileNotFoundError(f"{path} not found: run `cargo build --release` at the repository root first")
+                raise FileNotFoundError(f"{path} not found: run `cargo run --release` at the repository root first")
         self.dir = tempfile.mkdtemp(prefix="drop-test-")
         self.rig_md = fmpy.read_model_description(str(rig_fmu))
         self.gear_md = fmpy.read_model_description(str(gear_fmu))

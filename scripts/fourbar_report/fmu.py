@@ -205,7 +205,7 @@ class Session:
 
         fmu_path = Path(fmu_path)
         if not fmu_path.is_file():
-            raise FileNotFoundError(f"{FMU_REL} not found: run `cargo build --release` first")
+            raise FileNotFoundError(f"{FMU_REL} not found: run `cargo run --release` first")
         self.fmu_path = fmu_path
         self.md = fmpy.read_model_description(str(fmu_path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}

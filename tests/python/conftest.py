@@ -1,7 +1,7 @@
 """Shared fixtures for the fmpy tests of the packaged FourBarLandingGear FMU.
 
 The FMU (target/fmu/FourBarLandingGear.fmu) and the reference binary
-(target/release/fourbar-landing-gear) both come from `cargo build --release`;
+(target/release/fourbar-landing-gear) both come from `cargo run --release`;
 the tests never build anything themselves.
 
 Expected values come from `fourbar-landing-gear reference`, which cold-solves
@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-# The folder of the FMU under test: target/fmu (`cargo build --release`, this
+# The folder of the FMU under test: target/fmu (`cargo run --release`, this
 # machine's binary) unless FMU_DIR names another, e.g. target/dist (scripts/dist).
 FMU_PATH = REPO / os.environ.get("FMU_DIR", "target/fmu") / "FourBarLandingGear.fmu"
 REFERENCE_BIN = REPO / "target" / "release" / "fourbar-landing-gear"
@@ -49,7 +49,7 @@ RTOL = 1e-9
 def _require(path: Path, what: str) -> Path:
     if not path.is_file():
         pytest.fail(
-            f"{what} not found at {path}: run `cargo build --release` (or, for "
+            f"{what} not found at {path}: run `cargo run --release` (or, for "
             f"target/dist, scripts/dist) at the repository root ({REPO}) first",
             pytrace=False,
         )

@@ -65,7 +65,7 @@ def test_the_aarch64_c_api_trace_under_qemu_agrees_with_x86_64():
     if not TRACE.is_file():
         _missing(f"{TRACE} not found: run scripts/aarch64-trace")
     if not TRACE_X86_64.is_file():
-        pytest.fail(f"{TRACE_X86_64} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{TRACE_X86_64} not found: run `cargo run --release` first", pytrace=False)
     assert_traces_agree(TRACE.read_text(), run([TRACE_X86_64, HOST_FMU]), names=("aarch64", "x86_64"))
 
 
@@ -79,5 +79,5 @@ def test_the_aarch64_fmi3_c_api_trace_under_qemu_agrees_with_x86_64(model):
         if not path.is_file():
             _missing(f"{path} not found: run {how}")
     if not TRACE3_X86_64.is_file():
-        pytest.fail(f"{TRACE3_X86_64} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{TRACE3_X86_64} not found: run `cargo run --release` first", pytrace=False)
     assert_traces_agree(trace.read_text(), run([TRACE3_X86_64, fmu]), names=("aarch64", "x86_64"))

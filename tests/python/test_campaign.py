@@ -220,7 +220,7 @@ def parts_of(out):
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
     if not SSP.is_file():
-        pytest.fail(f"{SSP} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{SSP} not found: run `cargo run --release` first", pytrace=False)
     if os.geteuid() != 0:
         if CI:
             pytest.fail("the hidden-target worker needs root (unshare --mount)")

@@ -39,7 +39,7 @@ def names(params):
 @pytest.fixture(scope="module")
 def system(tmp_path_factory):
     if not SSP.is_file():
-        pytest.fail(f"{SSP} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{SSP} not found: run `cargo run --release` first", pytrace=False)
     return engine.System(str(SSP), str(tmp_path_factory.mktemp("engine") / "unpacked"))
 
 
@@ -236,7 +236,7 @@ def test_two_mass_landing_bit_for_bit_with_cosim(tmp_path, i):
     """The engine runs the two-mass SSP generically, as cosim.py runs the rig
     with its wheel on the strut: the same points, bit for bit."""
     if not TWO_MASS_SSP.is_file():
-        pytest.fail(f"{TWO_MASS_SSP} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{TWO_MASS_SSP} not found: run `cargo run --release` first", pytrace=False)
     system = engine.System(str(TWO_MASS_SSP), str(tmp_path / "unpacked"))
     stop = 0.12
     params = TWO_MASS_LANDINGS[i]

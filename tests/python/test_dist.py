@@ -298,7 +298,7 @@ def assert_traces_agree(actual: str, expected: str, names=("win64", "linux64")):
 
 def test_win64_c_api_trace_under_wine_agrees_with_linux64(landing_gear, wine_env):
     if not TRACE_LINUX.is_file():
-        pytest.fail(f"{TRACE_LINUX} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{TRACE_LINUX} not found: run `cargo run --release` first", pytrace=False)
     assert_traces_agree(run_under_wine(TRACE_WIN64, landing_gear, wine_env), run([TRACE_LINUX, landing_gear]))
 
 

@@ -63,7 +63,7 @@ def binary3(fmu: Path, platform: str, tmp_path: Path) -> Path:
 
 def linux_trace3(fmu: Path) -> str:
     if not TRACE3_LINUX.is_file():
-        pytest.fail(f"{TRACE3_LINUX} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{TRACE3_LINUX} not found: run `cargo run --release` first", pytrace=False)
     return run([TRACE3_LINUX, fmu])
 
 

@@ -1,6 +1,6 @@
 """The landing co-simulated: DropTestRig on FourBarLandingGearStroke.
 
-- target/ssp/DropTest.ssp (from `cargo build --release`) read as XML, and run
+- target/ssp/DropTest.ssp (from `cargo run --release`) read as XML, and run
   by three masters: OMSimulator, fmpy's simulate_ssp and libcosim;
 - the two FMUs coupled by the fixed-step master of scripts/drop_test_report
   (Gauss-Seidel, rig first, zero-order hold; see its cosim.py), which checks
@@ -64,7 +64,7 @@ NS_PER_S = 1_000_000_000  # libcosim's time unit
 def built():
     for path in (SSP, RIG_FMU, GEAR_FMU):
         if not path.is_file():
-            pytest.fail(f"{path} not found: run `cargo build --release` at the repository root first", pytrace=False)
+            pytest.fail(f"{path} not found: run `cargo run --release` at the repository root first", pytrace=False)
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""The FMI 3.0 FMUs (target/fmu/fmi3/<Model>.fmu, `cargo build --release`) in
+"""The FMI 3.0 FMUs (target/fmu/fmi3/<Model>.fmu, `cargo run --release`) in
 fmpy and the Modelica Association's fmusim.
 
 The oracle is each FMU's FMI 2.0 twin (target/fmu/<Model>.fmu) run by the same
@@ -30,7 +30,7 @@ GEAR = "FourBarLandingGear"
 def fmu3(model):
     path = FMU_DIR / "fmi3" / f"{model}.fmu"
     if not path.is_file():
-        pytest.fail(f"{path} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{path} not found: run `cargo run --release` first", pytrace=False)
     return path
 
 

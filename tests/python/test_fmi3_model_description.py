@@ -26,7 +26,7 @@ MODELS = ["FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig"]
 @pytest.fixture(scope="module")
 def descriptions(tmp_path_factory) -> Path:
     if not PACKAGE.is_file():
-        pytest.fail(f"{PACKAGE} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{PACKAGE} not found: run `cargo run --release` first", pytrace=False)
     out = tmp_path_factory.mktemp("fmi3")
     proc = subprocess.run(
         [str(PACKAGE), "--fmi3-model-descriptions", str(out)], capture_output=True, text=True, timeout=60
@@ -84,11 +84,11 @@ def test_fmpy_reads_and_validates_the_fmi3_model_description(model, descriptions
 
 
 def test_the_fmi3_variables_are_the_fmi2_ones_plus_time_and_the_event_indicators(descriptions):
-    """Against the packaged FMI 2.0 FMU (cargo build --release): same names,
+    """Against the packaged FMI 2.0 FMU (cargo run --release): same names,
     value references, types and start values."""
     fmu2 = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
     if not fmu2.is_file():
-        pytest.fail(f"{fmu2} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{fmu2} not found: run `cargo run --release` first", pytrace=False)
     md2 = fmpy.read_model_description(str(fmu2))
     md3 = fmpy.read_model_description(str(descriptions / "FourBarLandingGearStroke.xml"))
     fmi3_type = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "Enumeration": "Enumeration"}

@@ -80,7 +80,7 @@ def chromium():
 def unpack(name, into):
     fmu = FMU_DIR / f"{name}.fmu"
     if not fmu.is_file():
-        pytest.fail(f"{fmu} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{fmu} not found: run `cargo run --release` first", pytrace=False)
     with zipfile.ZipFile(fmu) as z:
         z.extractall(into)
     return into / "documentation" / "index.html"

@@ -71,10 +71,26 @@ def test_the_first_fmpy_run_prints_what_the_readme_shows(fmu_path, tmp_path):
 @pytest.mark.skipif(
     os.environ.get("FMU_DIR") not in (None, "target/fmu"), reason="the README's examples name target/fmu"
 )
+def test_the_fmi3_example_prints_what_the_readme_shows_and_what_fmi2_gives(fmu_path, tmp_path):
+    """The README says FMI 3.0 is for fmpy: its FMI 3.0 example loads the FMI
+    3.0 FMU and prints what it shows, the same equilibrium as the FMI 2.0
+    FMU's first run (the other FMU as the oracle)."""
+    [(code, shown)] = python_examples("The same with FMI 3.0 in fmpy")
+    assert shown and "target/fmu/fmi3/" in code
+    printed = run_example(code, tmp_path).splitlines()
+    assert printed == shown_lines(shown), f"the README shows\n{shown}\nbut the example printed\n{printed}"
+    assert printed[0] == "FMI 3.0"
+    [(first, _)] = python_examples("A first run with fmpy")
+    assert printed[1] == run_example(first, tmp_path).splitlines()[0]
+
+
+@pytest.mark.skipif(
+    os.environ.get("FMU_DIR") not in (None, "target/fmu"), reason="the README's examples name target/fmu"
+)
 def test_the_ssp_example_prints_what_the_readme_shows(tmp_path):
     ssp = REPO / "target" / "ssp" / "DropTest.ssp"
     if not ssp.is_file():
-        pytest.fail(f"{ssp} not found: run `cargo build --release` first", pytrace=False)
+        pytest.fail(f"{ssp} not found: run `cargo run --release` first", pytrace=False)
     [(code, shown)] = python_examples("Coupling to an airframe: the step size")
     assert shown, "the README shows no output for its SSP example"
     printed = run_example(code, tmp_path).splitlines()

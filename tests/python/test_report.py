@@ -281,5 +281,5 @@ def test_ks_scaling_and_fixed_l0_models(run):
 
 
 def test_missing_fmu_says_how_to_build(report, tmp_path):
-    with pytest.raises(FileNotFoundError, match="cargo build --release"):
+    with pytest.raises(FileNotFoundError, match="cargo run --release"):
         report.generate(tmp_path, fmu_path=tmp_path / "missing.fmu")

@@ -1,5 +1,5 @@
 """The packaged stroke-driven FMU, target/fmu/FourBarLandingGearStroke.fmu
-(from `cargo build --release`), imported with fmpy.
+(from `cargo run --release`), imported with fmpy.
 
 Independent sides: the load-driven FMU (target/fmu/FourBarLandingGear.fmu,
 its own equilibrium solver) for the force, and the stroke ramp's own
@@ -23,7 +23,7 @@ LOAD_FMU = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
 def packaged_fmus():
     for path in (STROKE_FMU, LOAD_FMU):
         if not path.is_file():
-            pytest.fail(f"{path} not found: run `cargo build --release` at the repository root first", pytrace=False)
+            pytest.fail(f"{path} not found: run `cargo run --release` at the repository root first", pytrace=False)
 
 
 FMI2_OK, FMI2_WARNING = 0, 1

@@ -43,7 +43,7 @@ GEAR = balance.Gear()
 def built():
     for path in (SSP, RIG_FMU, GEAR_FMU, LOAD_FMU):
         if not path.is_file():
-            pytest.fail(f"{path} not found: run `cargo build --release` at the repository root first", pytrace=False)
+            pytest.fail(f"{path} not found: run `cargo run --release` at the repository root first", pytrace=False)
 
 
 @pytest.fixture(scope="module")
