@@ -146,6 +146,32 @@ def test_a_refused_landing_is_a_failed_row(system):
     assert bad["status"] == "failed" and "nothing" in bad["message"]
 
 
+def test_a_value_past_a_declared_bound_fails_the_landing_even_where_the_fmu_takes_it(system):
+    """rig.tyreStiffness is unused on the single-mass rig, so the FMU takes
+    -1 N/m; the modelDescription declares min = 0: the row fails, saying so."""
+    r = system.run([("rig.tyreStiffness", -1.0)], 0.01, STEP)
+    assert r["status"] == "failed"
+    assert r["message"] == "rig.tyreStiffness = -1 N/m is below its declared min 0 N/m (modelDescription)"
+    assert r["snapThrough"] is None and r["bottomed"] is None and np.isnan(r["peakForce"])
+    assert system.run([("rig.tyreStiffness", 0.0)], 0.01, STEP)["status"] == "ok", "the bound itself is in"
+
+
+def test_a_landing_past_the_stops_reach_stops_there_as_failed(system):
+    """The stop's reach: past the travel by 100 capacities' worth of stop
+    force. At 2e-2 s the stop (500 rad/s under 40 kg) is not resolved and a
+    12 m/s bottoming overshoots; the landing stops at the first communication
+    point past travel + reach (the last of its trace), and says so."""
+    params = names({"sinkSpeed": 12.0, "c_d": 0.0})
+    r = system.run(params, 0.3, 2e-2, early_stop=False, record=True)
+    assert r["status"] == "failed", r
+    travel, capacity, k_stop = 0.554256, 3580.9, 1e7
+    limit = travel + 100 * capacity / k_stop
+    stroke = np.array(r["stroke"])
+    assert stroke[-1] > limit and (stroke[:-1] <= limit).all(), (stroke, limit)
+    assert f"rig.stroke = {float(stroke[-1])!r} m is past the gear's travel 0.554256 m" in r["message"], r["message"]
+    assert "left the physical range" in r["message"]
+
+
 def test_component_order_in_the_ssp_does_not_matter(system, tmp_path):
     """The gear listed first: the execution order still starts with the rig,
     whose outputs need none of its inputs (its ModelStructure)."""
@@ -171,6 +197,9 @@ def test_variables_and_guids(system):
     v = {f"{x['component']}.{x['name']}": x for x in system.variables()}
     assert v["rig.mass"]["causality"] == "parameter" and v["gear.force"]["causality"] == "output"
     assert v["gear.c_d"]["min"] == 0.0
+    assert (v["gear.c_d"]["unit"], v["rig.mass"]["unit"], v["gear.strutOnly"]["unit"]) == ("N.s/m", "kg", None)
+    bound = dict(system.bindings())
+    assert bound["rig.mass"] == 40.0 and bound["gear.k_s"] == 100000.0 and "gear.k_stop" not in bound
     comps = system.components()
     assert [c[0] for c in comps] == ["rig", "gear"]
     assert all(g.startswith("{") for _, _, g in comps)

@@ -683,11 +683,11 @@ impl System {
                 );
             }
             let p = self.point();
-            range.check(&p, (n + 1) as f64 * h)?;
-            acc.push(p);
             if let Some(tr) = trace.as_deref_mut() {
                 tr.push(&p);
             }
+            range.check(&p, (n + 1) as f64 * h)?;
+            acc.push(p);
             if opts.early_stop
                 && single_mass
                 && p.force == 0.0
