@@ -75,6 +75,15 @@ def main():
         "1e-5 s. A landing stops early once the mass has left the ground for good (no reported figure "
         'changes). The figures of a row are defined in the README, "Landing campaigns".',
         "",
+        "Before anything runs, every landing's step is checked against the step rule (omega h <= 0.05 for "
+        "the stiffest pair: here 40 kg-class masses on the stop, sqrt(k_stop / m) = 470 to 535 rad/s, so "
+        "omega h of 0.005 at 1e-5 s); a landing whose state leaves the physical range (not finite, or a "
+        "stroke past the travel plus the stop's reach) is a failed row with its reason. "
+        "`scripts/campaign` exits with status 0 when the campaign ran and at least one landing is ok, "
+        "1 when it cannot go on (the cluster), 2 for bad input (the spec, a step past the step rule, "
+        "nothing run), 3 when it ran but every landing failed, and 130 when interrupted (the batches "
+        "written are kept).",
+        "",
     ]
     for name, spec_text, _facts, text in parts:
         lines += [f"## `{name}`", "", f"`docs/campaigns/{name}.toml`:", "", "```toml", spec_text.rstrip(), "```", ""]

@@ -782,9 +782,10 @@ def test_the_readme_spec_saved_at_the_repository_root_loads():
     assert s.system == SSP and s.samples == 2000 and set(s.vary) == {"rig.sinkSpeed", "rig.mass", "gear.k_s"}
 
 
-def test_docs_campaigns_names_the_installed_version():
+def test_docs_campaigns_names_the_installed_version_and_the_exit_statuses():
     """docs/campaigns.md is generated with the installed fourbar_campaign,
-    whose version is the workspace's (Cargo.toml, the one place)."""
+    whose version is the workspace's (Cargo.toml, the one place), and says the
+    exit statuses."""
     import re
     import tomllib
 
@@ -794,3 +795,7 @@ def test_docs_campaigns_names_the_installed_version():
     assert fourbar_campaign.__version__ == workspace
     page = (REPO / "docs" / "campaigns.md").read_text()
     assert re.search(r"`fourbar_campaign` (\S+) ", page).group(1) == workspace
+    # the exit statuses, as the README and cli.py give them
+    assert "3 when it ran but every landing failed" in page
+    readme = (REPO / "README.md").read_text()
+    assert "3 the campaign ran but every landing failed" in readme
