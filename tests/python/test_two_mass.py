@@ -233,7 +233,10 @@ def test_omsimulator_runs_the_two_mass_ssp(tmp_path, reference):
     tool = fmi_tools.require_tool(fmi_tools.OMSIMULATOR)
     proc, result = omsimulator_lua(tool, SSP, tmp_path, 1e-5)
     out = proc.stdout + proc.stderr
-    assert proc.returncode == 0 and "info:    0 errors" in out, out
+    # No warning or error (a touchdown is an ordinary event, logged with fmi2OK): with
+    # nothing to count, OMSimulator prints no closing "N warnings / N errors".
+    assert proc.returncode == 0, out
+    assert not [line for line in out.splitlines() if line.startswith(("warning:", "error:"))], out
     r = read_csv(result, ["time", "DropTestTwoMass.root.rig.stroke", "DropTestTwoMass.root.rig.tyreForce"])
     assert r["time"][-1] == pytest.approx(0.3)
     x_max = r["DropTestTwoMass.root.rig.stroke"].max()
