@@ -9,7 +9,9 @@
   moves vertically, the classic landing-gear drop test. With wheelMass = 0 (the
   default) the gear's wheel is massless on rigid ground; with wheelMass > 0 it is
   the two-mass drop test: the gear (strutOnly = true) is the strut between the
-  mass and a wheel on a one-sided tyre. Connect stroke -> gear.stroke,
+  mass (the carriage m1) and a wheel (m2) on a one-sided tyre; the carriage and
+  the wheel together are the dropped weight (m1 + m2) g, and the lift device
+  carries liftFactor times that weight, acting on the carriage. Connect stroke -> gear.stroke,
   strokeRate -> gear.strokeRate and gear.force -> gearForce. stroke and
   strokeRate depend on the states only (no direct feedthrough from gearForce),
   so the loop through the gear is not an algebraic loop.
@@ -18,7 +20,7 @@
   fmiVersion="2.0"
   modelName="DropTestRig"
   guid="{@GUID@}"
-  description="Drop-test rig: a rigid mass on the landing gear moving vertically, m dv/dt = gearForce - m g (1 - liftFactor), released at dropHeight with sinkSpeed; with wheelMass > 0 the gear is the strut between the mass and a wheel on a one-sided tyre (the two-mass drop test)"
+  description="Drop-test rig: a rigid mass on the landing gear moving vertically, m dv/dt = gearForce - m g (1 - liftFactor), released at dropHeight with sinkSpeed; with wheelMass > 0 the gear is the strut between the mass and a wheel on a one-sided tyre (the two-mass drop test), and the lift liftFactor (mass + wheelMass) g acts on the mass"
   author="fourbar-landing-gear developers"
   version="@VERSION@"
   generationTool="fourbar-landing-gear packaging (build.rs)"
@@ -79,11 +81,11 @@
   <DefaultExperiment startTime="0" stopTime="0.3" stepSize="1e-4"/>
 
   <ModelVariables>
-    <!-- 1 --><ScalarVariable name="mass" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="The rigid mass on the gear (must be positive: min is the least positive normal number, FMI having no exclusive bound)">
+    <!-- 1 --><ScalarVariable name="mass" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="The rigid mass on the gear; with wheelMass > 0 the carriage m1, dropped together with the wheel: for a unit's share W_g set mass = W_g / g - wheelMass (must be positive: min is the least positive normal number, FMI having no exclusive bound)">
       <Real unit="kg" min="2.2250738585072014e-308" start="40"/></ScalarVariable>
     <!-- 2 --><ScalarVariable name="g" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration (must be positive: min is the least positive normal number, FMI having no exclusive bound)">
       <Real unit="m/s2" min="2.2250738585072014e-308" start="9.81"/></ScalarVariable>
-    <!-- 3 --><ScalarVariable name="liftFactor" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Fraction lambda of the weight that the wing carries, 0 to 1: gravity acts as g (1 - lambda)">
+    <!-- 3 --><ScalarVariable name="liftFactor" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Fraction lambda of the dropped weight (mass + wheelMass) g that the lift device carries, 0 to 1, acting on the mass: without a wheel gravity acts on it as g (1 - lambda); with a wheel the lift is lambda (mass + wheelMass) g">
       <Real unit="1" min="0" max="1" start="0"/></ScalarVariable>
     <!-- 4 --><ScalarVariable name="sinkSpeed" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Downward speed at t = 0: v(0) = -sinkSpeed (must not be negative)">
       <Real unit="m/s" min="0" start="2"/></ScalarVariable>
@@ -97,7 +99,7 @@
       <Real unit="m/s" derivative="7"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="v" valueReference="9" causality="local" variability="continuous" initial="calculated" description="Vertical velocity dz/dt, up positive">
       <Real unit="m/s" nominal="1"/></ScalarVariable>
-    <!-- 10 --><ScalarVariable name="der(v)" valueReference="10" causality="local" variability="continuous" initial="calculated" description="dv/dt = gearForce / mass - g (1 - liftFactor)">
+    <!-- 10 --><ScalarVariable name="der(v)" valueReference="10" causality="local" variability="continuous" initial="calculated" description="dv/dt = (gearForce + liftFactor (mass + wheelMass) g) / mass - g; gearForce / mass - g (1 - liftFactor) without a wheel">
       <Real unit="m/s2" derivative="9"/></ScalarVariable>
     <!-- 11 --><ScalarVariable name="stroke" valueReference="11" causality="output" variability="continuous" initial="calculated" description="Gear stroke -z, compression positive: connect to the gear's stroke">
       <Real unit="m"/></ScalarVariable>
@@ -105,9 +107,9 @@
       <Real unit="m/s"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="loadFactor" valueReference="13" causality="output" variability="continuous" initial="calculated" description="gearForce / (mass g): the gear force in weights">
       <Real unit="1"/></ScalarVariable>
-    <!-- 14 --><ScalarVariable name="energy" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Kinetic plus potential energy of the mass, mass v^2 / 2 + mass g (1 - liftFactor) z; with an undamped gear, it plus the gear's stored energy is constant">
+    <!-- 14 --><ScalarVariable name="energy" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Kinetic plus potential energy of the mass under the lift, mass v^2 / 2 + (mass g - liftFactor (mass + wheelMass) g) z, with a wheel plus the wheel's and the tyre's; with an undamped gear, it plus the gear's stored energy is constant">
       <Real unit="J"/></ScalarVariable>
-    <!-- 15 --><ScalarVariable name="wheelMass" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Mass m2 of the wheel, tyre and axle under the strut; 0 (default): the single-mass rig on a massless wheel. With wheelMass > 0 set the gear's strutOnly = true">
+    <!-- 15 --><ScalarVariable name="wheelMass" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Mass m2 of the wheel, tyre and axle under the strut, dropped with the mass (the dropped weight is (mass + wheelMass) g); 0 (default): the single-mass rig on a massless wheel. With wheelMass > 0 set the gear's strutOnly = true">
       <Real unit="kg" min="0" start="0"/></ScalarVariable>
     <!-- 16 --><ScalarVariable name="tyreStiffness" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Tyre stiffness k_t, one-sided: F_t = max(0, k_t d + c_t dd/dt) for the deflection d > 0 (must be positive with wheelMass > 0; unused without a wheel)">
       <Real unit="N/m" min="0" start="1.5e5"/></ScalarVariable>
@@ -125,7 +127,9 @@
       <Real unit="N"/></ScalarVariable>
     <!-- 23 --><ScalarVariable name="tyreDeflection" valueReference="23" causality="output" variability="continuous" initial="calculated" description="Tyre deflection -zWheel (negative in the air; 0 without a wheel)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="inertiaLoadFactor" valueReference="24" causality="output" variability="continuous" initial="calculated" description="The regulations' limit inertia load factor n = gearForce / (mass g) + liftFactor (FAR/CS 23.725 with the lift simulated mechanically)">
+    <!-- 24 --><ScalarVariable name="inertiaLoadFactor" valueReference="24" causality="output" variability="continuous" initial="calculated" description="The regulations' limit inertia load factor with the lift applied mechanically (FAR/CS 23.725), the mass's deceleration in g plus 1: n = (gearForce + liftFactor (mass + wheelMass) g) / (mass g), which is gearForce / (mass g) + liftFactor without a wheel">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="groundLoadFactor" valueReference="25" causality="output" variability="continuous" initial="calculated" description="The ground reaction in dropped weights, tyreForce / ((mass + wheelMass) g); gearForce / (mass g) without a wheel">
       <Real unit="1"/></ScalarVariable>
   </ModelVariables>
 
@@ -142,6 +146,7 @@
       <Unknown index="22" dependencies="6 18 20" dependenciesKind="constant dependent dependent"/>
       <Unknown index="23" dependencies="18" dependenciesKind="constant"/>
       <Unknown index="24" dependencies="6" dependenciesKind="fixed"/>
+      <Unknown index="25" dependencies="6 18 20" dependenciesKind="fixed dependent dependent"/>
     </Outputs>
     <Derivatives>
       <Unknown index="8" dependencies="9" dependenciesKind="constant"/>
@@ -153,7 +158,7 @@
       <Unknown index="7" dependencies="5"/>
       <Unknown index="8" dependencies="4"/>
       <Unknown index="9" dependencies="4"/>
-      <Unknown index="10" dependencies="1 2 3 6"/>
+      <Unknown index="10" dependencies="1 2 3 6 15"/>
       <Unknown index="11" dependencies="5"/>
       <Unknown index="12" dependencies="4"/>
       <Unknown index="13" dependencies="1 2 6"/>
@@ -164,7 +169,8 @@
       <Unknown index="21" dependencies="2 6 15"/>
       <Unknown index="22" dependencies="6"/>
       <Unknown index="23" dependencies="5"/>
-      <Unknown index="24" dependencies="1 2 3 6"/>
+      <Unknown index="24" dependencies="1 2 3 6 15"/>
+      <Unknown index="25" dependencies="1 2 6"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

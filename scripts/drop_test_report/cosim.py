@@ -115,7 +115,11 @@ class Landing:
     limits: dict = field(default_factory=dict)  # the gear's capacity, strokeAtCapacity, travel
     damping: np.ndarray = None  # the gear's d force / d strokeRate
     tyreForce: np.ndarray = None  # the ground reaction (the gear force without a wheel)
-    inertiaLoadFactor: np.ndarray = None  # gearForce / (m g) + lambda
+    inertiaLoadFactor: np.ndarray = None  # (gearForce + lift) / (m g): gearForce / (m g) + lambda without a wheel
+    tyreDeflection: np.ndarray = None  # the rig's -zWheel (0 without a wheel)
+    z: np.ndarray = None  # the mass's (the carriage's) height, m: 0 at touchdown from dropHeight 0
+    v: np.ndarray = None  # its velocity, m/s, up positive
+    gear_outputs: dict = field(default_factory=dict)  # name -> array: the gear's Real outputs asked for
 
     def events(self):
         """The logEvents messages (instance, status, text)."""
@@ -128,6 +132,17 @@ def _check(status, instance, function):
         raise FmiStatusError(f"{instance}: {function} returned {name}")
 
 
+def parameters(md):
+    """name -> type ("Real", "Integer", "Boolean", "Enumeration", "String") of the
+    modelDescription's parameters (causality parameter), in declaration order."""
+    return {v.name: v.type for v in md.modelVariables if v.causality == "parameter"}
+
+
+def outputs(md):
+    """The names of the modelDescription's Real outputs."""
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
 class _Slave:
     """One initialized Co-Simulation instance with status-checked raw calls."""
 
@@ -136,6 +151,7 @@ class _Slave:
 
         self.name = name
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        types = parameters(md)
         self.slave = FMU2Slave(
             guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name
         )
@@ -147,10 +163,13 @@ class _Slave:
             categories = (ctypes.c_char_p * len(LOG_CATEGORIES))(*[n.encode() for n in LOG_CATEGORIES])
             self.call("fmi2SetDebugLogging", True, len(LOG_CATEGORIES), categories)
             self.call("fmi2SetupExperiment", False, 0.0, 0.0, False, 0.0)
-            booleans = {k: v for k, v in params.items() if k in BOOLEAN_PARAMETERS}
-            reals = {k: v for k, v in params.items() if k not in BOOLEAN_PARAMETERS}
+            booleans = {k: v for k, v in params.items() if types.get(k) == "Boolean"}
+            integers = {k: v for k, v in params.items() if types.get(k) in ("Integer", "Enumeration")}
+            reals = {k: v for k, v in params.items() if k not in booleans and k not in integers}
             if reals:
                 self.set_real(list(reals), list(reals.values()))
+            if integers:
+                self.set_integer(list(integers), list(integers.values()))
             if booleans:
                 self.set_boolean(list(booleans), list(booleans.values()))
             self.call("fmi2EnterInitializationMode")
@@ -167,6 +186,12 @@ class _Slave:
 
         vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
         self.call("fmi2SetBoolean", vr, len(names), (fmi2Boolean * len(names))(*[bool(v) for v in values]))
+
+    def set_integer(self, names, values):
+        from fmpy.fmi2 import fmi2Integer, fmi2ValueReference
+
+        vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
+        self.call("fmi2SetInteger", vr, len(names), (fmi2Integer * len(names))(*[int(v) for v in values]))
 
     def set_real(self, names, values):
         from fmpy.fmi2 import fmi2Real, fmi2ValueReference
@@ -194,9 +219,13 @@ class _Slave:
             self.slave.freeInstance()
 
 
-RIG_PARAMETERS = ("mass", "g", "liftFactor", "sinkSpeed", "dropHeight", "wheelMass", "tyreStiffness", "tyreDamping")
-GEAR_PARAMETERS = ("a", "b", "L0", "k_s", "c_d", "k_stop", "strutOnly")
-BOOLEAN_PARAMETERS = ("strutOnly",)
+# The rig's outputs the loop reads: of the states (after each step) and of the held force.
+RIG_STATE_OUTPUTS = ("stroke", "strokeRate", "energy", "tyreDeflection", "z", "v")
+RIG_FORCE_OUTPUTS = ("tyreForce", "inertiaLoadFactor")
+# The gear's variables the loop and the figures need.
+LIMITS = ("capacity", "strokeAtCapacity", "travel")
+GEAR_VARIABLES = ("stroke", "strokeRate", "force", "damping", *FLAGS, *LIMITS)
+CHECK_EVERY = 500  # steps between two calls of a landing's `until`
 
 
 class Session:
@@ -213,6 +242,9 @@ class Session:
         self.gear_md = fmpy.read_model_description(str(gear_fmu))
         self.rig_dir = fmpy.extract(str(rig_fmu), unzipdir=str(Path(self.dir) / "rig"))
         self.gear_dir = fmpy.extract(str(gear_fmu), unzipdir=str(Path(self.dir) / "gear"))
+        self.rig_fmu, self.gear_fmu = Path(rig_fmu), Path(gear_fmu)
+        self.rig_parameters = parameters(self.rig_md)
+        self.gear_parameters = parameters(self.gear_md)
         self.log = FmuLog()
         self.steps = 0
 
@@ -226,23 +258,28 @@ class Session:
         shutil.rmtree(self.dir, ignore_errors=True)
 
     def _split(self, params):
-        unknown = set(params) - set(RIG_PARAMETERS) - set(GEAR_PARAMETERS)
+        unknown = set(params) - set(self.rig_parameters) - set(self.gear_parameters)
         if unknown:
             raise ValueError(f"no such parameter of the rig or the gear: {sorted(unknown)}")
-        rig = {k: v for k, v in params.items() if k in RIG_PARAMETERS}
-        gear = {k: v for k, v in params.items() if k in GEAR_PARAMETERS}
+        rig = {k: v for k, v in params.items() if k in self.rig_parameters}
+        gear = {k: v for k, v in params.items() if k in self.gear_parameters}
         return rig, gear
 
-    def land(self, step_size=1e-5, stop_time=0.3, **params):
+    def land(self, step_size=1e-5, stop_time=0.3, until=None, gear_outputs=(), rig=None, gear=None, **params):
         """A landing from t = 0 to stop_time at the communication step
         step_size (s). params: the rig's (mass, g, liftFactor, sinkSpeed,
         dropHeight, wheelMass, tyreStiffness, tyreDamping) and the gear's (a, b,
-        L0, k_s, c_d, k_stop, strutOnly); the FMUs' defaults otherwise (40 kg at
+        L0, k_s, c_d, k_stop, forceLaw, strutOnly), split by name; or rig= and
+        gear= as dicts of each FMU's own. The FMUs' defaults otherwise (40 kg at
         2 m/s on the nominal gear, c_d = 0, no wheel). A wheel (wheelMass > 0)
-        needs strutOnly = True: as the two-mass SSP pairs them."""
-        from fmpy.fmi2 import fmi2Boolean, fmi2Real
+        needs strutOnly = True: as the two-mass SSP pairs them.
 
+        until(landing): called every CHECK_EVERY steps with the landing so far;
+        True ends it there (stop_time is then the longest run). gear_outputs:
+        more of the gear's Real outputs to record (Landing.gear_outputs)."""
         rig_params, gear_params = self._split(params)
+        rig_params.update(rig or {})
+        gear_params.update(gear or {})
         steps = int(round(stop_time / step_size))
         if steps < 1 or abs(steps * step_size - stop_time) > 1e-9 * stop_time:
             raise ValueError(f"stop_time {stop_time} s is not a whole number of steps of {step_size} s")
@@ -254,47 +291,34 @@ class Session:
             rig.free()
             raise
         try:
-            limits = dict(
-                zip(
-                    ("capacity", "strokeAtCapacity", "travel"),
-                    gear.get_real(["capacity", "strokeAtCapacity", "travel"]),
-                )
-            )
-            t, x, xd, f, e, b, extra = self._loop(rig, gear, step_size, steps, fmi2Real, fmi2Boolean)
+            missing = [n for n in ("gearForce", *RIG_STATE_OUTPUTS, *RIG_FORCE_OUTPUTS) if n not in rig.vr]
+            missing += [n for n in (*GEAR_VARIABLES, *gear_outputs) if n not in gear.vr]
+            if missing:
+                raise ValueError(f"the FMUs have no variable {', '.join(missing)}: not a rig and gear of this drop test")
+            limits = dict(zip(LIMITS, gear.get_real(list(LIMITS))))
+            run = self._loop(rig, gear, step_size, steps, list(gear_outputs), until, params, limits)
         finally:
             gear.free()
             rig.free()
-        self.steps += steps
-        return Landing(
-            params=dict(params),
-            step_size=step_size,
-            t=t,
-            stroke=x,
-            strokeRate=xd,
-            force=f,
-            energy=e,
-            flags={name: b[:, i] for i, name in enumerate(FLAGS)},
-            messages=self.log.records[first:],
-            limits=limits,
-            damping=extra[:, 0],
-            tyreForce=extra[:, 1],
-            inertiaLoadFactor=extra[:, 2],
-        )
+        self.steps += len(run.t) - 1
+        run.messages = self.log.records[first:]
+        return run
 
     @staticmethod
-    def _loop(rig, gear, h, steps, fmi2Real, fmi2Boolean):
+    def _loop(rig, gear, h, steps, gear_names, until, params, limits):
+        from fmpy.fmi2 import fmi2Boolean, fmi2Real
+
+        n_state, n_force, n_gear = len(RIG_STATE_OUTPUTS), len(RIG_FORCE_OUTPUTS), 2 + len(gear_names)
         rig_in, force_held = rig.buffers(["gearForce"], fmi2Real)
-        rig_out, rig_values = rig.buffers(
-            ["stroke", "strokeRate", "energy", "tyreForce", "inertiaLoadFactor"], fmi2Real
-        )
-        gear_in, _ = gear.buffers(["stroke", "strokeRate"], fmi2Real)
-        gear_out, _ = gear.buffers(["force"], fmi2Real)
-        gear_damping, damping = gear.buffers(["damping"], fmi2Real)
+        rig_state, state_values = rig.buffers(list(RIG_STATE_OUTPUTS), fmi2Real)
+        rig_force, force_values = rig.buffers(list(RIG_FORCE_OUTPUTS), fmi2Real)
+        gear_in, stroke_in = gear.buffers(["stroke", "strokeRate"], fmi2Real)
+        gear_out, gear_values = gear.buffers(["force", "damping", *gear_names], fmi2Real)
         gear_flags, flag_values = gear.buffers(list(FLAGS), fmi2Boolean)
-        t = np.arange(steps + 1) * h
-        out = np.empty((steps + 1, 4))
-        extra = np.empty((steps + 1, 3))
-        flags = np.empty((steps + 1, 3), dtype=bool)
+        states = np.empty((steps + 1, n_state))
+        forced = np.empty((steps + 1, n_force))
+        geared = np.empty((steps + 1, n_gear))
+        flags = np.empty((steps + 1, len(FLAGS)), dtype=bool)
 
         rc, gc = rig.slave.component, gear.slave.component
         rig_set, rig_get, rig_step = (rig._f[n] for n in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep"))
@@ -306,50 +330,77 @@ class Session:
             if status != FMI2_OK:
                 _check(status, instance, f"{function} at t = {n * h:.6g} s")
 
-        # t = 0: the rig's initial outputs into the gear, the gear's force read back
-        check(rig_get(rc, rig_out, 5, rig_values), 0, "rig", "fmi2GetReal")
-        check(gear_set(gc, gear_in, 2, rig_values), 0, "gear", "fmi2SetReal")
-        check(gear_get(gc, gear_out, 1, force_held), 0, "gear", "fmi2GetReal")
-        check(gear_get(gc, gear_damping, 1, damping), 0, "gear", "fmi2GetReal")
-        check(gear_get_bool(gc, gear_flags, 3, flag_values), 0, "gear", "fmi2GetBoolean")
-        # the rig's tyreForce and inertiaLoadFactor belong to the force it holds: read in
-        # the loop once gearForce is set
-        out[0] = (rig_values[0], rig_values[1], force_held[0], rig_values[2])
-        extra[0, 0] = damping[0]
-        flags[0] = tuple(flag_values)
-        for n in range(steps):
-            tn = n * h
-            check(rig_set(rc, rig_in, 1, force_held), n, "rig", "fmi2SetReal")
-            # this point's force on the rig: its ground reaction and load factor
-            check(rig_get(rc, rig_out, 5, rig_values), n, "rig", "fmi2GetReal")
-            extra[n, 1:] = (rig_values[3], rig_values[4])
-            check(rig_step(rc, tn, h, 1), n, "rig", "fmi2DoStep")
-            check(rig_get(rc, rig_out, 3, rig_values), n, "rig", "fmi2GetReal")
-            check(gear_set(gc, gear_in, 2, rig_values), n, "gear", "fmi2SetReal")
-            check(gear_step(gc, tn, h, 1), n, "gear", "fmi2DoStep")
-            check(gear_get(gc, gear_out, 1, force_held), n, "gear", "fmi2GetReal")
-            check(gear_get(gc, gear_damping, 1, damping), n, "gear", "fmi2GetReal")
-            check(gear_get_bool(gc, gear_flags, 3, flag_values), n, "gear", "fmi2GetBoolean")
-            out[n + 1] = (rig_values[0], rig_values[1], force_held[0], rig_values[2])
-            extra[n + 1, 0] = damping[0]
-            flags[n + 1] = tuple(flag_values)
-        # the last point's force on the rig
-        check(rig_set(rc, rig_in, 1, force_held), steps, "rig", "fmi2SetReal")
-        check(rig_get(rc, rig_out, 5, rig_values), steps, "rig", "fmi2GetReal")
-        extra[steps, 1:] = (rig_values[3], rig_values[4])
-        return t, out[:, 0], out[:, 1], out[:, 2], out[:, 3], flags, extra
+        def landing(points):
+            """The run up to `points` communication points."""
+            k = points
+            return Landing(
+                params=dict(params),
+                step_size=h,
+                t=np.arange(k) * h,
+                stroke=states[:k, 0],
+                strokeRate=states[:k, 1],
+                force=geared[:k, 0],
+                energy=states[:k, 2],
+                flags={name: flags[:k, i] for i, name in enumerate(FLAGS)},
+                limits=limits,
+                damping=geared[:k, 1],
+                tyreForce=forced[:k, 0],
+                inertiaLoadFactor=forced[:k, 1],
+                tyreDeflection=states[:k, 3],
+                z=states[:k, 4],
+                v=states[:k, 5],
+                gear_outputs={name: geared[:k, 2 + i] for i, name in enumerate(gear_names)},
+            )
 
-    def static_force(self, strokes, **gear_params):
+        def gear_point(n):
+            """The rig's state at point n into the gear, the gear's outputs read back."""
+            stroke_in[0], stroke_in[1] = state_values[0], state_values[1]
+            check(gear_set(gc, gear_in, 2, stroke_in), n, "gear", "fmi2SetReal")
+            if n > 0:
+                check(gear_step(gc, (n - 1) * h, h, 1), n, "gear", "fmi2DoStep")
+            check(gear_get(gc, gear_out, n_gear, gear_values), n, "gear", "fmi2GetReal")
+            check(gear_get_bool(gc, gear_flags, len(FLAGS), flag_values), n, "gear", "fmi2GetBoolean")
+            states[n] = tuple(state_values)
+            geared[n] = tuple(gear_values)
+            flags[n] = tuple(flag_values)
+            force_held[0] = gear_values[0]
+
+        def force_point(n):
+            """The gear's force at point n onto the rig: the rig's outputs of that force."""
+            check(rig_set(rc, rig_in, 1, force_held), n, "rig", "fmi2SetReal")
+            check(rig_get(rc, rig_force, n_force, force_values), n, "rig", "fmi2GetReal")
+            forced[n] = tuple(force_values)
+
+        # t = 0: the rig's initial outputs into the gear, the gear's force read back
+        check(rig_get(rc, rig_state, n_state, state_values), 0, "rig", "fmi2GetReal")
+        gear_point(0)
+        last = steps
+        for n in range(steps):
+            force_point(n)
+            check(rig_step(rc, n * h, h, 1), n, "rig", "fmi2DoStep")
+            check(rig_get(rc, rig_state, n_state, state_values), n, "rig", "fmi2GetReal")
+            gear_point(n + 1)
+            if until is not None and (n + 1) % CHECK_EVERY == 0 and n + 1 < steps:
+                force_point(n + 1)
+                if until(landing(n + 2)):
+                    last = n + 1
+                    break
+        force_point(last)
+        return landing(last + 1)
+
+    def static_force(self, strokes, gear=None, **gear_params):
         """The gear's force at strokeRate 0 for each stroke (the static curve),
-        one fmi2DoStep per stroke through the stroke-driven FMU."""
+        one fmi2DoStep per stroke through the stroke-driven FMU; gear= a dict of
+        the gear's own parameters, or them by name."""
         _, gear_params = self._split(gear_params)
-        gear = _Slave(self.gear_dir, self.gear_md, "static", self.log, gear_params)
+        gear_params.update(gear or {})
+        slave = _Slave(self.gear_dir, self.gear_md, "static", self.log, gear_params)
         try:
             forces = []
             for i, x in enumerate(strokes):
-                gear.set_real(["stroke", "strokeRate"], [x, 0.0])
-                gear.call("fmi2DoStep", i * 1e-3, 1e-3, True)
-                forces.append(gear.get_real(["force"])[0])
+                slave.set_real(["stroke", "strokeRate"], [x, 0.0])
+                slave.call("fmi2DoStep", i * 1e-3, 1e-3, True)
+                forces.append(slave.get_real(["force"])[0])
         finally:
-            gear.free()
+            slave.free()
         return np.array(forces)

@@ -7,8 +7,10 @@ on FourBarLandingGearStroke as a strut (strutOnly = true).
   against an accurate solution of physics.md's equations (scipy's Radau at
   rtol 1e-10, the strut force written here from the closed forms of
   balance.py, not taken from the FMUs);
-- damped, it settles where the load-driven FMU deflects under m1 (1 - lambda),
-  with the tyre carrying (m1 (1 - lambda) + m2) g;
+- the lift device carries lambda (m1 + m2) g on the carriage m1: in the air the
+  centre of mass of carriage and wheel falls at g (1 - lambda) (closed form);
+- damped, it settles where the load-driven FMU deflects under
+  m1 - lambda (m1 + m2), with the tyre carrying (m1 + m2)(1 - lambda) g;
 - undamped, the contract's energy holds to first order in the step.
 """
 
@@ -92,7 +94,8 @@ def oracle(t_end, c_d=0.0, c_t=0.0, lift=0.0, drop_height=0.0):
         f_s = strut_force(y2 - y1, v2 - v1, c_d)
         d = -y2
         f_t = max(0.0, K_T * d - c_t * v2) if d > 0.0 else 0.0
-        return [v1, f_s / M1 - G * (1.0 - lift), v2, (f_t - f_s) / M2 - G]
+        # the lift device carries lift (m1 + m2) g, on the carriage
+        return [v1, (f_s + lift * (M1 + M2) * G) / M1 - G, v2, (f_t - f_s) / M2 - G]
 
     t = np.linspace(0.0, t_end, int(round(t_end / 1e-5)) + 1)
     sol = solve_ivp(
@@ -165,8 +168,25 @@ def test_a_damped_tyre_and_lift_against_the_oracle(session):
     landing = session.land(1e-5, 0.1, c_d=1500.0, tyreDamping=50.0, liftFactor=0.667, **WHEEL)
     assert landing.stroke.max() == pytest.approx(x.max(), rel=3e-3)
     assert landing.force.max() == pytest.approx(f_s.max(), rel=3e-3)
+    # n = (F_s + L (m1 + m2) g) / (m1 g): the lift applied mechanically
     n = landing.inertiaLoadFactor.max()
-    assert n == pytest.approx(f_s.max() / (M1 * G) + 0.667, rel=3e-3)
+    assert n == pytest.approx((f_s.max() + 0.667 * (M1 + M2) * G) / (M1 * G), rel=3e-3)
+
+
+def test_in_the_air_the_lift_carries_both_masses(session):
+    """Released from 0.3 m with the lift on: the wheel hangs on the top-out stop, and
+    the centre of mass of both falls at g (1 - lambda), the closed form."""
+    lift, d, t_end = 0.667, 0.3, 0.04
+    landing = session.land(1e-5, t_end, liftFactor=lift, dropHeight=d, sinkSpeed=V0, **WHEEL)
+    zw = -landing.tyreDeflection
+    assert zw.min() > 0.0, "still in the air"
+    assert landing.stroke.min() < 0.0, "the wheel hangs on the top-out stop"
+    centre = (M1 * landing.z + M2 * zw) / (M1 + M2)
+    want = d - V0 * landing.t - 0.5 * G * (1 - lift) * landing.t**2
+    assert np.abs(centre - want).max() < 1e-9
+    # a lift of 0.667 m1 g, the carriage's weight only (0.2.0 before this change): 0.13 mm off by 0.04 s
+    old = d - V0 * t_end - 0.5 * G * (1 - lift * M1 / (M1 + M2)) * t_end**2
+    assert abs(centre[-1] - old) > 1e-4
 
 
 def energy(landing, c_d=0.0):
@@ -204,11 +224,13 @@ def load_driven_deflection(mass):
 def test_damped_it_settles_where_the_load_driven_fmu_deflects(session):
     lift = 0.3
     landing = session.land(2e-5, 1.5, c_d=3000.0, tyreDamping=50.0, liftFactor=lift, **WHEEL)
-    deflection, load = load_driven_deflection(M1 * (1 - lift))
-    assert load == pytest.approx(M1 * (1 - lift) * G, rel=1e-12)
+    # the strut carries the carriage's weight less the lift on both masses
+    strut_mass = M1 - lift * (M1 + M2)
+    deflection, load = load_driven_deflection(strut_mass)
+    assert load == pytest.approx(strut_mass * G, rel=1e-12)
     assert landing.stroke[-1] == pytest.approx(deflection, rel=1e-5)
-    assert landing.force[-1] == pytest.approx(M1 * (1 - lift) * G, rel=1e-5)
-    assert landing.tyreForce[-1] == pytest.approx((M1 * (1 - lift) + M2) * G, rel=1e-5)
+    assert landing.force[-1] == pytest.approx(strut_mass * G, rel=1e-5)
+    assert landing.tyreForce[-1] == pytest.approx((M1 + M2) * (1 - lift) * G, rel=1e-5)
 
 
 def test_damper_dissipation_is_the_energy_the_landing_loses(session):

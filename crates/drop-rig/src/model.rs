@@ -43,7 +43,7 @@ impl DropTestRig {
     }
 
     /// Every Real value the host can read, with its name.
-    fn readable(&self) -> [(&'static str, f64); 11] {
+    fn readable(&self) -> [(&'static str, f64); 12] {
         let o = self
             .rig
             .outputs(&self.state, &self.wheel_state, self.gear_force);
@@ -59,6 +59,7 @@ impl DropTestRig {
             ("tyreForce", o.tyre_force),
             ("tyreDeflection", o.tyre_deflection),
             ("inertiaLoadFactor", o.inertia_load_factor),
+            ("groundLoadFactor", o.ground_load_factor),
             ("der(z)", d.dz_dt),
             ("der(v)", d.dv_dt),
             ("der(zWheel)", dw.dz_dt),
@@ -205,6 +206,15 @@ impl DropTestRig {
             }
             (Var::TyreForce, Var::ZWheel) => tyre_z,
             (Var::TyreForce, Var::VWheel) => tyre_v,
+            (Var::GroundLoadFactor, Var::GearForce) => {
+                if wheel {
+                    0.0
+                } else {
+                    1.0 / (m * self.params().g)
+                }
+            }
+            (Var::GroundLoadFactor, Var::ZWheel) => tyre_z / self.rig.dropped_weight(),
+            (Var::GroundLoadFactor, Var::VWheel) => tyre_v / self.rig.dropped_weight(),
             (Var::TyreDeflection, Var::ZWheel) => on(-1.0),
             (Var::DerZ, Var::V) => 1.0,
             (Var::DerV, Var::GearForce) => 1.0 / m,
@@ -280,6 +290,7 @@ impl Model for DropTestRig {
             Var::TyreForce => o.tyre_force,
             Var::TyreDeflection => o.tyre_deflection,
             Var::InertiaLoadFactor => o.inertia_load_factor,
+            Var::GroundLoadFactor => o.ground_load_factor,
         })
     }
 
@@ -402,7 +413,7 @@ impl Model for DropTestRig {
             Var::Stroke => dw.dz_dt - d.dz_dt,
             Var::StrokeRate => dw.dv_dt - d.dv_dt,
             Var::LoadFactor | Var::InertiaLoadFactor => gear_force_rate / (p.mass * p.g),
-            // d/dt (m v^2/2 + m g (1 - lambda) z) = v (m dv/dt + m g (1 - lambda)): the gear's
+            // d/dt (m v^2/2 + (m g - L) z) = v (m dv/dt + m g - L), L the lift: the gear's
             // power; with a wheel, the strut's power on both masses less the tyre's damping.
             Var::Energy if self.rig.has_wheel() => {
                 let deflection = -self.wheel_state.z;
@@ -417,6 +428,10 @@ impl Model for DropTestRig {
             }
             Var::Energy => self.gear_force * self.state.v,
             Var::TyreForce if self.rig.has_wheel() => tyre_rate(),
+            Var::GroundLoadFactor if self.rig.has_wheel() => {
+                tyre_rate() / self.rig.dropped_weight()
+            }
+            Var::GroundLoadFactor => gear_force_rate / (p.mass * p.g),
             Var::TyreForce => gear_force_rate,
             Var::TyreDeflection => -dw.dz_dt,
             _ => return Err(format!("{name} is not an output")),

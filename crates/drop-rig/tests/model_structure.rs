@@ -141,7 +141,7 @@ fn outputs_and_derivatives_depend_on_exactly_the_declared_knowns() {
             }
         }
     }
-    assert_eq!(checked, 11 * 5, "seven outputs and four derivatives");
+    assert_eq!(checked, 12 * 5, "eight outputs and four derivatives");
     // The coupling signals: no direct feedthrough from the gear's force.
     let outputs = &lists["Outputs"];
     for u in outputs
@@ -197,8 +197,8 @@ fn initial_unknowns_depend_on_exactly_the_declared_parameters_and_input() {
     let unknowns: Vec<Var> = initial.iter().map(|u| u.var).collect();
     assert_eq!(
         unknowns.len(),
-        15,
-        "the four states, their derivatives and the seven outputs"
+        16,
+        "the four states, their derivatives and the eight outputs"
     );
     for known in [
         Var::Mass,

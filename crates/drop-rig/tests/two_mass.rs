@@ -26,6 +26,10 @@ fn without_a_wheel_the_steps_are_the_single_mass_rigs_bit_for_bit() {
         );
         assert_eq!(f.get(Var::TyreForce), force, "the ground carries the gear");
         assert_eq!(f.get(Var::TyreDeflection), 0.0);
+        let load_factor = force / (40.0 * 9.81);
+        assert_eq!(f.get(Var::LoadFactor), load_factor);
+        assert_eq!(f.get(Var::InertiaLoadFactor), load_factor + 0.0);
+        assert_eq!(f.get(Var::GroundLoadFactor), load_factor);
     }
     assert_eq!((f.get(Var::ZWheel), f.get(Var::VWheel)), (0.0, 0.0));
 }
@@ -96,8 +100,12 @@ fn the_two_mass_rig_steps_as_the_model_core() {
         loaded = loaded.max(o.tyre_force);
     }
     assert!(loaded > 400.0, "the wheel landed on its tyre: {loaded}");
+    // The lift device carries 0.667 of the dropped 41 kg, on the 40 kg carriage.
+    let (force, g) = (f.get(Var::GearForce), 9.81);
     let n = f.get(Var::InertiaLoadFactor);
-    assert!((n - (f.get(Var::LoadFactor) + 0.667)).abs() < 1e-15);
+    assert!((n - (force + 0.667 * 41.0 * g) / (40.0 * g)).abs() < 1e-14);
+    let ground = f.get(Var::GroundLoadFactor);
+    assert!((ground - f.get(Var::TyreForce) / (41.0 * g)).abs() < 1e-14);
 }
 
 #[test]
@@ -114,10 +122,12 @@ fn model_exchange_has_the_wheels_equation_of_motion() {
     assert_eq!(f.set(Var::GearForce, force), fmi2OK);
     let tyre = 1.5e5 * 0.003 + 40.0 * 0.7;
     let dx = all_derivatives(&f);
-    // The lift acts on the mass only; the wheel carries its own weight.
+    // The lift device carries half of the dropped 42 kg, on the 40 kg mass; the wheel carries
+    // its own weight.
+    let lift = 0.5 * 42.0 * 9.81;
     let want = [
         v,
-        force / 40.0 - 9.81 * 0.5,
+        (force + lift) / 40.0 - 9.81,
         vw,
         (tyre - force) / 2.0 - 9.81,
     ];
@@ -126,7 +136,8 @@ fn model_exchange_has_the_wheels_equation_of_motion() {
     }
     assert!((f.get(Var::TyreForce) - tyre).abs() < 1e-9);
     assert_eq!(f.get(Var::Stroke), zw - z);
-    assert!((f.get(Var::InertiaLoadFactor) - (force / (40.0 * 9.81) + 0.5)).abs() < 1e-15);
+    assert!((f.get(Var::InertiaLoadFactor) - (force + lift) / (40.0 * 9.81)).abs() < 1e-14);
+    assert!((f.get(Var::GroundLoadFactor) - tyre / (42.0 * 9.81)).abs() < 1e-12);
     // In the air the tyre carries nothing, and never pulls.
     assert_eq!(set_all_states(&f, [z, v, 0.01, vw]), fmi2OK);
     assert_eq!(f.get(Var::TyreForce), 0.0);
@@ -156,6 +167,7 @@ fn two_mass_directional_derivatives_match_central_differences() {
         Var::TyreForce,
         Var::TyreDeflection,
         Var::InertiaLoadFactor,
+        Var::GroundLoadFactor,
         Var::DerZ,
         Var::DerV,
         Var::DerZWheel,
@@ -209,6 +221,7 @@ fn two_mass_output_derivatives_are_the_rates_of_the_trajectory() {
         Var::Energy,
         Var::TyreForce,
         Var::TyreDeflection,
+        Var::GroundLoadFactor,
     ];
     let rate = |var: Var| {
         let (vr, order) = (common::vr(var), 1);

@@ -8,18 +8,21 @@
 //! m1 and the wheel, and a one-sided tyre between the wheel and the ground. The wheel's states
 //! zw (height, 0 with the tyre just touching) and vw, `m2 dvw/dt = F_t - F_gear - m2 g`,
 //! `F_t = max(0, k_t d + c_t dd/dt)` for the deflection d = -zw > 0; the gear sees
-//! stroke = zw - z and strokeRate = vw - v. The lift acts on m1 only.
+//! stroke = zw - z and strokeRate = vw - v. The carriage m1 (`mass`) and the wheel m2 together
+//! are the dropped weight `(m1 + m2) g`, and the lift device carries `lambda (m1 + m2) g`, acting
+//! on the carriage: `m1 dv/dt = F_gear - m1 g + lambda (m1 + m2) g`.
 
 use crate::params::{num, positive_finite, ParamError};
 
 /// Parameters of the rig, SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RigParams {
-    /// The mass on the gear, kg.
+    /// The mass on the gear, kg: with a wheel, the carriage m1 (the wheel's m2 is dropped with it).
     pub mass: f64,
     /// Gravity, m/s^2.
     pub g: f64,
-    /// Fraction of the weight the wing carries (lambda), -.
+    /// Fraction lambda of the dropped weight `(mass + wheel mass) g` that the lift device carries,
+    /// acting on the mass, -.
     pub lift_factor: f64,
     /// Downward speed at the start, m/s.
     pub sink_speed: f64,
@@ -196,16 +199,21 @@ pub struct RigOutputs {
     pub stroke_rate: f64,
     /// gearForce / (m g), -.
     pub load_factor: f64,
-    /// `m v^2 / 2 + m g (1 - lambda) z`, plus with a wheel `m2 vw^2 / 2 + m2 g zw` and the
-    /// tyre's `k_t d^2 / 2`, J: with an undamped gear and tyre, this plus the gear's work is
-    /// constant.
+    /// `m v^2 / 2 + (m g - L) z` with L the lift force, plus with a wheel `m2 vw^2 / 2 + m2 g zw`
+    /// and the tyre's `k_t d^2 / 2`, J: with an undamped gear and tyre, this plus the gear's work
+    /// is constant. Without a wheel `m g - L = m g (1 - lambda)`.
     pub energy: f64,
     /// The ground reaction on the tyre, N: F_t, or the gear force without a wheel.
     pub tyre_force: f64,
     /// The tyre deflection d = -zw, m (0 without a wheel; negative in the air).
     pub tyre_deflection: f64,
-    /// The regulations' limit inertia load factor `gearForce / (m g) + lambda`, -.
+    /// The regulations' limit inertia load factor with the lift applied mechanically,
+    /// `(gearForce + L) / (m g)` with the lift force `L = lambda (m + m2) g`: the mass's
+    /// deceleration in g plus 1; `gearForce / (m g) + lambda` without a wheel, -.
     pub inertia_load_factor: f64,
+    /// The ground reaction in dropped weights, `tyreForce / ((m + m2) g)`; without a wheel
+    /// `gearForce / (m g)`, -.
+    pub ground_load_factor: f64,
 }
 
 /// A validated rig.
@@ -213,8 +221,11 @@ pub struct RigOutputs {
 pub struct DropRig {
     params: RigParams,
     wheel: Wheel,
-    /// g (1 - lambda), m/s^2: what is left of gravity once the wing has lifted.
+    /// g - L / m, m/s^2: what is left of gravity on the mass once the lift L acts on it;
+    /// `g (1 - lambda)` without a wheel.
     net_gravity: f64,
+    /// The lift force `lambda (m + m2) g`, N (with a wheel; 0 and unused without one).
+    lift_force: f64,
     inv_mass: f64,
 }
 
@@ -228,11 +239,25 @@ impl DropRig {
     pub fn with_wheel(params: RigParams, wheel: Wheel) -> Result<DropRig, ParamError> {
         params.validate()?;
         wheel.validate()?;
+        let RigParams {
+            mass,
+            g,
+            lift_factor,
+            ..
+        } = params;
+        // Without a wheel the single-mass rig's own expression, bit for bit.
+        let (net_gravity, lift_force) = if wheel.mass > 0.0 {
+            let lift_force = lift_factor * (mass + wheel.mass) * g;
+            (g - lift_force / mass, lift_force)
+        } else {
+            (g * (1.0 - lift_factor), 0.0)
+        };
         Ok(DropRig {
             params,
             wheel,
-            net_gravity: params.g * (1.0 - params.lift_factor),
-            inv_mass: 1.0 / params.mass,
+            net_gravity,
+            lift_force,
+            inv_mass: 1.0 / mass,
         })
     }
 
@@ -337,9 +362,15 @@ impl DropRig {
         s
     }
 
-    /// `g (1 - lambda)`, m/s^2.
+    /// What is left of gravity on the mass under the lift, m/s^2: `g (1 - lambda)` without a
+    /// wheel, `g - lambda (m + m2) g / m` with one.
     pub fn net_gravity(&self) -> f64 {
         self.net_gravity
+    }
+
+    /// The dropped weight `(m + m2) g`, N: the mass and the wheel.
+    pub fn dropped_weight(&self) -> f64 {
+        (self.params.mass + self.wheel.mass) * self.params.g
     }
 
     /// z = dropHeight, v = -sinkSpeed.
@@ -351,10 +382,13 @@ impl DropRig {
     }
 
     /// Sink speed at touchdown, `sqrt(v0^2 + 2 g (1 - lambda) d)`, m/s (after a free fall from
-    /// the drop height; NaN if the mass never reaches the ground).
+    /// the drop height; NaN if the mass never reaches the ground). With a wheel, the speed of
+    /// the mass and the wheel falling together (the wheel hanging on the strut's top-out stop),
+    /// whose net acceleration is also `g (1 - lambda)`.
     pub fn touchdown_speed(&self) -> f64 {
         let v0 = self.params.sink_speed;
-        (v0 * v0 + 2.0 * self.net_gravity * self.params.drop_height).sqrt()
+        let descent = self.params.g * (1.0 - self.params.lift_factor);
+        (v0 * v0 + 2.0 * descent * self.params.drop_height).sqrt()
     }
 
     /// Right-hand side under the gear force `force` (N, up positive).
@@ -389,7 +423,6 @@ impl DropRig {
         let m = self.params.mass;
         let load_factor = force / (m * self.params.g);
         let energy = 0.5 * m * state.v * state.v + m * self.net_gravity * state.z;
-        let inertia_load_factor = load_factor + self.params.lift_factor;
         if !self.has_wheel() {
             return RigOutputs {
                 stroke: -state.z,
@@ -398,9 +431,11 @@ impl DropRig {
                 energy,
                 tyre_force: force,
                 tyre_deflection: 0.0,
-                inertia_load_factor,
+                inertia_load_factor: load_factor + self.params.lift_factor,
+                ground_load_factor: load_factor,
             };
         }
+        let tyre_force = self.tyre_force(wheel);
         let m2 = self.wheel.mass;
         let deflection = -wheel.z;
         let tyre_energy = if deflection > 0.0 {
@@ -416,9 +451,10 @@ impl DropRig {
                 + 0.5 * m2 * wheel.v * wheel.v
                 + m2 * self.params.g * wheel.z
                 + tyre_energy,
-            tyre_force: self.tyre_force(wheel),
+            tyre_force,
             tyre_deflection: deflection,
-            inertia_load_factor,
+            inertia_load_factor: (force + self.lift_force) / (m * self.params.g),
+            ground_load_factor: tyre_force / self.dropped_weight(),
         }
     }
 }

@@ -180,13 +180,100 @@ fn without_a_wheel_the_rig_is_the_single_mass_rig() {
 
 #[test]
 fn the_inertia_load_factor_adds_the_lift() {
-    for (wheel, lambda) in [(Wheel::NONE, 0.667), (Wheel::EXAMPLE, 1.0)] {
-        let r = two_mass(wheel, lambda);
-        let o = r.outputs(&RigState { z: 0.0, v: 0.0 }, &WheelState::default(), 1962.0);
-        // 1962 N on 40 kg at 9.81 m/s2 is 5 g.
-        assert!((o.load_factor - 5.0).abs() < 1e-12);
-        assert!((o.inertia_load_factor - (5.0 + lambda)).abs() < 1e-12);
+    // Without a wheel n = F/(m g) + lambda, bit for bit the single-mass expression.
+    let r = two_mass(Wheel::NONE, 0.667);
+    let o = r.outputs(&RigState { z: 0.0, v: 0.0 }, &WheelState::default(), 1962.0);
+    // 1962 N on 40 kg at 9.81 m/s2 is 5 g.
+    assert!((o.load_factor - 5.0).abs() < 1e-12);
+    assert_eq!(o.inertia_load_factor, 1962.0 / (40.0 * 9.81) + 0.667);
+    assert_eq!(o.ground_load_factor, o.load_factor);
+    // With a wheel the lift device carries lambda (m1 + m2) g on the carriage m1:
+    // n = (F_s + lambda (m1 + m2) g) / (m1 g), and the ground reaction is F_t / ((m1 + m2) g).
+    for lambda in [0.667, 1.0] {
+        let r = two_mass(Wheel::EXAMPLE, lambda);
+        let wheel = WheelState { z: -0.01, v: 0.0 };
+        let o = r.outputs(&RigState { z: 0.0, v: 0.0 }, &wheel, 1962.0);
+        let want = (1962.0 + lambda * 41.0 * 9.81) / (40.0 * 9.81);
+        assert!((o.inertia_load_factor - want).abs() < 1e-14, "{lambda}");
+        // 1.5e5 N/m over 10 mm under 41 kg
+        assert!((o.ground_load_factor - 1500.0 / (41.0 * 9.81)).abs() < 1e-14);
     }
+}
+
+#[test]
+fn the_lift_carries_the_dropped_weight_of_both_masses() {
+    // In the air the wheel hangs on the top-out stop: the strut's force is internal, so the
+    // centre of mass of carriage and wheel falls at g (1 - lambda), the closed form
+    // d - v0 t - g (1 - lambda) t^2 / 2, whatever the stop's ringing.
+    let s = strut(0.0);
+    let (lambda, d, v0, m1, m2, g) = (0.667, 0.5, 2.0, 40.0, 1.0, 9.81);
+    let r = DropRig::with_wheel(
+        RigParams {
+            lift_factor: lambda,
+            drop_height: d,
+            sink_speed: v0,
+            ..RigParams::NOMINAL
+        },
+        Wheel::EXAMPLE,
+    )
+    .unwrap();
+    let (mut st, mut w) = (r.initial_state(), r.initial_wheel_state());
+    let h = 1e-6;
+    let steps = 50_000; // 0.05 s: still in the air
+    let mut ext = 0.0_f64;
+    for _ in 0..steps {
+        let o = r.outputs(&st, &w, 0.0);
+        let force = s.evaluate(o.stroke, o.stroke_rate).force;
+        ext = ext.min(o.stroke);
+        (st, w) = (r.step(&st, h, force, 0.0), r.wheel_step(&w, h, force, 0.0));
+    }
+    assert!(w.z > 0.0, "still in the air");
+    assert!(ext < 0.0, "the wheel hangs on the top-out stop: {ext}");
+    let t = h * f64::from(steps);
+    let centre = (m1 * st.z + m2 * w.z) / (m1 + m2);
+    let want = d - v0 * t - 0.5 * g * (1.0 - lambda) * t * t;
+    assert!((centre - want).abs() < 1e-9, "{centre} {want}");
+    // The carriage alone would rise under a lift of the whole weight: lambda = 1 and the
+    // centre of mass keeps its speed.
+    let r1 = two_mass(Wheel::EXAMPLE, 1.0);
+    let d1 = r1.derivatives(&r1.initial_state(), 0.0);
+    assert!((d1.dv_dt - 9.81 * 1.0 / 40.0).abs() < 1e-14, "{}", d1.dv_dt);
+}
+
+#[test]
+fn undamped_with_the_lift_the_energy_of_the_contract_holds() {
+    // The contract's energy, written here from the parameters (not the rig's output):
+    // 1/2 m1 v^2 + (m1 g - lambda (m1 + m2) g) z + 1/2 m2 vw^2 + m2 g zw + 1/2 k_t d^2 + E_strut.
+    let s = strut(0.0);
+    let (lambda, m1, m2, g, k_t) = (0.667, 40.0, 1.0, 9.81, 1.5e5);
+    let r = two_mass(Wheel::EXAMPLE, lambda);
+    let energy = |st: &RigState, w: &WheelState| {
+        let d = (-w.z).max(0.0);
+        0.5 * m1 * st.v * st.v
+            + (m1 * g - lambda * (m1 + m2) * g) * st.z
+            + 0.5 * m2 * w.v * w.v
+            + m2 * g * w.z
+            + 0.5 * k_t * d * d
+            + s.work(w.z - st.z)
+    };
+    let drift = |h: f64| {
+        let (mut st, mut w) = (r.initial_state(), r.initial_wheel_state());
+        let e0 = energy(&st, &w);
+        let mut drift = 0.0_f64;
+        for _ in 0..(0.12 / h).round() as u32 {
+            let o = r.outputs(&st, &w, 0.0);
+            let force = s.evaluate(o.stroke, o.stroke_rate).force;
+            (st, w) = (r.step(&st, h, force, 0.0), r.wheel_step(&w, h, force, 0.0));
+            drift = drift.max((energy(&st, &w) - e0).abs());
+        }
+        drift
+    };
+    let d = [drift(2e-5), drift(1e-5)];
+    assert!(d[1] < 0.4, "{d:?}");
+    assert!(
+        (1.7..=2.3).contains(&(d[0] / d[1])),
+        "first order in h: {d:?}"
+    );
 }
 
 #[test]
@@ -279,7 +366,8 @@ fn damped_the_two_mass_rig_settles_where_the_load_driven_gear_does() {
     let (_, _, state, wheel, force) = cosimulate(&s, &r, 1e-5, 3.0);
     let o = r.outputs(&state, &wheel, force);
     let (m1, m2, g) = (40.0, 1.0, 9.81);
-    let load = m1 * (1.0 - lambda) * g;
+    // The lift carries lambda (m1 + m2) g of the carriage's weight m1 g.
+    let load = (m1 - lambda * (m1 + m2)) * g;
     let deflection = Gear::new(Params::NOMINAL)
         .unwrap()
         .solve(load, None)
@@ -292,7 +380,7 @@ fn damped_the_two_mass_rig_settles_where_the_load_driven_gear_does() {
         o.stroke
     );
     assert!((force - load).abs() < 1e-6 * load, "{force} {load}");
-    let tyre = (m1 * (1.0 - lambda) + m2) * g;
+    let tyre = (m1 + m2) * (1.0 - lambda) * g;
     assert!(
         (o.tyre_force - tyre).abs() < 1e-6 * tyre,
         "{} {tyre}",
