@@ -16,6 +16,8 @@ from drop_test_report import certification  # noqa: E402
 from drop_test_report.cosim import REPO, Session  # noqa: E402
 
 MASS, WING_AREA = 40.0, 1.2
+# the aeroplane of 40 kg on a single gear unit: the unit carries the whole aeroplane
+WEIGHTS = [certification.Weight(name, MASS, MASS, "the whole aeroplane") for name in ("landing", "take-off")]
 LIMIT = 6.0  # the limit load factor the nominal gear is held to
 LOWER = 5.0  # the lower one a designer must meet
 WHEEL = {"rig.wheelMass": 1.0}  # the contract's example wheel: 1 kg on a 1.5e5 N/m tyre
@@ -62,7 +64,8 @@ DESIGN = [
 
 
 def by_name(result):
-    return {d["name"]: d for d in result["drops"]}
+    """The landing weight's drops by name."""
+    return {d["name"]: d for d in result["drops"] if d["weight"] == "landing"}
 
 
 def row(label, result, limit):
@@ -103,7 +106,7 @@ def generate(docs_dir=REPO / "docs", progress=print):
     with Session() as session:
         for label, sets in NOMINAL + [v for _, group in DESIGN for v in group]:
             if label not in results:
-                results[label] = certification.run(session, MASS, WING_AREA, LIMIT, sets=sets)
+                results[label] = certification.run(session, WEIGHTS, WING_AREA, LIMIT, sets=sets)
                 progress(
                     f"certification-report: {label}: n = {by_name(results[label])['limit']['inertiaLoadFactor']:.2f}"
                 )

@@ -1,26 +1,37 @@
-"""The certification drop tests of FAR/CS 23.725-23.727 for the gear as
+"""The certification drop tests of FAR/CS 23.723-23.727 for the gear as
 configured, through the packaged FMUs (DropTestRig on FourBarLandingGearStroke)
 and the reference master of drop_test_report/cosim.py, at 1e-5 s.
 
-Usage: scripts/certify --mass KG --wing-area M2 --limit-load-factor N [--lift L]
+Usage: scripts/certify --aircraft-mass KG --wing-area M2 --limit-load-factor N
+                       [--takeoff-mass KG] [--lift L] [--lift-method mechanical|effective-weight]
+                       [--unit-mass KG [--takeoff-unit-mass KG]
+                        | --x-nose M --x-main M --x-cg M [--takeoff-x-cg M]
+                          [--unit main|nose] [--main-units N] [--cg-height M]]
                        [--set component.variable=VALUE ...] [--json PATH]
 
-Prints a table and writes JSON (default target/certification/certification.json).
-Exit status: 0 pass, 1 fail (the JSON is written), 2 bad input or a run that
-could not be made (one line on stderr).
+Prints the unit's share, a table and writes JSON (default
+target/certification/certification.json). Exit status: 0 pass, 1 fail (the
+JSON is written), 2 bad input or a run that could not be made (one line on
+stderr, nothing written).
 """
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drop_test_report import certification  # noqa: E402
+from drop_test_report import certification, weights  # noqa: E402
 from drop_test_report.cosim import REPO, FmiStatusError, Session  # noqa: E402
 
 DEFAULT_JSON = REPO / "target" / "certification" / "certification.json"
+POSITIONS = ("x_nose", "x_main", "x_cg")
+GONE = (
+    "--mass is gone: give the aeroplane's --aircraft-mass KG and --wing-area M2, and the unit's share "
+    "with --unit-mass KG or --x-nose M --x-main M --x-cg M (without a share the unit carries the whole aeroplane)"
+)
 
 
 class Parser(argparse.ArgumentParser):
@@ -31,28 +42,103 @@ class Parser(argparse.ArgumentParser):
 
 
 def parse(argv):
-    parser = Parser(prog="scripts/certify", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mass", type=float, required=True, help="the weight on this gear, kg (the rig's mass m1)")
-    parser.add_argument("--wing-area", type=float, required=True, help="wing area, m2")
+    if any(a == "--mass" or a.startswith("--mass=") for a in argv):
+        raise certification.InputError(GONE)
+    parser = Parser(prog="scripts/certify", description=__doc__.split("\n\n")[0], allow_abbrev=False)
+    parser.add_argument(
+        "--aircraft-mass", type=float, required=True, help="the design landing mass of the aeroplane, kg"
+    )
+    parser.add_argument(
+        "--takeoff-mass", type=float, help="the design take-off mass of the aeroplane, kg (default: the landing mass)"
+    )
+    parser.add_argument("--wing-area", type=float, required=True, help="the aeroplane's wing area, m2")
     parser.add_argument("--limit-load-factor", type=float, required=True, help="the limit inertia load factor n")
     parser.add_argument(
         "--lift",
         type=float,
         default=certification.MAX_LIFT,
-        help="wing lift ratio of the limit drop (default and at most 0.667)",
+        help="wing lift ratio L of the limit drop (default and at most 0.667)",
     )
+    parser.add_argument(
+        "--lift-method",
+        default="mechanical",
+        help="mechanical (the rig's lift device, default) or effective-weight (23.725(d): a free drop of We)",
+    )
+    share = parser.add_argument_group("the unit's share of the weight (default: the whole aeroplane)")
+    share.add_argument("--unit-mass", type=float, help="the unit's share at the landing mass, kg")
+    share.add_argument(
+        "--takeoff-unit-mass",
+        type=float,
+        help="its share at the take-off mass, kg (default: --unit-mass scaled with the mass)",
+    )
+    share.add_argument("--x-nose", type=float, help="position of the nose gear along the aeroplane's axis, m")
+    share.add_argument("--x-main", type=float, help="position of the main gear, m (same axis)")
+    share.add_argument("--x-cg", type=float, help="position of the centre of gravity at the landing mass, m")
+    share.add_argument("--takeoff-x-cg", type=float, help="at the take-off mass, m (default: --x-cg)")
+    share.add_argument("--unit", default="main", help="main (default) or nose")
+    share.add_argument("--main-units", type=int, default=2, help="the main units sharing W_M (default 2)")
+    share.add_argument("--cg-height", type=float, help="the centre of gravity above the ground, m (nose unit)")
     parser.add_argument(
         "--set",
         action="append",
         default=[],
         metavar="component.variable=VALUE",
-        help="a rig or gear parameter, e.g. gear.c_d=1500 or rig.wheelMass=1 (repeatable)",
+        help="a rig or gear parameter, e.g. gear.c_d=1500, gear.forceLaw=paper or rig.wheelMass=1 (repeatable)",
     )
     parser.add_argument("--json", type=Path, default=DEFAULT_JSON, help="where to write the JSON")
     args = parser.parse_args(argv)
-    certification.check_inputs(args.mass, args.wing_area, args.limit_load_factor, args.lift)
-    args.sets = dict(certification.parse_set(s) for s in args.set)
+    certification.check_inputs(args.wing_area, args.limit_load_factor, args.lift, args.lift_method)
+    args.weights = design_weights(args)
     return args
+
+
+def _mass(option, value):
+    if not (math.isfinite(value) and value > 0.0):
+        raise certification.InputError(f"{option} must be positive")
+    return value
+
+
+def design_weights(args):
+    """[landing Weight, take-off Weight] from the options."""
+    landing = _mass("--aircraft-mass", args.aircraft_mass)
+    takeoff = landing if args.takeoff_mass is None else _mass("--takeoff-mass", args.takeoff_mass)
+    given = [p for p in POSITIONS if getattr(args, p) is not None]
+    if args.unit_mass is not None and given:
+        raise certification.InputError("give the unit's share either as --unit-mass or by the gear positions, not both")
+    if given and len(given) < 3:
+        missing = [f"--{p.replace('_', '-')}" for p in POSITIONS if p not in given]
+        raise certification.InputError(f"the gear positions need {' and '.join(missing)} too")
+    if not given:
+        for option, value, default in (
+            ("--takeoff-x-cg", args.takeoff_x_cg, None),
+            ("--cg-height", args.cg_height, None),
+            ("--unit", args.unit, "main"),
+            ("--main-units", args.main_units, 2),
+        ):
+            if value != default:
+                raise certification.InputError(f"{option} needs the gear positions --x-nose, --x-main and --x-cg")
+    if args.takeoff_unit_mass is not None and args.unit_mass is None:
+        raise certification.InputError("--takeoff-unit-mass needs --unit-mass")
+    try:
+        if args.unit_mass is not None:
+            share = weights.given(args.unit_mass, landing)
+            if args.takeoff_unit_mass is None:
+                takeoff_share = weights.Share(share.fraction, share.basis + ", scaled with the mass")
+            else:
+                takeoff_share = weights.given(args.takeoff_unit_mass, takeoff, "--takeoff-unit-mass")
+        elif given:
+            position = dict(unit=args.unit, main_units=args.main_units, cg_height=args.cg_height)
+            share = weights.from_positions(args.x_nose, args.x_main, args.x_cg, **position)
+            x_cg = args.x_cg if args.takeoff_x_cg is None else args.takeoff_x_cg
+            takeoff_share = weights.from_positions(args.x_nose, args.x_main, x_cg, **position)
+        else:
+            share = takeoff_share = weights.whole()
+    except weights.ShareError as e:
+        raise certification.InputError(str(e)) from None
+    return [
+        certification.Weight("landing", landing, share.unit_mass(landing), share.basis),
+        certification.Weight("take-off", takeoff, takeoff_share.unit_mass(takeoff), takeoff_share.basis),
+    ]
 
 
 def fmu_message(session, error):
@@ -70,15 +156,28 @@ def main(argv):
     try:
         with Session() as session:
             try:
+                sets = dict(certification.parse_set(s, session) for s in args.set)
                 result = certification.run(
-                    session, args.mass, args.wing_area, args.limit_load_factor, args.lift, args.sets
+                    session,
+                    args.weights,
+                    args.wing_area,
+                    args.limit_load_factor,
+                    args.lift,
+                    sets,
+                    args.lift_method,
                 )
             except FmiStatusError as e:
                 print(f"certify: {fmu_message(session, e)}", file=sys.stderr)
                 return 2
-    except FileNotFoundError as e:
+    except (FileNotFoundError, ValueError) as e:  # InputError is a ValueError
         print(f"certify: {e}", file=sys.stderr)
         return 2
+    for w in result["weights"]:
+        print(
+            f"certify: {w['name']} weight: the unit carries {w['unitMass']:.4g} kg of the aeroplane's "
+            f"{w['aircraftMass']:.4g} kg ({w['shareBasis']}); W/S = {w['wingLoading']:.1f} Pa, "
+            f"h = {w['limitDropHeight']:.4f} m"
+        )
     print(certification.table(result))
     try:
         args.json.parent.mkdir(parents=True, exist_ok=True)

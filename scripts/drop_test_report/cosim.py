@@ -116,6 +116,7 @@ class Landing:
     damping: np.ndarray = None  # the gear's d force / d strokeRate
     tyreForce: np.ndarray = None  # the ground reaction (the gear force without a wheel)
     inertiaLoadFactor: np.ndarray = None  # (gearForce + lift) / (m g): gearForce / (m g) + lambda without a wheel
+    groundLoadFactor: np.ndarray = None  # tyreForce / ((m + m2) g)
     tyreDeflection: np.ndarray = None  # the rig's -zWheel (0 without a wheel)
     z: np.ndarray = None  # the mass's (the carriage's) height, m: 0 at touchdown from dropHeight 0
     v: np.ndarray = None  # its velocity, m/s, up positive
@@ -221,7 +222,7 @@ class _Slave:
 
 # The rig's outputs the loop reads: of the states (after each step) and of the held force.
 RIG_STATE_OUTPUTS = ("stroke", "strokeRate", "energy", "tyreDeflection", "z", "v")
-RIG_FORCE_OUTPUTS = ("tyreForce", "inertiaLoadFactor")
+RIG_FORCE_OUTPUTS = ("tyreForce", "inertiaLoadFactor", "groundLoadFactor")
 # The gear's variables the loop and the figures need.
 LIMITS = ("capacity", "strokeAtCapacity", "travel")
 GEAR_VARIABLES = ("stroke", "strokeRate", "force", "damping", *FLAGS, *LIMITS)
@@ -294,7 +295,9 @@ class Session:
             missing = [n for n in ("gearForce", *RIG_STATE_OUTPUTS, *RIG_FORCE_OUTPUTS) if n not in rig.vr]
             missing += [n for n in (*GEAR_VARIABLES, *gear_outputs) if n not in gear.vr]
             if missing:
-                raise ValueError(f"the FMUs have no variable {', '.join(missing)}: not a rig and gear of this drop test")
+                raise ValueError(
+                    f"the FMUs have no variable {', '.join(missing)}: not a rig and gear of this drop test"
+                )
             limits = dict(zip(LIMITS, gear.get_real(list(LIMITS))))
             run = self._loop(rig, gear, step_size, steps, list(gear_outputs), until, params, limits)
         finally:
@@ -346,6 +349,7 @@ class Session:
                 damping=geared[:k, 1],
                 tyreForce=forced[:k, 0],
                 inertiaLoadFactor=forced[:k, 1],
+                groundLoadFactor=forced[:k, 2],
                 tyreDeflection=states[:k, 3],
                 z=states[:k, 4],
                 v=states[:k, 5],

@@ -77,3 +77,95 @@ def summary(landing, mass, g=9.81, lift_factor=0.0):
         # master's first-order error
         "required_energy": 0.5 * mass * float(xd[0]) ** 2 + mass * g * (1 - lift_factor) * x_max,
     }
+
+
+# --------------------------------------------------------------------------
+# A certification drop's figures (drop_test_report/certification.py). The
+# carriage is the rig's mass: its height z, 0 at touchdown (dropHeight 0), and
+# its velocity v; with a wheel the stroke is the strut's and the ground
+# reaction the tyre's (without one the gear force), so one rule serves both.
+
+# The gear's member loads the drops report where the gear FMU has them (by name).
+MEMBER_LOADS = (
+    "springForce",
+    "axialForceBC",
+    "axialForceAD",
+    "pinForceA",
+    "pinForceB",
+    "pinForceC",
+    "pinForceD",
+    "bendingMomentDE",
+    "bendingMomentBF",
+)
+
+
+def first_rebound_end(landing):
+    """Index of the first rebound's end: the lift-off (the ground reaction back to
+    0 after the carriage's lowest point) or, where the carriage stays on the
+    ground, the top of its rebound (v from rising back to falling); None while
+    the rebound goes on."""
+    i_low = int(np.argmax(-landing.z))
+    off = np.nonzero(landing.tyreForce[i_low + 1 :] <= 0.0)[0]
+    lift_off = i_low + 1 + int(off[0]) if len(off) else None
+    v = landing.v[i_low + 1 :]
+    rising = np.nonzero(v > 0.0)[0]
+    top = None
+    if len(rising):
+        falling = np.nonzero(v[rising[0] :] < 0.0)[0]
+        if len(falling):
+            top = i_low + 1 + int(rising[0] + falling[0])
+    ends = [i for i in (lift_off, top) if i is not None]
+    return min(ends) if ends else None
+
+
+def lifts_off(landing, i_end):
+    """True where the first rebound ends with the ground reaction at 0."""
+    return bool(landing.tyreForce[i_end] <= 0.0 and i_end > int(np.argmax(-landing.z)))
+
+
+def rebound(landing, i_end, net_gravity):
+    """(lift-off speed, bounce height) of the carriage, m/s and m: its upward
+    speed where the ground reaction goes to 0, and its apex above its touchdown
+    position, ballistic from that state under the net gravity g (1 - lift);
+    (None, None) where it stays on the ground, the bounce None where the lift
+    carries the whole weight."""
+    if not lifts_off(landing, i_end):
+        return None, None
+    z, v = float(landing.z[i_end]), float(landing.v[i_end])
+    if net_gravity <= 0.0:
+        return v, None
+    return v, z + max(v, 0.0) ** 2 / (2.0 * net_gravity)
+
+
+def peak_signed(values):
+    """The value of the largest magnitude, with its sign."""
+    return float(values[int(np.argmax(np.abs(values)))])
+
+
+def drop_figures(landing, i_end, frozen_force):
+    """Peaks and the energy figures over the drop up to i_end: the gear's
+    work to the largest stroke, the efficiency, the bottoming stop's force (the
+    gear force beyond the travel less the linkage's frozen force there) and the
+    member loads the landing recorded."""
+    k = i_end + 1
+    x, f = landing.stroke[:k], landing.force[:k]
+    i_max = int(np.argmax(x))
+    contact = np.nonzero(f[: i_max + 1] != 0.0)[0]
+    first = int(contact[0]) if len(contact) else 0
+    absorbed = _work(f[first : i_max + 1], x[first : i_max + 1])
+    f_max, x_max = float(f.max()), float(x[i_max])
+    bottomed = landing.flags["bottomed"][:k]
+    stop = float((f[bottomed] - frozen_force).max()) if bottomed.any() else 0.0
+    return {
+        "maxStroke": x_max,
+        "peakForce": f_max,
+        "peakTyreForce": float(landing.tyreForce[:k].max()),
+        "maxDescent": float(-landing.z[:k].min()),
+        "peakInertiaLoadFactor": float(landing.inertiaLoadFactor[:k].max()),
+        "absorbedEnergy": absorbed,
+        "efficiency": absorbed / (f_max * x_max) if f_max > 0.0 and x_max > 0.0 else None,
+        "snapThrough": bool(landing.flags["snapThrough"][:k].any()),
+        "bottomed": bool(bottomed.any()),
+        "peakStopForce": stop,
+        "memberLoads": {name: peak_signed(values[:k]) for name, values in landing.gear_outputs.items()},
+    }
