@@ -1,13 +1,13 @@
 """The certification drop tests of FAR/CS 23.723-23.727 for the gear as
 configured, through the packaged FMUs (DropTestRig on FourBarLandingGearStroke)
-and the reference master of drop_test_report/cosim.py, at 1e-5 s.
+and the reference master of drop_test_report/cosim.py, at --step (1e-5 s).
 
 Usage: scripts/certify --aircraft-mass KG --wing-area M2 --limit-load-factor N
                        [--takeoff-mass KG] [--lift L] [--lift-method mechanical|effective-weight]
                        [--unit-mass KG [--takeoff-unit-mass KG]
                         | --x-nose M --x-main M --x-cg M [--takeoff-x-cg M]
                           [--unit main|nose] [--main-units N] [--cg-height M]]
-                       [--set component.variable=VALUE ...] [--json PATH]
+                       [--ssp FILE] [--set component.variable=VALUE ...] [--step S] [--json PATH]
 
 Prints the unit's share, a table and writes JSON (default
 target/certification/certification.json). Exit status: 0 pass, 1 fail (the
@@ -18,13 +18,15 @@ stderr, nothing written).
 import argparse
 import json
 import math
+import shlex
 import sys
+import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drop_test_report import certification, weights  # noqa: E402
-from drop_test_report.cosim import REPO, FmiStatusError, Session  # noqa: E402
+from drop_test_report import certification, ssp, weights  # noqa: E402
+from drop_test_report.cosim import GEAR_FMU, REPO, RIG_FMU, FmiStatusError, Session  # noqa: E402
 
 DEFAULT_JSON = REPO / "target" / "certification" / "certification.json"
 POSITIONS = ("x_nose", "x_main", "x_cg")
@@ -85,9 +87,20 @@ def parse(argv):
         metavar="component.variable=VALUE",
         help="a rig or gear parameter, e.g. gear.c_d=1500, gear.forceLaw=paper or rig.wheelMass=1 (repeatable)",
     )
+    parser.add_argument(
+        "--ssp",
+        type=Path,
+        help="a drop-test SSP of your own FMUs (a rig/gear pair, e.g. like target/ssp/DropTest.ssp): its FMUs "
+        "and bindings instead of target/fmu/ (--set rig.* and gear.* then name its rig's and gear's parameters)",
+    )
+    parser.add_argument(
+        "--step", type=float, default=certification.STEP, help="the communication step, s (default 1e-5)"
+    )
     parser.add_argument("--json", type=Path, default=DEFAULT_JSON, help="where to write the JSON")
     args = parser.parse_args(argv)
     certification.check_inputs(args.wing_area, args.limit_load_factor, args.lift, args.lift_method)
+    if not (math.isfinite(args.step) and args.step > 0.0):
+        raise certification.InputError("--step must be positive")
     args.weights = design_weights(args)
     return args
 
@@ -147,6 +160,57 @@ def fmu_message(session, error):
     return f"{error}: {errors[-1]}" if errors else str(error)
 
 
+def bindings(system, session):
+    """The SSP's parameter bindings as --set would give them, less those the drops set
+    themselves: (base, ignored)."""
+    base, ignored = {}, []
+    for role, values in (("rig", system.rig_bindings), ("gear", system.gear_bindings)):
+        for name, (_, value) in values.items():
+            key = f"{role}.{name}"
+            if key in certification.OWN:
+                ignored.append(key)
+                continue
+            try:
+                base.update([certification.parse_set(f"{key}={value}", session)])
+            except certification.InputError as e:
+                raise certification.InputError(f"--ssp: the binding {e}".replace("--set ", "")) from None
+    return base, ignored
+
+
+def certify(args, argv, folder):
+    """The run: the JSON's dict, or an InputError / FmiStatusError / ValueError."""
+    trace = {"commandLine": shlex.join(["scripts/certify", *argv]), "ssp": None}
+    if args.ssp is not None:
+        system = ssp.read(args.ssp, folder)
+        rig_fmu, gear_fmu = system.rig_fmu, system.gear_fmu
+    else:
+        system, rig_fmu, gear_fmu = None, RIG_FMU, GEAR_FMU
+    with Session(rig_fmu, gear_fmu) as session:
+        try:
+            base, ignored = bindings(system, session) if system else ({}, [])
+            if system:
+                trace["ssp"] = {"file": str(args.ssp), "rig": system.rig, "gear": system.gear, "ignored": ignored}
+            sets = dict(certification.parse_set(s, session) for s in args.set)
+            result = certification.run(
+                session,
+                args.weights,
+                args.wing_area,
+                args.limit_load_factor,
+                args.lift,
+                sets,
+                args.lift_method,
+                args.step,
+                base=base,
+                trace=trace,
+            )
+        except FmiStatusError as e:
+            raise certification.InputError(fmu_message(session, e)) from None
+    if system:  # the FMUs as the SSP names them, not where they were extracted
+        result["fmus"]["rig"]["file"] = f"{args.ssp}:{system.rig_source}"
+        result["fmus"]["gear"]["file"] = f"{args.ssp}:{system.gear_source}"
+    return result
+
+
 def main(argv):
     try:
         args = parse(argv[1:])
@@ -154,22 +218,9 @@ def main(argv):
         print(f"certify: {e}", file=sys.stderr)
         return 2
     try:
-        with Session() as session:
-            try:
-                sets = dict(certification.parse_set(s, session) for s in args.set)
-                result = certification.run(
-                    session,
-                    args.weights,
-                    args.wing_area,
-                    args.limit_load_factor,
-                    args.lift,
-                    sets,
-                    args.lift_method,
-                )
-            except FmiStatusError as e:
-                print(f"certify: {fmu_message(session, e)}", file=sys.stderr)
-                return 2
-    except (FileNotFoundError, ValueError) as e:  # InputError is a ValueError
+        with tempfile.TemporaryDirectory(prefix="certify-ssp-") as folder:
+            result = certify(args, argv[1:], folder)
+    except (FileNotFoundError, ValueError) as e:  # InputError and SspError are ValueErrors
         print(f"certify: {e}", file=sys.stderr)
         return 2
     for w in result["weights"]:

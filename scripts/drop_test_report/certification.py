@@ -30,8 +30,12 @@ Lift methods:
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
-from . import metrics
+import numpy as np
+
+from . import metrics, step_rule
+from .cosim import FmiStepError
 
 PA_PER_PSF = 47.880  # 1 lb/ft^2 in Pa
 M_PER_IN = 0.0254
@@ -61,6 +65,10 @@ OWN = {
 
 class InputError(ValueError):
     """A bad option: its message is the one line the user reads."""
+
+
+class DropFailed(RuntimeError):
+    """A landing that left the physical range: a failed drop, with the reason."""
 
 
 @dataclass(frozen=True)
@@ -96,10 +104,13 @@ class Drops:
     """The drops of one gear configuration on one session: rig and gear are each
     FMU's parameters as set (--set), the drops add their own."""
 
-    def __init__(self, session, rig, gear, step_size=STEP):
+    def __init__(self, session, rig, gear, step_size=STEP, check_step=True):
         self.session, self.rig, self.gear, self.step = session, dict(rig), dict(gear), step_size
-        self.g = float(rig.get("g", start(session.rig_md, "g")))
+        self.check_step = check_step
+        self.g = float(rig.get("g", start(session.rig_md, "g", component="rig")))
         self.m2 = float(rig.get("wheelMass", start(session.rig_md, "wheelMass", 0.0)))
+        self.k_tyre = float(rig.get("tyreStiffness", start(session.rig_md, "tyreStiffness", 0.0)))
+        self.k_stop = float(gear.get("k_stop", start(session.gear_md, "k_stop", component="gear")))
         self.members = [n for n in metrics.MEMBER_LOADS if n in _gear_outputs(session)]
         self.landings = 0
         x_cap, travel = self._gear_limits()
@@ -110,6 +121,32 @@ class Drops:
         simpson = forces[0] + forces[n] + sum((4 if i % 2 else 2) * forces[i] for i in range(1, n))
         self.limits["energyAtCapacity"] = float(simpson * x_cap / (3 * n))
         self.limits["frozenForce"] = float(forces[-1])
+        # the strut's largest stiffness up to the capacity, for the step rule
+        self.k_strut = float(np.max(np.abs(np.diff(forces[: n + 1]))) / (x_cap / n))
+
+    def largest_step(self, m1):
+        """The step rule's largest step for the carriage m1 (step_rule.largest_step)."""
+        return step_rule.largest_step(m1, self.k_stop, self.m2, self.k_tyre, self.k_strut)
+
+    def check(self, m1):
+        """Refuses the step where the step rule does not allow it for the carriage m1."""
+        h_max, pair, omega = self.largest_step(m1)
+        if self.step > h_max:
+            raise InputError(
+                f"the step {self.step:g} s is too long for {pair} = {omega:.0f} rad/s (carriage {m1:.4g} kg): "
+                f"omega h <= {step_rule.OMEGA_H} needs --step {h_max:.3g} or less"
+            )
+
+    def reach(self, drop_mass, sink_speed):
+        """The largest stroke a physical landing can reach: the travel plus twice the overshoot
+        delta at which the stop alone would hold all the drop brings, 1/2 k_stop delta^2 =
+        1/2 M v0^2 + M g (travel + delta + the tyre's deflection under the stop, k_stop delta / k_t),
+        the fall counted without lift and without the spring's share."""
+        weight = drop_mass * self.g
+        b = weight * (1.0 + (self.k_stop / self.k_tyre if self.m2 > 0.0 else 0.0))
+        c = 0.5 * drop_mass * sink_speed**2 + weight * self.limits["travel"]
+        delta = (b + math.sqrt(b * b + 2.0 * self.k_stop * c)) / self.k_stop
+        return self.limits["travel"] + 2.0 * delta
 
     def _gear_limits(self):
         from .cosim import LIMITS, _Slave
@@ -129,18 +166,46 @@ class Drops:
             raise InputError(
                 f"the dropped mass {drop_mass:.4g} kg is not above the wheel's rig.wheelMass = {self.m2:g} kg"
             )
-        rig = {**self.rig, "mass": m1, "sinkSpeed": math.sqrt(2.0 * self.g * height), "dropHeight": 0.0}
-        rig["liftFactor"] = rig_lift
+        if self.check_step:
+            self.check(m1)
+        v0 = math.sqrt(2.0 * self.g * height)
+        rig = {**self.rig, "mass": m1, "sinkSpeed": v0, "dropHeight": 0.0, "liftFactor": rig_lift}
+        reach = self.reach(drop_mass, v0)
+
+        def out_of_range(landing):
+            """Why the landing is not physical (None while it is)."""
+            values = np.concatenate([landing.stroke, landing.force, landing.z, landing.v, landing.tyreForce])
+            if not np.all(np.isfinite(values)):
+                return "a value is not finite"
+            beyond = np.nonzero(landing.stroke > reach)[0]
+            if len(beyond):
+                return (
+                    f"the stroke {landing.stroke[beyond[0]]:.4g} m at t = {landing.t[beyond[0]]:.6g} s is past the "
+                    f"travel plus the stop's reach, {reach:.4g} m"
+                )
+            return None
 
         def over(landing):
-            return metrics.first_rebound_end(landing) is not None
+            return out_of_range(landing) is not None or metrics.first_rebound_end(landing) is not None
 
-        landing = self.session.land(
-            self.step, LONGEST_RUN, until=over, gear_outputs=self.members, rig=rig, gear=self.gear
-        )
+        try:
+            landing = self.session.land(
+                self.step, LONGEST_RUN, until=over, gear_outputs=self.members, rig=rig, gear=self.gear
+            )
+        except FmiStepError as e:
+            self.landings += 1
+            raise DropFailed(f"the landing left the physical range at t = {e.t:.6g} s: {self.fmu_words(e)}") from None
         self.landings += 1
+        reason = out_of_range(landing)
+        if reason is not None:
+            raise DropFailed(f"the landing left the physical range: {reason}")
         end = metrics.first_rebound_end(landing)
         return landing, len(landing.t) - 1 if end is None else end
+
+    def fmu_words(self, error):
+        """The FMU's own words for a refused call (its last error-level log message)."""
+        errors = [m for (_, status, _, m) in self.session.log.records if status >= 3]
+        return f"{error}: {errors[-1]}" if errors else str(error)
 
     def mechanical(self, unit_weight, height, lift):
         """The drop with the lift device carrying lift * W_g on the carriage."""
@@ -177,14 +242,28 @@ class Drops:
         return landing, end, figures, extra
 
     def drop(self, method, weight, name, height, lift, d=None):
-        """One drop's JSON entry (without its verdict)."""
+        """One drop's JSON entry (without its verdict); a landing that leaves the physical
+        range is a failed drop (`failed` true) with the reason."""
         unit_weight = weight.unit_mass * self.g
-        if method == "mechanical":
-            landing, end, figures, extra = self.mechanical(unit_weight, height, lift)
-            rig_lift = lift
-        else:
-            landing, end, figures, extra = self.effective_weight(unit_weight, height, lift, d)
-            rig_lift = 0.0
+        rig_lift = lift if method == "mechanical" else 0.0
+        try:
+            if method == "mechanical":
+                landing, end, figures, extra = self.mechanical(unit_weight, height, lift)
+            else:
+                landing, end, figures, extra = self.effective_weight(unit_weight, height, lift, d)
+        except DropFailed as e:
+            return {
+                "name": name,
+                "weight": weight.name,
+                "liftMethod": method,
+                "dropHeight": height,
+                "sinkSpeed": math.sqrt(2.0 * self.g * height),
+                "liftFactor": lift,
+                "rigLiftFactor": rig_lift,
+                "unitMass": weight.unit_mass,
+                "failed": True,
+                "reason": str(e),
+            }
         speed, bounce = metrics.rebound(landing, end, self.g * (1.0 - rig_lift))
         x_max = figures["maxStroke"]
         entry = {
@@ -205,6 +284,7 @@ class Drops:
             "liftOffSpeed": speed,
             "bounceHeight": bounce,
             "duration": float(landing.t[end]),
+            "failed": False,
             **extra,
         }
         return entry
@@ -221,11 +301,19 @@ class Drops:
 
     def height_for(self, method, weight, lift, target, limit, ground, h):
         """The drop at the height that develops the target n (bisection on the height,
-        to HEIGHT_TOLERANCE of it): the lowest evaluated height with n >= target."""
+        to HEIGHT_TOLERANCE of it): the lowest evaluated height with n >= target. A failed
+        drop on the way ends the search with its reason."""
         name = "ground-load-1.5n"
+        head = {"name": name, "weight": weight.name, "liftMethod": method, "targetLoadFactor": target}
+
+        def stopped(d):
+            return dict(d, **head, reason=f"the search for the 1.5 n height stopped: {d['reason']}")
+
         known = sorted([(limit["dropHeight"], limit), (ground["dropHeight"], ground)], key=lambda p: p[0])
         lo, hi = 0.0, None
         for height, d in known:
+            if d["failed"]:
+                return stopped(d)
             if d["inertiaLoadFactor"] >= target:
                 hi = (height, d)
                 break
@@ -234,21 +322,21 @@ class Drops:
         while hi is None:
             height = 2.0 * lo
             if height > HIGHEST * h * (1.0 + 1e-12):
-                what = [
-                    w for w, hit in (("snaps through", highest["snapThrough"]), ("bottoms", highest["bottomed"])) if hit
-                ]
-                return {
-                    "name": name,
-                    "weight": weight.name,
-                    "liftMethod": method,
-                    "targetLoadFactor": target,
-                    "dropHeight": None,
-                    "highestDropHeight": lo,
-                    "highestLoadFactor": highest["inertiaLoadFactor"],
-                    "reason": f"n stays below {target:.3g} up to {lo:.3f} m ({lo / h:.3g} h, n = "
-                    f"{highest['inertiaLoadFactor']:.2f}{'; the gear ' + ' and '.join(what) if what else ''})",
-                }
+                hits = (("snaps through", highest["snapThrough"]), ("bottoms", highest["bottomed"]))
+                what = " and ".join(w for w, hit in hits if hit)
+                n = highest["inertiaLoadFactor"]
+                return dict(
+                    head,
+                    dropHeight=None,
+                    failed=False,
+                    highestDropHeight=lo,
+                    highestLoadFactor=n,
+                    reason=f"n stays below {target:.3g} up to {lo:.3f} m ({lo / h:.3g} h, n = {n:.2f}"
+                    + (f"; the gear {what})" if what else ")"),
+                )
             highest = self.drop(method, weight, name, height, lift, highest.get("deflection"))
+            if highest["failed"]:
+                return stopped(highest)
             if highest["inertiaLoadFactor"] >= target:
                 hi = (height, highest)
             else:
@@ -258,13 +346,13 @@ class Drops:
             mid = 0.5 * (lo + hi[0])
             d = self.drop(method, weight, name, mid, lift, hi[1].get("deflection"))
             bisections += 1
+            if d["failed"]:
+                return stopped(d)
             if d["inertiaLoadFactor"] >= target:
                 hi = (mid, d)
             else:
                 lo = mid
-        entry = dict(hi[1], name=name)
-        entry.update(targetLoadFactor=target, heightBracket=[lo, hi[0]], bisections=bisections)
-        return entry
+        return dict(hi[1], **head, heightBracket=[lo, hi[0]], bisections=bisections)
 
 
 def parse_set(text, session):
@@ -312,13 +400,13 @@ def parse_set(text, session):
     return name, number
 
 
-def start(md, name, default=None):
+def start(md, name, default=None, component="rig"):
     """A variable's start value in a modelDescription (default if it has none)."""
     for v in md.modelVariables:
         if v.name == name and v.start is not None:
             return float(v.start)
     if default is None:
-        raise InputError(f"the rig has no {name} with a start value")
+        raise InputError(f"the {component} FMU has no {name} with a start value: the drops need it")
     return default
 
 
@@ -329,7 +417,12 @@ def _gear_outputs(session):
 
 
 def verdict_of(drop, limit_load_factor):
-    """(pass, reason) of one drop: None for the reported-only ground-load drops."""
+    """(pass, reason) of one drop: None for the reported-only ground-load drops; a failed
+    landing fails the limit and reserve drops."""
+    if drop["name"] not in ("limit", "reserve"):
+        return None, drop.get("reason", "")
+    if drop["failed"]:
+        return False, drop["reason"]
     reasons = []
     if drop["name"] == "limit":
         n = drop["inertiaLoadFactor"]
@@ -339,12 +432,111 @@ def verdict_of(drop, limit_load_factor):
             reasons.append("the gear snaps through past its peak")
         if drop["bottomed"]:
             reasons.append("the gear bottoms")
-    elif drop["name"] == "reserve":
-        if drop["snapThrough"]:
-            reasons.append("the gear snaps through: it collapses in the reserve-energy drop")
-    else:
-        return None, drop.get("reason", "")
+    elif drop["snapThrough"]:
+        reasons.append("the gear snaps through: it collapses in the reserve-energy drop")
     return not reasons, "; ".join(reasons)
+
+
+# The unit of every number the JSON holds, by key (memberLoads' from the gear FMU).
+UNITS = {
+    "mass": "kg",
+    "wingArea": "m2",
+    "limitLoadFactor": "1",
+    "lift": "1",
+    "g": "m/s2",
+    "wingLoading": "Pa",
+    "wingLoadingPsf": "lb/ft2",
+    "limitDropHeightRuleInches": "in",
+    "stepSize": "s",
+    "largestStep": "s",
+    "wheelMass": "kg",
+    "aircraftMass": "kg",
+    "unitMass": "kg",
+    "unitWeight": "N",
+    "unitShare": "1",
+    "carriageMass": "kg",
+    "limitDropHeight": "m",
+    "capacity": "N",
+    "strokeAtCapacity": "m",
+    "travel": "m",
+    "energyAtCapacity": "J",
+    "frozenForce": "N",
+    "landings": "1",
+    "dropHeight": "m",
+    "sinkSpeed": "m/s",
+    "liftFactor": "1",
+    "rigLiftFactor": "1",
+    "droppedMass": "kg",
+    "maxStroke": "m",
+    "peakForce": "N",
+    "peakTyreForce": "N",
+    "maxDescent": "m",
+    "inertiaLoadFactor": "1",
+    "groundLoadFactor": "1",
+    "absorbedEnergy": "J",
+    "efficiency": "1",
+    "strokeMarginToCapacity": "m",
+    "strokeMarginToTravel": "m",
+    "energyMargin": "J",
+    "peakStopForce": "N",
+    "liftOffSpeed": "m/s",
+    "bounceHeight": "m",
+    "duration": "s",
+    "effectiveWeight": "N",
+    "effectiveMass": "kg",
+    "deflection": "m",
+    "iterations": "1",
+    "dropLoadFactor": "1",
+    "targetLoadFactor": "1",
+    "heightBracket": "m",
+    "bisections": "1",
+    "highestDropHeight": "m",
+    "highestLoadFactor": "1",
+}
+
+
+def units(session):
+    """key -> unit of the JSON's numbers, with the gear FMU's member loads."""
+    out = dict(UNITS)
+    for v in session.gear_md.modelVariables:
+        if v.name in metrics.MEMBER_LOADS:
+            out[f"memberLoads.{v.name}"] = v.unit or "1"
+    return out
+
+
+def fmu_identity(path, md):
+    """What identifies an FMU a run used: its file's SHA-256, its GUID, version and tool."""
+    import hashlib
+
+    from .cosim import REPO
+
+    path = Path(path).resolve()
+    return {
+        "file": str(path.relative_to(REPO)) if path.is_relative_to(REPO) else str(path),
+        "sha256": hashlib.sha256(Path(path).read_bytes()).hexdigest(),
+        "modelName": md.modelName,
+        "guid": md.guid,
+        "version": md.version,
+        "generationTool": md.generationTool,
+    }
+
+
+def product_version(repo):
+    """The workspace version of the project's Cargo.toml (None outside a checkout)."""
+    import tomllib
+
+    try:
+        cargo = tomllib.loads((Path(repo) / "Cargo.toml").read_text())
+    except (OSError, tomllib.TOMLDecodeError):
+        return None
+    return cargo.get("workspace", {}).get("package", {}).get("version") or cargo.get("package", {}).get("version")
+
+
+def split_sets(sets):
+    """{"rig.x": v, "gear.y": w} -> (rig, gear) parameter dicts."""
+    rig = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("rig.")}
+    gear = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("gear.")}
+    return rig, gear
 
 
 def run(
@@ -356,15 +548,18 @@ def run(
     sets=None,
     method="mechanical",
     step_size=STEP,
+    base=None,
+    trace=None,
 ):
     """Every drop at every weight and the verdict, as the JSON of scripts/certify.
 
     weights: [Weight] (landing first; a take-off weight equal to it is not run
-    again but listed). sets: {"rig.x": value, "gear.y": value}."""
+    again but listed). sets: {"rig.x": value, "gear.y": value} (--set), over
+    base (an SSP's bindings). trace: what the JSON records of the run
+    (commandLine, ssp, ...)."""
     check_inputs(wing_area, limit_load_factor, lift, method)
     sets = dict(sets or {})
-    rig = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("rig.")}
-    gear = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("gear.")}
+    rig, gear = split_sets({**(base or {}), **sets})
     if rig.get("wheelMass", 0.0) > 0.0 and "strutOnly" not in gear:
         gear["strutOnly"] = True  # a wheel runs the gear as its strut, as DropTestTwoMass.ssp pairs them
     g = float(rig.get("g", start(session.rig_md, "g")))
@@ -376,6 +571,8 @@ def run(
                 f"the wheel's rig.wheelMass = {m2:g} kg: nothing is left for the carriage"
             )
     drops = Drops(session, rig, gear, step_size)
+    for weight in weights:  # the step rule, before any drop
+        drops.check(weight.unit_mass - m2)
     results, entries = {}, []
     for weight in weights:
         key = (weight.aircraft_mass, weight.unit_mass)
@@ -388,9 +585,17 @@ def run(
     verdict = "pass" if all(d["pass"] is not False for d in entries) else "fail"
     landing = weights[0]
     h, wing_loading, h_in = limit_drop_height(landing.aircraft_mass, wing_area, g)
+    from .cosim import REPO
+
     return {
         "verdict": verdict,
         "ruleBasis": RULE_BASIS,
+        "productVersion": product_version(REPO),
+        **(trace or {}),
+        "fmus": {
+            "rig": fmu_identity(session.rig_fmu, session.rig_md),
+            "gear": fmu_identity(session.gear_fmu, session.gear_md),
+        },
         "inputs": {
             "mass": landing.unit_mass,
             "wingArea": wing_area,
@@ -401,16 +606,29 @@ def run(
             "wingLoading": landing.aircraft_mass * g / wing_area,
             "wingLoadingPsf": wing_loading,
             "limitDropHeightRuleInches": h_in,
+            "dropHeightClamped": clamped(h_in),
             "set": sets,
+            "base": dict(base or {}),
             "stepSize": step_size,
+            "largestStep": min(drops.largest_step(w.unit_mass - m2)[0] for w in weights),
             "twoMass": drops.m2 > 0.0,
             "wheelMass": drops.m2,
         },
         "weights": [weight_entry(w, wing_area, g, drops.m2) for w in weights],
         "gear": dict(drops.limits),
         "landings": drops.landings,
+        "units": units(session),
         "drops": entries,
     }
+
+
+def clamped(h_in):
+    """False, or which bound of 23.725(a) the rule's height was clamped to."""
+    if h_in < H_MIN_IN:
+        return f"floor: {h_in:.2f} in is raised to the {H_MIN_IN} in the rule asks at least"
+    if h_in > H_MAX_IN:
+        return f"ceiling: {h_in:.2f} in is lowered to the {H_MAX_IN} in the rule needs at most"
+    return False
 
 
 def weight_entry(weight, wing_area, g, m2):
@@ -427,6 +645,7 @@ def weight_entry(weight, wing_area, g, m2):
         "wingLoadingPsf": wing_loading,
         "limitDropHeightRuleInches": h_in,
         "limitDropHeight": h,
+        "dropHeightClamped": clamped(h_in),
     }
 
 
@@ -435,16 +654,19 @@ def _cell(value, fmt, scale=1.0):
 
 
 def table(result):
-    """The printed table: one row per drop."""
+    """The printed table: one row per drop, a line per clamped drop height."""
     lines = [
         f"{'weight':<8} {'drop':<16} {'h (m)':>7} {'v0 (m/s)':>8} {'lift':>5} {'stroke (mm)':>11} "
         f"{'F_max (N)':>9} {'n':>6} {'F_t/W_g':>7} {'eff':>5} {'bounce (mm)':>11}  result"
     ]
     for d in result["drops"]:
-        if d.get("dropHeight") is None:
-            lines.append(f"{d['weight']:<8} {d['name']:<16} {'-':>7}  reported: {d['reason']}")
+        outcome = "reported" if d["pass"] is None else ("pass" if d["pass"] else "FAIL")
+        if d.get("dropHeight") is None or d["failed"]:
+            h = "-" if d.get("dropHeight") is None else f"{d['dropHeight']:.3f}"
+            lines.append(f"{d['weight']:<8} {d['name']:<16} {h:>7}  {outcome}: {d['reason']}")
             continue
-        outcome = "reported" if d["pass"] is None else ("pass" if d["pass"] else f"FAIL: {d['reason']}")
+        if d["pass"] is False:
+            outcome += f": {d['reason']}"
         limits = [w for w, hit in (("snaps through", d["snapThrough"]), ("bottoms", d["bottomed"])) if hit]
         if limits:
             outcome += f" ({' and '.join(limits)}"
@@ -455,7 +677,11 @@ def table(result):
             f"{d['groundLoadFactor']:>7.2f} {_cell(d['efficiency'], '.3f'):>5} "
             f"{_cell(d['bounceHeight'], '.1f', 1e3):>11}  {outcome}"
         )
+    for w in result["weights"]:
+        if w["dropHeightClamped"]:
+            lines.append(f"{w['name']} weight: the limit drop height is clamped at the rule's {w['dropHeightClamped']}")
     inputs = result["inputs"]
+    lines.append(f"basis: {result['ruleBasis']}")
     lines.append(
         f"verdict: {result['verdict']} (limit load factor {inputs['limitLoadFactor']:g}, "
         f"lift {inputs['lift']:g} {inputs['liftMethod']})"

@@ -20,8 +20,9 @@ travel is the fastest dynamics: its period 2 pi sqrt(m / k_stop) is 12.6 ms for
 
 The two-mass rig (rig wheelMass > 0, gear strutOnly = true) runs through the
 same loop: the rig steps its wheel on the tyre itself, under the same held
-strut force. Its fastest dynamics is the wheel on the top-out stop,
-sqrt(k_stop / m2) = 3162 rad/s for 1 kg on 1e7 N/m: at 1e-5 s, omega h = 0.032.
+strut force. Its fastest dynamics is the carriage and the wheel ringing on the
+top-out stop, sqrt(k_stop (1/m1 + 1/m2)) = 3202 rad/s for 1 kg under 40 kg on
+1e7 N/m: at 1e-5 s, omega h = 0.032 (step_rule.py).
 
 Every FMI call's status must be fmi2OK: anything else raises FmiStatusError at
 once. The FMUs' log messages (logEvents and the status categories) are
@@ -58,6 +59,16 @@ _LOGS = []  # fmpy's logger proxy is process-global: its target must never be fr
 
 class FmiStatusError(RuntimeError):
     """An FMI call returned something other than fmi2OK."""
+
+
+class FmiStepError(FmiStatusError):
+    """An FMI call of a landing's loop (after initialization) returned something other
+    than fmi2OK: the landing went where the FMUs refuse to follow (a value that is not
+    finite), at time t (s)."""
+
+    def __init__(self, message, t):
+        super().__init__(message)
+        self.t = t
 
 
 class FmuLog:
@@ -160,6 +171,7 @@ class _Slave:
         # logCalls before fmi2SetDebugLogging narrows the categories.
         self.slave.instantiate(callbacks=log.callbacks(), loggingOn=False)
         self._f = self.slave._functions
+        self.in_error = False
         try:
             categories = (ctypes.c_char_p * len(LOG_CATEGORIES))(*[n.encode() for n in LOG_CATEGORIES])
             self.call("fmi2SetDebugLogging", True, len(LOG_CATEGORIES), categories)
@@ -180,7 +192,9 @@ class _Slave:
             raise
 
     def call(self, function, *args):
-        _check(self._f[function](self.slave.component, *args), self.name, function)
+        status = self._f[function](self.slave.component, *args)
+        self.in_error = self.in_error or status >= 3
+        _check(status, self.name, function)
 
     def set_boolean(self, names, values):
         from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
@@ -214,8 +228,12 @@ class _Slave:
         return (fmi2ValueReference * len(names))(*[self.vr[n] for n in names]), (ctype * len(names))()
 
     def free(self):
+        """Terminates and frees the instance; one in the standard's Error state (after a
+        refused call, which has raised already) is freed without fmi2Terminate, which the
+        standard does not allow there."""
         try:
-            self.call("fmi2Terminate")
+            if not self.in_error:
+                self.call("fmi2Terminate")
         finally:
             self.slave.freeInstance()
 
@@ -331,7 +349,12 @@ class Session:
 
         def check(status, n, instance, function):
             if status != FMI2_OK:
-                _check(status, instance, f"{function} at t = {n * h:.6g} s")
+                slave = rig if instance == "rig" else gear
+                slave.in_error = slave.in_error or status >= 3
+                try:
+                    _check(status, instance, f"{function} at t = {n * h:.6g} s")
+                except FmiStatusError as e:
+                    raise FmiStepError(str(e), n * h) from None
 
         def landing(points):
             """The run up to `points` communication points."""

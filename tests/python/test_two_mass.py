@@ -135,7 +135,9 @@ def test_ssp_binds_the_two_mass_drop(ssd):
     assert b["rig.tyreDamping"] == ("Real", "0.0")
     assert b["rig.mass"] == ("Real", "40.0") and b["rig.sinkSpeed"] == ("Real", "2.0")
     master = ssd.find(".//oms:FixedStepMaster", NS)
-    assert float(master.get("stepSize")) == 1e-5, "the top-out stop rings at 3162 rad/s: omega h = 0.032"
+    assert float(master.get("stepSize")) == 1e-5, (
+        "carriage and wheel ring on the top-out stop at 3202 rad/s: omega h = 0.032"
+    )
     experiment = ssd.find("ssd:DefaultExperiment", NS)
     assert float(experiment.get("stopTime")) == 0.3
 
