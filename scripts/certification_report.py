@@ -113,7 +113,14 @@ def limited_in(result):
     return "; ".join(f"{name}: {what}" for name, what in limitations(result)) or "none"
 
 
+def cell(value, spec, scale=1.0):
+    """A number of the table, or "failed" where the drop's landing left the physical range."""
+    return "failed" if value is None else format(value * scale, spec)
+
+
 def height_cell(d):
+    if d["failed"]:
+        return "failed"
     if d.get("dropHeight") is None:
         return f"not reached (n ≤ {d['highestLoadFactor']:.2f} up to {d['highestDropHeight']:.2f} m)"
     return f"{d['dropHeight']:.3f} (n = {d['inertiaLoadFactor']:.2f})"
@@ -124,9 +131,10 @@ def row(label, result):
     lim, res, gnd, high = d["limit"], d["reserve"], d["ground-load"], d["ground-load-1.5n"]
     every = len(met(result)) == len(DROP_NAMES)
     return (
-        f"| {label} | {lim['inertiaLoadFactor']:.2f} | {lim['groundLoadFactor']:.2f} | {lim['maxStroke'] * 1e3:.1f} | "
-        f"{lim['peakForce']:.0f} | {lim['efficiency']:.2f} | {res['inertiaLoadFactor']:.2f} | "
-        f"{gnd['inertiaLoadFactor']:.2f} | {height_cell(high)} | {limited_in(result)} | "
+        f"| {label} | {cell(lim['inertiaLoadFactor'], '.2f')} | {cell(lim.get('groundLoadFactor'), '.2f')} | "
+        f"{cell(lim['maxStroke'], '.1f', 1e3)} | {cell(lim['peakForce'], '.0f')} | "
+        f"{cell(lim.get('efficiency'), '.2f')} | {cell(res['inertiaLoadFactor'], '.2f')} | "
+        f"{cell(gnd['inertiaLoadFactor'], '.2f')} | {height_cell(high)} | {limited_in(result)} | "
         f"{'all' if every else ', '.join(met(result)) or 'none'} | {result['verdict']} |"
     )
 

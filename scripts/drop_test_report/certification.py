@@ -63,6 +63,10 @@ OWN = {
 }
 
 
+# The figures of a drop that has none (a failed landing, a height not reached): null.
+NO_FIGURES = dict.fromkeys(("maxStroke", "peakForce", "inertiaLoadFactor", "snapThrough", "bottomed"))
+
+
 class InputError(ValueError):
     """A bad option: its message is the one line the user reads."""
 
@@ -261,6 +265,7 @@ class Drops:
                 "liftFactor": lift,
                 "rigLiftFactor": rig_lift,
                 "unitMass": weight.unit_mass,
+                **NO_FIGURES,
                 "failed": True,
                 "reason": str(e),
             }
@@ -327,7 +332,10 @@ class Drops:
                 n = highest["inertiaLoadFactor"]
                 return dict(
                     head,
+                    **NO_FIGURES,
                     dropHeight=None,
+                    sinkSpeed=None,
+                    liftFactor=lift,
                     failed=False,
                     highestDropHeight=lo,
                     highestLoadFactor=n,

@@ -127,6 +127,45 @@ def tricycle(tmp_path_factory):
     return run_json(tmp_path_factory, *TRICYCLE, "--takeoff-mass", "100", "--limit-load-factor", "6")
 
 
+OLD_KEYS = {
+    "name",
+    "dropHeight",
+    "sinkSpeed",
+    "liftFactor",
+    "maxStroke",
+    "peakForce",
+    "inertiaLoadFactor",
+    "snapThrough",
+    "bottomed",
+    "pass",
+    "reason",
+}
+
+
+def load_certify_script():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("certify_script", REPO / "scripts" / "certify.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_take_off_share_follows_its_own_options():
+    script = load_certify_script()
+    base = ["--wing-area", "2.4", "--limit-load-factor", "6", "--aircraft-mass", "90", "--takeoff-mass", "100"]
+    landing, takeoff = script.parse([*base, "--unit-mass", "40"]).weights
+    assert (landing.unit_mass, takeoff.unit_mass) == (40.0, pytest.approx(400 / 9))
+    landing, takeoff = script.parse([*base, "--unit-mass", "40", "--takeoff-unit-mass", "41"]).weights
+    assert takeoff.unit_mass == 41.0 and takeoff.aircraft_mass == 100.0
+    # the centre of gravity 0.85 m aft at take-off: each main unit carries 100 * 0.85 / 2
+    args = [*base, "--x-nose", "0", "--x-main", "1", "--x-cg", str(8 / 9), "--takeoff-x-cg", "0.85"]
+    landing, takeoff = script.parse(args).weights
+    assert landing.unit_mass == pytest.approx(40.0) and takeoff.unit_mass == pytest.approx(42.5)
+    landing, takeoff = script.parse(base[:-2]).weights
+    assert landing.unit_mass == 90.0 and takeoff.unit_mass == 90.0 and "whole aeroplane" in landing.basis
+
+
 def test_it_prints_the_share_it_used_for_both_weights(tricycle):
     proc, r = tricycle
     assert "landing weight: the unit carries 40 kg of the aeroplane's 90 kg (main unit" in proc.stdout
@@ -146,6 +185,8 @@ def test_it_prints_the_share_it_used_for_both_weights(tricycle):
         (w, n) for w in ("landing", "take-off") for n in ("limit", "reserve", "ground-load", "ground-load-1.5n")
     ]
     assert "take-off limit" in " ".join(proc.stdout.split())
+    for d in r["drops"]:
+        assert OLD_KEYS <= set(d), "the JSON keeps its keys"
 
 
 @pytest.mark.parametrize("weight", ["landing", "take-off"])
@@ -247,6 +288,24 @@ def test_the_effective_weight_of_an_undamped_gear_is_the_mechanical_drop(session
     assert eff["dropLoadFactor"] == pytest.approx(eff["peakForce"] / eff["effectiveWeight"], rel=1e-9)
     # a free drop of an elastic gear bounces back to its drop height
     assert eff["bounceHeight"] == pytest.approx(h, rel=5e-3)
+
+
+def test_the_command_line_runs_every_drop_by_the_effective_weight(tmp_path_factory):
+    args = ["--aircraft-mass", "40", "--wing-area", "1.2", "--limit-load-factor", "6"]
+    _, r = run_json(tmp_path_factory, *args, "--lift-method", "effective-weight")
+    assert r["inputs"]["liftMethod"] == "effective-weight"
+    drops = drops_of(r)
+    for name in ("limit", "reserve", "ground-load", "ground-load-1.5n"):
+        d = drops[name]
+        assert d["liftMethod"] == "effective-weight" and d["rigLiftFactor"] == 0.0
+        h, lift, d_ = d["dropHeight"], d["liftFactor"], d["deflection"]
+        assert d["effectiveWeight"] == pytest.approx(40 * G * (h + (1 - lift) * d_) / (h + d_), rel=2e-4)
+    # undamped, the limit drop's n is the mechanical one (7.22), the reserve's We = W h/(h + d)
+    assert drops["limit"]["inertiaLoadFactor"] == pytest.approx(7.22, abs=0.01)
+    reserve = drops["reserve"]
+    h, d_ = reserve["dropHeight"], reserve["deflection"]
+    assert reserve["effectiveWeight"] == pytest.approx(40 * G * h / (h + d_), rel=2e-4)
+    assert drops["ground-load-1.5n"]["inertiaLoadFactor"] >= 9.0
 
 
 def test_the_effective_weight_is_converged_to_1e_4(session):
