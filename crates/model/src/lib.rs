@@ -8,7 +8,8 @@
 //!
 //! [`Gear`] is driven by the load (it returns the deflection); [`StrokeGear`] is the same linkage
 //! driven by the stroke (it returns the force, for an airframe model), and [`DropRig`] is the
-//! smallest airframe for it, a mass in a drop test.
+//! smallest airframe for it, a mass in a drop test. [`RollingWheel`] is the wheel under the gear:
+//! its spin-up at touchdown, the drag and the side force it gives the airframe.
 //!
 //! Pure safe Rust, no panics: invalid parameters and non-finite loads are errors.
 
@@ -22,6 +23,7 @@ mod predictor;
 mod rig;
 mod sensitivity;
 mod stroke;
+mod wheel;
 
 pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
@@ -31,4 +33,8 @@ pub use sensitivity::{Partial, Rates, Sensitivities};
 pub use stroke::{
     Regime, StrokeGear, StrokeIndicators, StrokeOutputs, StrokeParams, StrokePartial,
     StrokePartials,
+};
+pub use wheel::{
+    RollingWheel, SpinDerivatives, SpinState, SpinStep, WheelInputs, WheelKnown, WheelOutputs,
+    WheelParams, WheelPartials, MAX_TRIALS, STEP_TOLERANCE,
 };
