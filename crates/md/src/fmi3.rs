@@ -538,7 +538,8 @@ mod tests {
     const GEAR: &str = include_str!("../../../modelDescription/FourBarLandingGear.xml");
     const STROKE: &str = include_str!("../../../modelDescription/FourBarLandingGearStroke.xml");
     const RIG: &str = include_str!("../../../modelDescription/DropTestRig.xml");
-    const SOURCES: [&str; 3] = [GEAR, STROKE, RIG];
+    const WHEEL: &str = include_str!("../../../modelDescription/LandingWheel.xml");
+    const SOURCES: [&str; 4] = [GEAR, STROKE, RIG, WHEEL];
 
     fn rendered(source: &str) -> Element {
         Element::parse(&render_fmi3(source).unwrap()).unwrap()
