@@ -1,5 +1,5 @@
 //! Packaging: builds every FMU crate listed in `src/packaging.rs`
-//! (`crates/gear-load`, `crates/gear-stroke`, `crates/drop-rig`) as a release
+//! (`crates/gear-load`, `crates/gear-stroke`, `crates/drop-rig`, `crates/landing-wheel`) as a release
 //! cdylib for this machine, zips `target/fmu/<modelIdentifier>.fmu` with that
 //! one binary, and the drop tests' SSP files `target/ssp/DropTest.ssp` and
 //! `target/ssp/DropTestTwoMass.ssp`; then the FMI 3.0 build of the same crates

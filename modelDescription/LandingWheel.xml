@@ -78,7 +78,7 @@
   </LogCategories>
 
   <!-- With the inputs at their start values (a main wheel's share of 40 kg at
-       20 m/s) the wheel spins up from rest in about 55 ms. -->
+       20 m/s) the wheel spins up from rest: its slip is below 1 % at 61 ms. -->
   <DefaultExperiment startTime="0" stopTime="0.2" stepSize="1e-3"/>
 
   <ModelVariables>

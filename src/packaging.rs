@@ -82,6 +82,14 @@ pub const FMUS: &[FmuSource] = &[
         files: &[],
         sources: &["crates/drop-rig"],
     },
+    FmuSource {
+        package: "landing-wheel",
+        library: "landing_wheel",
+        model_description: "modelDescription/LandingWheel.xml",
+        documentation: "modelDescription/documentation/LandingWheel.html",
+        files: &[],
+        sources: &["crates/landing-wheel"],
+    },
 ];
 
 /// The cargo feature of every FMU crate that makes its FMI 3.0 build (the 75

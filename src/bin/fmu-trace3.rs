@@ -7,7 +7,7 @@
 //!
 //! `fmu-trace3 [FMU]` (default: the host's FMI 3.0 FourBarLandingGear.fmu)
 //! reads the variables from the FMU's modelDescription.xml, so it traces each
-//! of the three FMUs; only the input sweep is chosen per model ([`SWEEPS`]).
+//! FMU; only the input sweep is chosen per model ([`SWEEPS`]).
 //! It prints `label,status,value,...` lines (the status is the worst
 //! fmi3Status of the calls) and `log,status,category` per log message, the
 //! format of `fourbar_landing_gear::trace`.
@@ -94,6 +94,29 @@ const SWEEPS: &[Sweep] = &[
                 0.0
             };
             vec![("gearForce", force)]
+        },
+    },
+    // A wheel in the air (its bearing slowing it), touching down at 25 m/s under a load that
+    // ramps up, spinning up while the airframe slows and sways, and lifting off again.
+    Sweep {
+        model: "LandingWheel",
+        parameters: &[("bearingDamping", 1e-4), ("initialSpin", 20.0)],
+        step_size: 1e-3,
+        steps: 150,
+        inputs: |i, _| {
+            let i = i as f64;
+            let load = if i < 10.0 {
+                -20.0
+            } else if i < 120.0 {
+                (40.0 * (i - 10.0)).min(300.0)
+            } else {
+                -5.0
+            };
+            vec![
+                ("verticalLoad", load),
+                ("forwardSpeed", 25.0 - 0.01 * i),
+                ("sideSpeed", 0.5 * (0.1 * i).sin()),
+            ]
         },
     },
 ];

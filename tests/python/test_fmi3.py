@@ -23,7 +23,7 @@ from conftest import REPO
 from fmi_tools import FMUSIM, require_tool
 
 FMU_DIR = REPO / os.environ.get("FMU_DIR", "target/fmu")
-MODELS = ["FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig"]
+MODELS = ["FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig", "LandingWheel"]
 GEAR = "FourBarLandingGear"
 
 
@@ -154,7 +154,7 @@ def test_fmpy_simulates_the_load_gear_through_an_overload_as_its_fmi2_twin(fmi_t
         assert np.array_equal(three[name], two[name]), f"{fmi_type} {name}: FMI 3.0 differs from FMI 2.0"
 
 
-@pytest.mark.parametrize("model", ["FourBarLandingGearStroke", "DropTestRig"])
+@pytest.mark.parametrize("model", ["FourBarLandingGearStroke", "DropTestRig", "LandingWheel"])
 def test_fmpy_simulates_the_other_fmi3_fmus_as_their_fmi2_twins(model):
     kwargs = dict(start_time=0.0, stop_time=0.1, output_interval=1e-3, fmi_type="CoSimulation")
     three = fmpy.simulate_fmu(str(fmu3(model)), **kwargs)

@@ -20,7 +20,7 @@ from lxml import etree
 
 PACKAGE = REPO / "target" / "release" / "package"
 SCHEMA = Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3ModelDescription.xsd"
-MODELS = ["FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig"]
+MODELS = ["FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig", "LandingWheel"]
 
 
 @pytest.fixture(scope="module")

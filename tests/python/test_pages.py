@@ -23,7 +23,7 @@ import pytest
 from conftest import REPO
 
 FMU_DIR = REPO / os.environ.get("FMU_DIR", "target/fmu")
-FMUS = ("FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig")
+FMUS = ("FourBarLandingGear", "FourBarLandingGearStroke", "DropTestRig", "LandingWheel")
 
 CHROMIUM_FLAGS = (
     "--headless",

@@ -252,9 +252,18 @@ impl RollingWheel {
         let load = u.vertical_load.max(0.0);
         let slip = self.slip(x.omega, u.forward_speed);
         let slip_angle = RollingWheel::slip_angle(u.forward_speed, u.side_speed);
+        // In the air no force at all (not −0 N).
+        let (drag_force, side_force) = if load > 0.0 {
+            (
+                load * self.drag_friction(slip),
+                -load * self.side_friction(slip_angle),
+            )
+        } else {
+            (0.0, 0.0)
+        };
         WheelOutputs {
-            drag_force: load * self.drag_friction(slip),
-            side_force: -load * self.side_friction(slip_angle),
+            drag_force,
+            side_force,
             spin: x.omega,
             slip,
             slip_angle,
