@@ -14,7 +14,7 @@ import pytest
 from conftest import REPO
 
 FMU_DIR = REPO / os.environ.get("FMU_DIR", "target/fmu")
-FMUS = {"L": "FourBarLandingGear", "S": "FourBarLandingGearStroke", "R": "DropTestRig"}
+FMUS = {"L": "FourBarLandingGear", "S": "FourBarLandingGearStroke", "R": "DropTestRig", "W": "LandingWheel"}
 LICENCES = {
     "documentation/licenses/license.txt": "LICENSE",
     "documentation/licenses/LICENSE-MIT.txt": "LICENSE-MIT",
