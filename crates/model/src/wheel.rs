@@ -252,11 +252,11 @@ impl RollingWheel {
         let load = u.vertical_load.max(0.0);
         let slip = self.slip(x.omega, u.forward_speed);
         let slip_angle = RollingWheel::slip_angle(u.forward_speed, u.side_speed);
-        // In the air no force at all (not −0 N).
+        // In the air no force at all, and straight ahead no side force: 0 N, not −0 N.
         let (drag_force, side_force) = if load > 0.0 {
             (
                 load * self.drag_friction(slip),
-                -load * self.side_friction(slip_angle),
+                0.0 - load * self.side_friction(slip_angle),
             )
         } else {
             (0.0, 0.0)
