@@ -137,6 +137,19 @@ fn the_drag_impulse_of_a_spin_up_is_the_momentum_balance_and_the_spin_ends_locke
     }
 }
 
+/// The effort docs/model.md quotes, in sub-steps (not time: no test depends on the machine).
+#[test]
+fn a_whole_spin_up_in_one_step_takes_some_thousands_of_sub_steps() {
+    let w = wheel(UAV);
+    let s = w.step(&w.initial_state(), 0.2, &inputs(196.2, 20.0, 0.0), &HELD);
+    assert!(
+        (3000..=6000).contains(&s.substeps),
+        "{} sub-steps",
+        s.substeps
+    );
+    assert!((s.state.omega * UAV.rolling_radius - 20.0).abs() <= 1e-10 * 20.0);
+}
+
 #[test]
 fn a_locked_wheel_takes_a_whole_step_at_once_and_stays_locked() {
     let w = wheel(UAV);
