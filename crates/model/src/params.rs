@@ -176,7 +176,8 @@ impl Params {
 pub struct ParamError {
     /// Name of the offending parameter as the FMUs spell it: `a`, `b`, `L0`, `k_s` (every
     /// gear), `c_d`, `k_stop` (the stroke-driven gear), `mass`, `g`, `liftFactor`, `sinkSpeed`,
-    /// `dropHeight` (the drop-test rig).
+    /// `dropHeight` (the drop-test rig), `inertia`, `rollingRadius`, `frictionMax`, ... (the
+    /// landing wheel).
     pub parameter: &'static str,
     /// Full sentence naming the parameter, its value and the bound it breaks.
     pub message: String,
