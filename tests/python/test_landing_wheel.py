@@ -357,14 +357,37 @@ def test_the_fmi3_fmu_gives_the_fmi2_results_bit_for_bit(fmi_type):
         ("bearingDamping", -0.5, "bearingDamping = -0.5 N.m.s/rad must be zero or positive and finite"),
     ],
 )
-def test_a_value_past_a_bound_is_refused_with_its_message(version, name, value, words):
+def test_a_value_past_a_bound_is_refused_with_its_message(version, name, value, words, fmu_log):
+    """fmi2SetReal / fmi3SetFloat64 in Instantiated Mode: an error, and the rule in the log.
+    The FMI 2.0 messages come through the session's log (fmpy's message proxy is process-wide:
+    a logger that dies with its test would be called later by other FMUs)."""
+    path = fmu(version)
+    md = fmpy.read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = fmpy.extract(path)
     messages = []
+    if version == "2.0":
+        callbacks, env = fmu_log.callbacks()
+        s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="LandingWheel", instanceName="bounds")
+        s.instantiate(callbacks=callbacks, loggingOn=True)
+        set_ = s.setReal
+    else:
 
-    def logger(*args):
-        messages.append(args[-1].decode() if isinstance(args[-1], bytes) else str(args[-1]))
+        def record(env, status, category, message):
+            messages.append(message.decode())
 
-    with pytest.raises(fmpy.fmi1.FMICallException, match="status 3"):
-        simulate(version, "CoSimulation", stop=0.01, interval=1e-3, start_values={name: value}, logger=logger)
+        s = FMU3Slave(
+            guid=md.instantiationToken, unzipDirectory=unzipped, modelIdentifier="LandingWheel", instanceName="bounds"
+        )
+        s.instantiate(loggingOn=True, logMessage=record)
+        set_ = s.setFloat64
+    try:
+        with pytest.raises(fmpy.fmi1.FMICallException, match="status 3"):
+            set_([vr[name]], [value])
+    finally:
+        s.freeInstance()
+    if version == "2.0":
+        messages = [m for (_, _, _, m) in fmu_log.messages(env)]
     assert any(words in m for m in messages), messages
 
 
