@@ -8,7 +8,8 @@
 //!
 //! [`Gear`] is driven by the load (it returns the deflection); [`StrokeGear`] is the same linkage
 //! driven by the stroke (it returns the force, for an airframe model), and [`DropRig`] is the
-//! smallest airframe for it, a mass in a drop test.
+//! smallest airframe for it, a mass in a drop test. [`Members`] gives the loads in every link
+//! and pin from their free bodies.
 //!
 //! Pure safe Rust, no panics: invalid parameters and non-finite loads are errors.
 
@@ -17,6 +18,7 @@
 mod atan;
 mod gear;
 mod geometry;
+mod loads;
 mod params;
 mod predictor;
 mod rig;
@@ -25,6 +27,7 @@ mod stroke;
 
 pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
+pub use loads::{MemberLoads, Members};
 pub use params::{ForceLaw, ParamError, Params};
 pub use rig::{DropRig, RigDerivatives, RigOutputs, RigParams, RigState, Wheel, WheelState};
 pub use sensitivity::{Partial, Rates, Sensitivities};

@@ -23,6 +23,7 @@ use std::f64::consts::PI;
 
 use crate::atan::atan2_first_quadrant;
 use crate::geometry::Geometry;
+use crate::loads::{MemberLoads, Members};
 use crate::params::{bound, num, positive_finite, ForceLaw, ParamError, Params};
 
 /// Parameters of the stroke-driven gear, SI units.
@@ -761,6 +762,76 @@ impl StrokeGear {
             }
             Regime::Bottomed => self.evaluate(stroke, stroke_rate).force,
         }
+    }
+
+    /// The force along the spring axis DB that the members carry, at `stroke` (m) with the
+    /// outputs `o` of [`StrokeGear::evaluate`] there, N (tension positive): `springForce +
+    /// damperForce`, also where the massless wheel has lifted off (W <= 0: the links carry what
+    /// the stroke and rate imply, as those two outputs say) and on the bottoming stop, which acts
+    /// between E and F beside the frozen linkage. Below x = 0 the strut's top-out stop is the
+    /// solid coil: its force `k_stop x` (< 0) acts along DB, `T = 3 L0 W / h0`. Off the ground:
+    /// 0. See docs/model.md, "Member loads".
+    pub fn member_tension(&self, stroke: f64, o: &StrokeOutputs) -> f64 {
+        if self.strut_only && stroke < 0.0 {
+            self.members().tension_for(o.alpha, o.force)
+        } else {
+            o.spring_force + o.damper_force
+        }
+    }
+
+    /// The loads in every member at `stroke` (m) with the outputs `o` of
+    /// [`StrokeGear::evaluate`] there: the free body of [`Members`] at `o.alpha` under
+    /// [`StrokeGear::member_tension`]. Off the hot path: the FMU computes them when they are read.
+    pub fn member_loads(&self, stroke: f64, o: &StrokeOutputs) -> MemberLoads {
+        self.members().at(o.alpha, self.member_tension(stroke, o))
+    }
+
+    /// The linkage's lengths, for [`Members`].
+    pub fn members(&self) -> Members {
+        Members::new(self.params.a, self.params.b)
+    }
+
+    /// Partial derivatives of the eight member loads (in the order of
+    /// [`MemberLoads::to_array`]) at `stroke` and `stroke_rate`, through T and alpha: one-sided
+    /// where [`StrokeGear::partials`] is; non-finite where alpha's stroke derivative is
+    /// unbounded (the end of travel of an exact-law gear with b != 1.5a).
+    pub fn member_partials(&self, stroke: f64, stroke_rate: f64) -> [StrokePartial; 8] {
+        let o = self.evaluate(stroke, stroke_rate);
+        let p = self.partials(stroke, stroke_rate);
+        let tension = if self.strut_only && stroke < 0.0 {
+            let per_force = self.members().tension_for(o.alpha, 1.0);
+            StrokePartial {
+                stroke: p.force.stroke * per_force,
+                ..StrokePartial::default()
+            }
+        } else {
+            let (s, d) = (p.spring_force, p.damper_force);
+            StrokePartial {
+                stroke: s.stroke + d.stroke,
+                stroke_rate: s.stroke_rate + d.stroke_rate,
+                k_s: s.k_s + d.k_s,
+                c_d: s.c_d + d.c_d,
+            }
+        };
+        let (per_t, per_alpha) = self
+            .members()
+            .partials(o.alpha, self.member_tension(stroke, &o));
+        let (per_t, per_alpha) = (per_t.to_array(), per_alpha.to_array());
+        let alpha = p.alpha;
+        // A zero alpha partial adds nothing, even where the load's alpha partial is 0.
+        let chain =
+            |t: f64, a: f64, dt: f64, da: f64| t * dt + if da == 0.0 { 0.0 } else { a * da };
+        std::array::from_fn(|i| StrokePartial {
+            stroke: chain(per_t[i], per_alpha[i], tension.stroke, alpha.stroke),
+            stroke_rate: chain(
+                per_t[i],
+                per_alpha[i],
+                tension.stroke_rate,
+                alpha.stroke_rate,
+            ),
+            k_s: chain(per_t[i], per_alpha[i], tension.k_s, alpha.k_s),
+            c_d: chain(per_t[i], per_alpha[i], tension.c_d, alpha.c_d),
+        })
     }
 
     /// Energy held by the spring, `k_s (L - L0)^2 / 2`, J (0 off the ground, frozen on the stop).
