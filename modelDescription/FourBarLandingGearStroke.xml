@@ -53,6 +53,7 @@
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
@@ -147,6 +148,22 @@
       <Real unit="m"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="strutOnly" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="false: the gear on a massless wheel on rigid ground (force = max(0, W)). true: the strut between the airframe and a wheel that the airframe model carries (DropTestRig with wheelMass > 0): two-sided, W inside the travel, the top-out stop k_stop stroke below stroke = 0, contact = force != 0. With a rig or airframe without a wheel of its own, true would pull an airborne mass down">
       <Boolean start="false"/></ScalarVariable>
+    <!-- 28 --><ScalarVariable name="axialForceBC" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Axial force of the two-force link BC, tension positive (negative: compression, as under a load), from the free bodies of the links under the spring-axis force T: -2 b T / (3 L); T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 29 --><ScalarVariable name="axialForceAD" valueReference="29" causality="output" variability="continuous" initial="calculated" description="Axial force of the two-force link AD, tension positive: -2 b T / (3 L), equal to axialForceBC; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 30 --><ScalarVariable name="pinForceA" valueReference="30" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin A (link BF and link AD): the magnitude of AD's axial force; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 31 --><ScalarVariable name="pinForceB" valueReference="31" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin B: the magnitude of the force of link BC and the spring together on link BF (equal to pinForceD); T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 32 --><ScalarVariable name="pinForceC" valueReference="32" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin C (link DE and link BC): the magnitude of BC's axial force; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 33 --><ScalarVariable name="pinForceD" valueReference="33" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin D: the magnitude of the force of link AD and the spring together on link DE; T a cos(alpha) / L for b = 1.5 a; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 34 --><ScalarVariable name="bendingMomentDE" valueReference="34" causality="output" variability="continuous" initial="calculated" description="Bending moment of the three-force link DE at its middle pin C: the moment of the load at E about C, positive under a compressing load: a b T sin(alpha) cos(alpha) / (3 L), which is (a/2) W cos(alpha) for b = 1.5 a with W = T h / (3 L) the load that balances T (under forceLaw 2 twice the paper's force); T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N.m"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="bendingMomentBF" valueReference="35" causality="output" variability="continuous" initial="calculated" description="Bending moment of the three-force link BF at its middle pin A: the moment of the load at F about A, equal to bendingMomentDE; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N.m"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -165,6 +182,14 @@
       <Unknown index="21" dependencies="8 9" dependenciesKind="dependent dependent"/>
       <Unknown index="22" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="23" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="28" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="29" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="30" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="31" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="32" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="33" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="34" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="35" dependencies="8 9" dependenciesKind="dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -184,6 +209,14 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

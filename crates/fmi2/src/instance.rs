@@ -79,6 +79,13 @@ pub fn error<T>(message: std::fmt::Arguments) -> Result<T> {
     Err(Failure::Error(message.to_string()))
 }
 
+/// Why the model gave no Real value for `var` ([`Model::no_real_value`]), out of line.
+#[cold]
+#[inline(never)]
+fn no_real_value<M: Model>(model: &M, var: M::Var) -> Failure {
+    Failure::Error(model.no_real_value(var))
+}
+
 pub struct Instance<M: Model> {
     pub magic: u64,
     pub kind: Kind,
@@ -329,7 +336,7 @@ impl<M: Model> Instance<M> {
             let var = Self::variable(VarType::Real, r)?;
             *value = match self.model.get_real(var) {
                 Some(x) => x,
-                None => return error(format_args!("{} has no Real value", var.name())),
+                None => return Err(no_real_value(&self.model, var)),
             };
         }
         Ok(outcome)

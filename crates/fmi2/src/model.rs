@@ -128,6 +128,13 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// The value of a Real variable (outputs as of the last update).
     fn get_real(&self, var: Self::Var) -> Option<f64>;
 
+    /// Why [`Model::get_real`] gave `None` for `var`: by default it has no Real value. A
+    /// model that computes a value only when it is read, and finds it not finite, says so here
+    /// (the read is an error, never a NaN or an infinity).
+    fn no_real_value(&self, var: Self::Var) -> ModelError {
+        format!("{} has no Real value", var.name())
+    }
+
     /// Checks a Real value without storing it, so that a vector of values is
     /// applied all or nothing. The layer has checked that `var` may be set now and
     /// that `value` is finite.

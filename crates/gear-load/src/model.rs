@@ -6,7 +6,7 @@ use crate::vars::{Var, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::refusal;
 use fmi2::{Model, ModelError};
-use landing_gear_model::{ForceLaw, Gear, Params, Partial, State, Warm};
+use landing_gear_model::{ForceLaw, Gear, Members, Params, Partial, Sensitivities, State, Warm};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
@@ -66,6 +66,23 @@ fmi2::output_map!(pub mod outputs for Outputs {
     LoadRatio => load_ratio,
 });
 
+/// The member loads' outputs, in the order of `MemberLoads::to_array`: computed from the
+/// free bodies of the links when they are read, not in the step.
+const MEMBER_LOADS: [Var; 8] = [
+    Var::AxialForceBC,
+    Var::AxialForceAD,
+    Var::PinForceA,
+    Var::PinForceB,
+    Var::PinForceC,
+    Var::PinForceD,
+    Var::BendingMomentDE,
+    Var::BendingMomentBF,
+];
+
+fn member_index(var: Var) -> Option<usize> {
+    MEMBER_LOADS.iter().position(|&v| v == var)
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct GearLoad {
     /// a, b, L0 (m), k_s (N/m) and the load law, as set (checked together at
@@ -102,6 +119,37 @@ impl GearLoad {
         }
         self.p.k_s = k_s;
         Ok(())
+    }
+
+    /// The links of the gear as set.
+    fn members(&self) -> Members {
+        Members::new(self.p.a, self.p.b)
+    }
+
+    /// Member load `i` (of [`MEMBER_LOADS`]) at the current equilibrium, under the spring's
+    /// tension (in an overload, of the held configuration); 0 before the gear is built, `None`
+    /// where it overflows. Out of line: only a read of it pays for it.
+    #[inline(never)]
+    fn member_load(&self, i: usize) -> Option<f64> {
+        if self.gear.is_none() {
+            return Some(0.0);
+        }
+        let o = &self.outputs;
+        let value = self.members().at(o.alpha, o.spring_force).to_array()[i];
+        value.is_finite().then_some(value)
+    }
+
+    /// d(member load i)/dW and /dk_s, through the spring force and alpha.
+    fn member_partial(&self, i: usize, s: &Sensitivities) -> Partial {
+        let o = &self.outputs;
+        let (per_t, per_alpha) = self.members().partials(o.alpha, o.spring_force);
+        let (t, a) = (per_t.to_array()[i], per_alpha.to_array()[i]);
+        // A zero rate of alpha adds nothing, even where alpha's is unbounded elsewhere.
+        let chain = |dt: f64, da: f64| t * dt + if da == 0.0 { 0.0 } else { a * da };
+        Partial {
+            load: chain(s.spring_force.load, s.alpha.load),
+            k_s: chain(s.spring_force.k_s, s.alpha.k_s),
+        }
     }
 
     /// What is wrong while the load is outside the stable range.
@@ -156,7 +204,10 @@ impl GearLoad {
                     k_s: -w / (c * c) * s.capacity.k_s,
                 }
             }
-            _ => return None,
+            _ => match member_index(var) {
+                Some(i) => self.member_partial(i, &s),
+                None => return None,
+            },
         })
     }
 }
@@ -190,8 +241,22 @@ impl Model for GearLoad {
             Var::G => self.g,
             Var::Mass => self.mass,
             Var::Load => self.load,
-            _ => return None,
+            _ => return member_index(var).and_then(|i| self.member_load(i)),
         })
+    }
+
+    /// A member load that overflows (k_s near the largest float): named, with its spring force.
+    fn no_real_value(&self, var: Var) -> ModelError {
+        if member_index(var).is_none() {
+            return format!("{} has no Real value", var.name());
+        }
+        format!(
+            "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
+            var.name(),
+            self.outputs.vertical_load,
+            self.outputs.spring_force,
+            self.outputs.alpha
+        )
     }
 
     /// Always inlined: on the input path the checks fold to compares, and

@@ -25,6 +25,23 @@ fmi2::output_map!(pub mod outputs for StrokeOutputs {
     DamperForce => damper_force,
 });
 
+/// The member loads' outputs, in the order of `MemberLoads::to_array`: computed from the
+/// free bodies of the links when they are read, not in the step.
+const MEMBER_LOADS: [Var; 8] = [
+    Var::AxialForceBC,
+    Var::AxialForceAD,
+    Var::PinForceA,
+    Var::PinForceB,
+    Var::PinForceC,
+    Var::PinForceD,
+    Var::BendingMomentDE,
+    Var::BendingMomentBF,
+];
+
+fn member_index(var: Var) -> Option<usize> {
+    MEMBER_LOADS.iter().position(|&v| v == var)
+}
+
 /// Every value finite, in one compare: `0 x` is 0 for a finite x and NaN for
 /// an infinite or NaN one, and a sum of zeros cannot overflow.
 #[inline(always)]
@@ -173,6 +190,17 @@ impl GearStroke {
         )
     }
 
+    /// Member load `i` (of [`MEMBER_LOADS`]) at the current outputs; 0 before the gear is
+    /// built, `None` where it overflows. Out of line: only a read of it pays for it.
+    #[inline(never)]
+    fn member_load(&self, i: usize) -> Option<f64> {
+        let Some(gear) = &self.gear else {
+            return Some(0.0);
+        };
+        let value = gear.member_loads(self.stroke, &self.outputs).to_array()[i];
+        value.is_finite().then_some(value)
+    }
+
     /// The Model Exchange event indicators while the flags are `latched`.
     fn indicators(&self, gear: &StrokeGear, latched: u32) -> [f64; INDICATORS] {
         let [x, peak, end] = gear.indicators(self.stroke).to_array();
@@ -195,10 +223,13 @@ impl GearStroke {
     fn derivative(
         &self,
         p: &StrokePartials,
+        members: Option<&[StrokePartial; 8]>,
         var: Var,
         seeds: &[f64; 4],
     ) -> Result<f64, ModelError> {
-        let partial = select(p, var)
+        let member = member_index(var).and_then(|i| members.map(|m| m[i]));
+        let partial = member
+            .or_else(|| select(p, var))
             .ok_or_else(|| format!("{} is not an output or calculated parameter", var.name()))?;
         along(&partial, seeds).map_err(|unbounded| match unbounded {
             Some(i) => {
@@ -285,8 +316,24 @@ impl Model for GearStroke {
                 .as_ref()
                 .map_or(0.0, StrokeGear::stroke_at_capacity),
             Var::Travel => self.gear.as_ref().map_or(0.0, StrokeGear::travel),
-            _ => return None,
+            _ => return member_index(var).and_then(|i| self.member_load(i)),
         })
+    }
+
+    /// A member load that overflows (a huge damper force): named, with the forces it came from.
+    fn no_real_value(&self, var: Var) -> ModelError {
+        if member_index(var).is_none() {
+            return format!("{} has no Real value", var.name());
+        }
+        let o = &self.outputs;
+        format!(
+            "{} is not finite at stroke = {} m and strokeRate = {} m/s (springForce = {} N, damperForce = {} N): the member loads overflow",
+            var.name(),
+            num(self.stroke),
+            num(self.stroke_rate),
+            num(o.spring_force),
+            num(o.damper_force)
+        )
     }
 
     /// Checks a Real value for `var` without storing it (so that a vector of
@@ -483,8 +530,14 @@ impl Model for GearStroke {
             seeds[i] += dv;
         }
         let p = self.partials()?;
+        let members = match &self.gear {
+            Some(gear) if unknowns.iter().any(|&v| member_index(v).is_some()) => {
+                Some(gear.member_partials(self.stroke, self.stroke_rate))
+            }
+            _ => None,
+        };
         for (value, &var) in out.iter_mut().zip(unknowns) {
-            *value = self.derivative(&p, var, &seeds)?;
+            *value = self.derivative(&p, members.as_ref(), var, &seeds)?;
         }
         Ok(())
     }

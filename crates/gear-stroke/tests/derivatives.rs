@@ -18,7 +18,7 @@ fn unknowns() -> Vec<Var> {
 #[test]
 fn the_checked_unknowns_are_the_real_outputs_and_the_calculated_parameters() {
     let u = unknowns();
-    assert_eq!(u.len(), 14, "{u:?}");
+    assert_eq!(u.len(), 22, "{u:?}");
     for v in [
         Var::Force,
         Var::Damping,

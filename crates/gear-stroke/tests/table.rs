@@ -41,6 +41,14 @@ fn the_interface_is_the_issues() {
             "strokeAtCapacity",
             "travel",
             "strutOnly",
+            "axialForceBC",
+            "axialForceAD",
+            "pinForceA",
+            "pinForceB",
+            "pinForceC",
+            "pinForceD",
+            "bendingMomentDE",
+            "bendingMomentBF",
         ]
     );
     let caps = Var::CAPABILITIES;

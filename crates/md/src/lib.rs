@@ -973,7 +973,7 @@ mod tests {
     fn the_source_parses_and_passes_the_structure_checks() {
         let md = ModelDescription::parse(SOURCE).unwrap();
         assert_eq!(md.model_identifier, "FourBarLandingGear");
-        assert_eq!(md.variables.len(), 22);
+        assert_eq!(md.variables.len(), 30);
         for cat in ["logEvents", "logStatusWarning", "logStatusError", "logAll"] {
             assert!(md.log_categories.iter().any(|(n, _)| n == cat), "{cat}");
         }
