@@ -21,7 +21,7 @@
 //! reads every output from it).
 use fourbar_landing_gear::packaging::{self, Platform3};
 use landing_gear_md::{Fmi3Interface, ModelDescription, VarType, Variable};
-use landing_gear_model::{ForceLaw, Gear, Params, State};
+use landing_gear_model::{ForceLaw, Gear, Members, Params, State};
 use std::fmt::Write as _;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -364,6 +364,12 @@ impl Package {
             Some(gear_load::vars::Var::Overloaded) => f64::from(u8::from(overloaded)),
             Some(var) if gear_load::model::outputs::get(&o, var).is_some() => {
                 gear_load::model::outputs::get(&o, var).unwrap_or(f64::NAN)
+            }
+            // The member loads: the free body of the configuration under its spring force.
+            Some(var) if gear_load::model::member_index(var).is_some() => {
+                let p = self.gear.params();
+                let loads = Members::new(p.a, p.b).at(s.alpha, s.spring_force);
+                gear_load::model::member_index(var).map_or(f64::NAN, |i| loads.to_array()[i])
             }
             _ => {
                 return Err(format!(

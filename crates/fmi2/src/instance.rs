@@ -79,13 +79,6 @@ pub fn error<T>(message: std::fmt::Arguments) -> Result<T> {
     Err(Failure::Error(message.to_string()))
 }
 
-/// Why the model gave no Real value for `var` ([`Model::no_real_value`]), out of line.
-#[cold]
-#[inline(never)]
-fn no_real_value<M: Model>(model: &M, var: M::Var) -> Failure {
-    Failure::Error(model.no_real_value(var))
-}
-
 pub struct Instance<M: Model> {
     pub magic: u64,
     pub kind: Kind,
@@ -332,11 +325,27 @@ impl<M: Model> Instance<M> {
         } else {
             Outcome::Ok
         };
+        for (i, (value, &r)) in values.iter_mut().zip(vr).enumerate() {
+            let var = Self::variable(VarType::Real, r)?;
+            *value = match self.model.get_real(var) {
+                Some(x) => x,
+                // Off this loop: a call that came back into it would cost every read.
+                None => return self.get_computed_reals(&vr[i..], &mut values[i..], outcome),
+            };
+        }
+        Ok(outcome)
+    }
+
+    /// The rest of a Real read from the first value the step did not cache: the model's
+    /// [`Model::computed_real`] where [`Model::get_real`] has none.
+    #[cold]
+    #[inline(never)]
+    fn get_computed_reals(&self, vr: &[u32], values: &mut [f64], outcome: Outcome) -> Result {
         for (value, &r) in values.iter_mut().zip(vr) {
             let var = Self::variable(VarType::Real, r)?;
             *value = match self.model.get_real(var) {
                 Some(x) => x,
-                None => return Err(no_real_value(&self.model, var)),
+                None => self.model.computed_real(var)?,
             };
         }
         Ok(outcome)

@@ -128,11 +128,12 @@ pub trait Model: Clone + Send + Sized + 'static {
     /// The value of a Real variable (outputs as of the last update).
     fn get_real(&self, var: Self::Var) -> Option<f64>;
 
-    /// Why [`Model::get_real`] gave `None` for `var`: by default it has no Real value. A
-    /// model that computes a value only when it is read, and finds it not finite, says so here
-    /// (the read is an error, never a NaN or an infinity).
-    fn no_real_value(&self, var: Self::Var) -> ModelError {
-        format!("{} has no Real value", var.name())
+    /// A Real output that the model computes only when it is read, not in its update, for
+    /// a `var` where [`Model::get_real`] gives `None` (the layer reads it off the path of the
+    /// values a step caches). An error where it is not finite (never a NaN or an infinity);
+    /// by default `var` has no Real value.
+    fn computed_real(&self, var: Self::Var) -> Result<f64, ModelError> {
+        Err(format!("{} has no Real value", var.name()))
     }
 
     /// Checks a Real value without storing it, so that a vector of values is

@@ -68,7 +68,7 @@ fmi2::output_map!(pub mod outputs for Outputs {
 
 /// The member loads' outputs, in the order of `MemberLoads::to_array`: computed from the
 /// free bodies of the links when they are read, not in the step.
-const MEMBER_LOADS: [Var; 8] = [
+pub const MEMBER_LOADS: [Var; 8] = [
     Var::AxialForceBC,
     Var::AxialForceAD,
     Var::PinForceA,
@@ -79,7 +79,7 @@ const MEMBER_LOADS: [Var; 8] = [
     Var::BendingMomentBF,
 ];
 
-fn member_index(var: Var) -> Option<usize> {
+pub fn member_index(var: Var) -> Option<usize> {
     MEMBER_LOADS.iter().position(|&v| v == var)
 }
 
@@ -241,22 +241,26 @@ impl Model for GearLoad {
             Var::G => self.g,
             Var::Mass => self.mass,
             Var::Load => self.load,
-            _ => return member_index(var).and_then(|i| self.member_load(i)),
+            // The member loads: `computed_real`.
+            _ => return None,
         })
     }
 
-    /// A member load that overflows (k_s near the largest float): named, with its spring force.
-    fn no_real_value(&self, var: Var) -> ModelError {
-        if member_index(var).is_none() {
-            return format!("{} has no Real value", var.name());
-        }
-        format!(
-            "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
-            var.name(),
-            self.outputs.vertical_load,
-            self.outputs.spring_force,
-            self.outputs.alpha
-        )
+    /// The member loads, computed when read from the cached configuration; an error naming
+    /// the load and its spring force where one overflows (k_s near the largest float).
+    fn computed_real(&self, var: Var) -> Result<f64, ModelError> {
+        let Some(i) = member_index(var) else {
+            return Err(format!("{} has no Real value", var.name()));
+        };
+        self.member_load(i).ok_or_else(|| {
+            format!(
+                "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
+                var.name(),
+                self.outputs.vertical_load,
+                self.outputs.spring_force,
+                self.outputs.alpha
+            )
+        })
     }
 
     /// Always inlined: on the input path the checks fold to compares, and

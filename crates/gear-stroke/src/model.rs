@@ -316,24 +316,28 @@ impl Model for GearStroke {
                 .as_ref()
                 .map_or(0.0, StrokeGear::stroke_at_capacity),
             Var::Travel => self.gear.as_ref().map_or(0.0, StrokeGear::travel),
-            _ => return member_index(var).and_then(|i| self.member_load(i)),
+            // The member loads: `computed_real`.
+            _ => return None,
         })
     }
 
-    /// A member load that overflows (a huge damper force): named, with the forces it came from.
-    fn no_real_value(&self, var: Var) -> ModelError {
-        if member_index(var).is_none() {
-            return format!("{} has no Real value", var.name());
-        }
-        let o = &self.outputs;
-        format!(
-            "{} is not finite at stroke = {} m and strokeRate = {} m/s (springForce = {} N, damperForce = {} N): the member loads overflow",
-            var.name(),
-            num(self.stroke),
-            num(self.stroke_rate),
-            num(o.spring_force),
-            num(o.damper_force)
-        )
+    /// The member loads, computed when read from the cached configuration; an error naming
+    /// the load and the forces it came from where one overflows (a huge damper force).
+    fn computed_real(&self, var: Var) -> Result<f64, ModelError> {
+        let Some(i) = member_index(var) else {
+            return Err(format!("{} has no Real value", var.name()));
+        };
+        self.member_load(i).ok_or_else(|| {
+            let o = &self.outputs;
+            format!(
+                "{} is not finite at stroke = {} m and strokeRate = {} m/s (springForce = {} N, damperForce = {} N): the member loads overflow",
+                var.name(),
+                num(self.stroke),
+                num(self.stroke_rate),
+                num(o.spring_force),
+                num(o.damper_force)
+            )
+        })
     }
 
     /// Checks a Real value for `var` without storing it (so that a vector of

@@ -419,6 +419,28 @@ fn at_the_capacity_the_spring_carries_about_2_7_times_the_load() {
 }
 
 #[test]
+fn in_the_certification_drops_the_spring_carries_1_76_to_2_08_times_the_load() {
+    // Undamped 40 kg drops on the single-mass rig (energy balance): the limit drop (2.165 m/s,
+    // lift 0.667), the reserve drop (1.2 v0, lift 1), the ground-load drop (2.25 h: 1.5 v0).
+    let g = stroke_gear(0.2, 0.3, 0.24, ForceLaw::Exact, 0.0);
+    let v0 = (2.0_f64 * 9.81 * 0.239).sqrt();
+    for (v, lift, ratio) in [
+        (v0, 0.667, 1.763),
+        (1.2 * v0, 1.0, 1.849),
+        (1.5 * v0, 0.667, 2.076),
+    ] {
+        let x = g.max_stroke(40.0, v, 9.81, lift, 0.0);
+        let o = g.evaluate(x, 0.0);
+        let m = g.member_loads(x, &o);
+        assert!(
+            (m.tension / o.force - ratio).abs() <= 0.0015,
+            "{v}: {}",
+            m.tension / o.force
+        );
+    }
+}
+
+#[test]
 fn the_partials_are_the_slopes() {
     for (a, b) in [(0.2, 0.3), (0.2, 0.4), (0.3, 0.2)] {
         let members = Members::new(a, b);
