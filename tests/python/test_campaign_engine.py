@@ -64,6 +64,21 @@ def test_trajectory_bit_for_bit_with_cosim(system, reference, i):
     assert np.array_equal(np.array(r["bottomedFlag"]), ref.flags["bottomed"])
 
 
+# The keys of a recorded landing's points (record=True).
+TRACE = (
+    "steps",
+    "stroke",
+    "strokeRate",
+    "force",
+    "damping",
+    "springForce",
+    "pinForce",
+    "snapThroughFlag",
+    "bottomedFlag",
+)
+PINS = ("pinForceA", "pinForceB", "pinForceC", "pinForceD")
+
+
 def same(a, b):
     """Two rows equal to the bit, NaN equal to NaN."""
     assert a.keys() == b.keys()
@@ -114,7 +129,7 @@ def test_figures_as_metrics_py(system, reference, i):
     assert r["bottomed"] == bool(ref.flags["bottomed"].any())
     # the early stop changes no figure, to the bit
     for k, v in r.items():
-        if k not in ("steps", "stroke", "strokeRate", "force", "damping", "snapThroughFlag", "bottomedFlag"):
+        if k not in TRACE:
             assert v == full[k] or (v != v and full[k] != full[k]), k
 
 
@@ -252,3 +267,58 @@ def test_two_mass_landing_bit_for_bit_with_cosim(tmp_path, i):
         diff = np.nonzero(a != b)[0]
         assert len(diff) == 0, f"{name} differs first at point {diff[0]}: {a[diff[0]]!r} vs {b[diff[0]]!r}"
     assert r["maxStroke"] == ref.stroke.max() and r["peakForce"] == ref.force.max()
+
+
+def gear_outputs_at(points, c_d, tmp_path):
+    """The stroke-driven gear FMU, on its own through fmpy, at each (stroke, strokeRate):
+    its springForce and the largest of its four pin forces."""
+    import fmpy
+    from fmpy.fmi2 import FMU2Slave
+
+    fmu = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
+    md = fmpy.read_model_description(str(fmu))
+    unzipdir = fmpy.extract(str(fmu), unzipdir=str(tmp_path / "gear"))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="FourBarLandingGearStroke", instanceName="g")
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.setReal([vr["c_d"]], [c_d])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    inputs = [vr["stroke"], vr["strokeRate"]]
+    outputs = [vr["springForce"], *(vr[p] for p in PINS)]
+    spring, pin = [], []
+    for x, xd in points:
+        s.setReal(inputs, [x, xd])
+        values = s.getReal(outputs)
+        spring.append(values[0])
+        pin.append(max(values[1:]))
+    s.terminate()
+    s.freeInstance()
+    return np.array(spring), np.array(pin)
+
+
+@pytest.mark.parametrize("i", [0, 2, 3])
+def test_peak_spring_and_pin_forces_are_the_landings_largest(system, i, tmp_path):
+    """peakSpringForce and peakPinForce: the largest springForce and pin force over the
+    landing's points, against the gear FMU evaluated on its own (fmpy) at the recorded strokes
+    and rates; for the undamped landing also the closed form at the largest stroke (the spring
+    force grows with the stroke, and for b = 1.5a pin C's 2 b T / (3 L) is the largest pin)."""
+    r = system.run(names(LANDINGS[i]), STOP, STEP, early_stop=False, record=True)
+    assert r["status"] == "ok", r["message"]
+    points = list(zip(r["stroke"], r["strokeRate"]))
+    spring, pin = gear_outputs_at(points, LANDINGS[i]["c_d"], tmp_path)
+    assert r["peakSpringForce"] == spring.max()
+    assert r["peakPinForce"] == pin.max()
+    assert np.array_equal(np.array(r["springForce"]), spring)
+    assert np.array_equal(np.array(r["pinForce"]), pin)
+    if LANDINGS[i]["c_d"] == 0 and i == 0:
+        a, b, l0, k_s = 0.2, 0.3, 0.24, 1e5
+        h0 = 3 * a * np.sqrt(1 - (l0**2 - (b - a / 2) ** 2) / (2 * a * b))
+        x = r["maxStroke"]
+        length = np.sqrt(l0**2 + x * (2 * h0 - x) / 3)
+        tension = k_s * (length - l0)
+        assert r["peakSpringForce"] == pytest.approx(tension, rel=1e-12)
+        assert r["peakPinForce"] == pytest.approx(2 * b * tension / (3 * length), rel=1e-12)
+        # T / W = 3 L / h at the largest stroke (70.62 mm), where the force peaks at 2612.5 N
+        assert r["peakSpringForce"] / r["peakForce"] == pytest.approx(1.777, abs=2e-3)

@@ -46,8 +46,27 @@ EXPECTED_VARIABLES = {
     "overloaded": ("Boolean", "output", "discrete", None, None),
     "warnOnOverload": ("Boolean", "parameter", "tunable", None, False),
     "loadRatio": ("Real", "output", "continuous", "1", None),
+    "axialForceBC": ("Real", "output", "continuous", "N", None),
+    "axialForceAD": ("Real", "output", "continuous", "N", None),
+    "pinForceA": ("Real", "output", "continuous", "N", None),
+    "pinForceB": ("Real", "output", "continuous", "N", None),
+    "pinForceC": ("Real", "output", "continuous", "N", None),
+    "pinForceD": ("Real", "output", "continuous", "N", None),
+    "bendingMomentDE": ("Real", "output", "continuous", "N.m", None),
+    "bendingMomentBF": ("Real", "output", "continuous", "N.m", None),
 }
 ANGLES = ("alpha", "beta", "theta3", "theta4")
+# The member loads (tests/python/test_member_loads.py checks their values).
+MEMBER_LOADS = (
+    "axialForceBC",
+    "axialForceAD",
+    "pinForceA",
+    "pinForceB",
+    "pinForceC",
+    "pinForceD",
+    "bendingMomentDE",
+    "bendingMomentBF",
+)
 
 # Geometries for the load ramps: (FMU start values, supported mass).
 RAMP_CASES = {
@@ -106,12 +125,14 @@ def test_model_description(model_description):
             assert v.displayUnit == "deg", f"{name}: displayUnit {v.displayUnit}"
     assert variables["mass"].min is not None and float(variables["mass"].min) == 0.0
 
+    members = tuple(name for name in EXPECTED_VARIABLES if name in MEMBER_LOADS)
+    assert members == MEMBER_LOADS
     outputs = [u.variable.name for u in md.outputs]
-    assert sorted(outputs) == sorted(OUTPUTS + ("loadRatio",))
+    assert sorted(outputs) == sorted(OUTPUTS + ("loadRatio",) + MEMBER_LOADS)
     initial = [u.variable.name for u in md.initialUnknowns]
-    assert sorted(initial) == sorted(OUTPUTS + ("loadRatio", "capacity"))
+    assert sorted(initial) == sorted(OUTPUTS + ("loadRatio", "capacity") + MEMBER_LOADS)
     units = {u.name for u in md.unitDefinitions}
-    assert {"m", "N", "kg", "N/m", "m/s2", "rad"} <= units
+    assert {"m", "N", "kg", "N/m", "m/s2", "rad", "N.m"} <= units
 
 
 def test_nominal_capacity_from_reference(reference):

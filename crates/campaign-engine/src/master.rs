@@ -22,11 +22,20 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The variables the figures read: component `rig` (the airframe: its stroke,
-/// rate and parameters) and component `gear` (its force, damping and flags).
+/// rate and parameters) and component `gear` (its force, damping, spring and
+/// pin forces and flags).
 pub const STROKE: &str = "rig.stroke";
 pub const STROKE_RATE: &str = "rig.strokeRate";
 pub const FORCE: &str = "gear.force";
 pub const DAMPING: &str = "gear.damping";
+pub const SPRING_FORCE: &str = "gear.springForce";
+/// The pins of the linkage: the landing's peakPinForce is the largest of them.
+pub const PIN_FORCES: [&str; 4] = [
+    "gear.pinForceA",
+    "gear.pinForceB",
+    "gear.pinForceC",
+    "gear.pinForceD",
+];
 pub const SNAP_THROUGH: &str = "gear.snapThrough";
 pub const BOTTOMED: &str = "gear.bottomed";
 pub const MASS: &str = "rig.mass";
@@ -85,6 +94,8 @@ pub struct Trace {
     pub stroke_rate: Vec<f64>,
     pub force: Vec<f64>,
     pub damping: Vec<f64>,
+    pub spring_force: Vec<f64>,
+    pub pin_force: Vec<f64>,
     pub snap_through: Vec<bool>,
     pub bottomed: Vec<bool>,
 }
@@ -95,6 +106,8 @@ impl Trace {
         self.stroke_rate.push(p.stroke_rate);
         self.force.push(p.force);
         self.damping.push(p.damping);
+        self.spring_force.push(p.spring_force);
+        self.pin_force.push(p.pin_force);
         self.snap_through.push(p.snap_through);
         self.bottomed.push(p.bottomed);
     }
@@ -128,6 +141,8 @@ pub struct System {
     stroke_rate: Slot,
     force: Slot,
     damping: Slot,
+    spring_force: Slot,
+    pin_forces: [Slot; 4],
     snap_through: Slot,
     bottomed: Slot,
 }
@@ -331,6 +346,13 @@ impl System {
         let stroke_rate = real(STROKE_RATE)?;
         let force = real(FORCE)?;
         let damping = real(DAMPING)?;
+        let spring_force = real(SPRING_FORCE)?;
+        let pin_forces = [
+            real(PIN_FORCES[0])?,
+            real(PIN_FORCES[1])?,
+            real(PIN_FORCES[2])?,
+            real(PIN_FORCES[3])?,
+        ];
         let mut boolean = |name: &str| -> Result<Slot, String> {
             let (comp, var) = split(name)?;
             let (n, i) = find(&nodes, comp, var, "output")
@@ -352,6 +374,8 @@ impl System {
             stroke_rate,
             force,
             damping,
+            spring_force,
+            pin_forces,
             snap_through,
             bottomed,
         };
@@ -543,6 +567,8 @@ impl System {
             stroke_rate: r(self.stroke_rate),
             force: r(self.force),
             damping: r(self.damping),
+            spring_force: r(self.spring_force),
+            pin_force: self.pin_forces.iter().fold(0.0, |m, &s| r(s).max(m)),
             snap_through: b(self.snap_through),
             bottomed: b(self.bottomed),
         }
@@ -670,6 +696,8 @@ impl System {
             figures.peak_force,
             figures.absorbed_energy,
             figures.damper_dissipation,
+            figures.peak_spring_force,
+            figures.peak_pin_force,
         ]
         .iter()
         .all(|x| x.is_finite());

@@ -9,19 +9,24 @@
 //! - liftOffSpeed = -strokeRate at the first point at or after i_max where
 //!   F <= 0 (NaN where the mass stays on the ground);
 //! - damperDissipation = ∫ damping strokeRate² dt over the whole run;
-//! - snapThrough, bottomed: whether the flag was ever set.
+//! - snapThrough, bottomed: whether the flag was ever set;
+//! - peakSpringForce, the largest spring force (`gear.springForce`);
+//! - peakPinForce, the largest pin force (`gear.pinForceA` .. `pinForceD`, the
+//!   largest of the four at each point).
 //!
 //! The sums run in time order, so they can differ from numpy's pairwise sums in
 //! the last bits; every other figure is one of the points' values.
 
 /// One communication point: the rig's stroke and rate, the gear's force and
-/// damping (∂force/∂strokeRate) and flags.
+/// damping (∂force/∂strokeRate), spring force, largest pin force and flags.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point {
     pub stroke: f64,
     pub stroke_rate: f64,
     pub force: f64,
     pub damping: f64,
+    pub spring_force: f64,
+    pub pin_force: f64,
     pub snap_through: bool,
     pub bottomed: bool,
 }
@@ -41,6 +46,8 @@ pub struct Accumulator {
     dissipation: f64,
     snap_through: bool,
     bottomed: bool,
+    peak_spring_force: f64,
+    peak_pin_force: f64,
 }
 
 /// The figures at the end of a landing.
@@ -55,6 +62,8 @@ pub struct Figures {
     pub damper_dissipation: f64,
     pub snap_through: bool,
     pub bottomed: bool,
+    pub peak_spring_force: f64,
+    pub peak_pin_force: f64,
 }
 
 impl Accumulator {
@@ -74,6 +83,8 @@ impl Accumulator {
             dissipation: 0.0,
             snap_through: p.snap_through,
             bottomed: p.bottomed,
+            peak_spring_force: p.spring_force,
+            peak_pin_force: p.pin_force,
         }
     }
 
@@ -91,6 +102,12 @@ impl Accumulator {
         self.dissipation += 0.5 * (power(&q) + power(&p)) * self.h;
         if p.force > self.peak_force {
             self.peak_force = p.force;
+        }
+        if p.spring_force > self.peak_spring_force {
+            self.peak_spring_force = p.spring_force;
+        }
+        if p.pin_force > self.peak_pin_force {
+            self.peak_pin_force = p.pin_force;
         }
         if p.stroke > self.max_stroke {
             self.max_stroke = p.stroke;
@@ -122,6 +139,8 @@ impl Accumulator {
             damper_dissipation: self.dissipation,
             snap_through: self.snap_through,
             bottomed: self.bottomed,
+            peak_spring_force: self.peak_spring_force,
+            peak_pin_force: self.peak_pin_force,
         }
     }
 }
@@ -136,6 +155,8 @@ mod tests {
             stroke_rate,
             force,
             damping,
+            spring_force: 2.0 * force,
+            pin_force: 3.0 * force,
             snap_through: false,
             bottomed: false,
         }
@@ -164,6 +185,8 @@ mod tests {
         );
         assert!((f.time_of_max_stroke - std::f64::consts::FRAC_PI_2 / w).abs() < 2e-5);
         assert!((f.peak_force - k * a).abs() < 1e-3);
+        assert_eq!(f.peak_spring_force, 2.0 * f.peak_force);
+        assert_eq!(f.peak_pin_force, 3.0 * f.peak_force);
         assert!((f.absorbed_energy / (0.5 * k * a * a) - 1.0).abs() < 1e-6);
         assert!((f.efficiency - 0.5).abs() < 1e-6);
         assert!((f.lift_off_speed - a * w).abs() < 1e-3);

@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// The row's figures, in the order of the results file.
-const FIGURES: [&str; 9] = [
+const FIGURES: [&str; 11] = [
     "maxStroke",
     "timeOfMaxStroke",
     "peakForce",
@@ -21,6 +21,8 @@ const FIGURES: [&str; 9] = [
     "efficiency",
     "liftOffSpeed",
     "damperDissipation",
+    "peakSpringForce",
+    "peakPinForce",
 ];
 const FLAGS: [&str; 2] = ["snapThrough", "bottomed"];
 
@@ -109,11 +111,13 @@ impl System {
                         f.efficiency,
                         f.lift_off_speed,
                         f.damper_dissipation,
+                        f.peak_spring_force,
+                        f.peak_pin_force,
                     ],
                     [f.snap_through, f.bottomed],
                 )
             }
-            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 9], [false; 2]),
+            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 11], [false; 2]),
         };
         d.set_item("status", status)?;
         d.set_item("message", message)?;
@@ -129,6 +133,8 @@ impl System {
             d.set_item("strokeRate", t.stroke_rate)?;
             d.set_item("force", t.force)?;
             d.set_item("damping", t.damping)?;
+            d.set_item("springForce", t.spring_force)?;
+            d.set_item("pinForce", t.pin_force)?;
             d.set_item("snapThroughFlag", t.snap_through)?;
             d.set_item("bottomedFlag", t.bottomed)?;
         }
