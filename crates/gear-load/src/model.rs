@@ -6,7 +6,9 @@ use crate::vars::{Var, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::refusal;
 use fmi2::{Model, ModelError};
-use landing_gear_model::{ForceLaw, Gear, Members, Params, Partial, Sensitivities, State, Warm};
+use landing_gear_model::{
+    ForceLaw, Gear, MemberCache, Members, Params, Partial, Sensitivities, State, Warm,
+};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
@@ -66,21 +68,20 @@ fmi2::output_map!(pub mod outputs for Outputs {
     LoadRatio => load_ratio,
 });
 
-/// The member loads' outputs, in the order of `MemberLoads::to_array`: computed from the
-/// free bodies of the links when they are read, not in the step.
-pub const MEMBER_LOADS: [Var; 8] = [
-    Var::AxialForceBC,
-    Var::AxialForceAD,
-    Var::PinForceA,
-    Var::PinForceB,
-    Var::PinForceC,
-    Var::PinForceD,
-    Var::BendingMomentDE,
-    Var::BendingMomentBF,
-];
-
+/// Which member load a variable is, in the order of `MemberLoads::to_array`: the outputs
+/// computed from the free bodies of the links when they are read, not in the step.
 pub fn member_index(var: Var) -> Option<usize> {
-    MEMBER_LOADS.iter().position(|&v| v == var)
+    Some(match var {
+        Var::AxialForceBC => 0,
+        Var::AxialForceAD => 1,
+        Var::PinForceA => 2,
+        Var::PinForceB => 3,
+        Var::PinForceC => 4,
+        Var::PinForceD => 5,
+        Var::BendingMomentDE => 6,
+        Var::BendingMomentBF => 7,
+        _ => return None,
+    })
 }
 
 #[derive(Clone, Debug, Default)]
@@ -102,6 +103,8 @@ pub struct GearLoad {
     pub(crate) solved_from: Option<Warm>,
     /// Inputs or k_s changed since the outputs were computed.
     pub(crate) dirty: bool,
+    /// The member loads last read (not state: keyed by what they came from).
+    pub(crate) member_cache: MemberCache,
     /// Load-law evaluations of the last update (for benchmarks).
     pub last_evaluations: u32,
 }
@@ -126,17 +129,30 @@ impl GearLoad {
         Members::new(self.p.a, self.p.b)
     }
 
-    /// Member load `i` (of [`MEMBER_LOADS`]) at the current equilibrium, under the spring's
-    /// tension (in an overload, of the held configuration); 0 before the gear is built, `None`
-    /// where it overflows. Out of line: only a read of it pays for it.
-    #[inline(never)]
-    fn member_load(&self, i: usize) -> Option<f64> {
+    /// Member load `i` (of [`member_index`]) at the current equilibrium, under the spring's
+    /// tension (in an overload, of the held configuration); 0 before the gear is built, not
+    /// finite where it overflows.
+    #[inline(always)]
+    fn member_load(&self, i: usize) -> f64 {
         if self.gear.is_none() {
-            return Some(0.0);
+            return 0.0;
         }
         let o = &self.outputs;
-        let value = self.members().at(o.alpha, o.spring_force).to_array()[i];
-        value.is_finite().then_some(value)
+        self.member_cache
+            .load(self.members(), o.alpha, o.spring_force, i)
+    }
+
+    /// Why member load `var` cannot be read: it overflows (k_s near the largest float).
+    #[cold]
+    #[inline(never)]
+    fn member_overflow(&self, var: Var) -> ModelError {
+        format!(
+            "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
+            var.name(),
+            self.outputs.vertical_load,
+            self.outputs.spring_force,
+            self.outputs.alpha
+        )
     }
 
     /// d(member load i)/dW and /dk_s, through the spring force and alpha.
@@ -212,6 +228,11 @@ impl GearLoad {
     }
 }
 
+#[cold]
+fn no_real_value(var: Var) -> ModelError {
+    format!("{} has no Real value", var.name())
+}
+
 /// Flags of the hidden state.
 const FLAG_GEAR: u32 = 1;
 const FLAG_DIRTY: u32 = 2;
@@ -250,17 +271,14 @@ impl Model for GearLoad {
     /// the load and its spring force where one overflows (k_s near the largest float).
     fn computed_real(&self, var: Var) -> Result<f64, ModelError> {
         let Some(i) = member_index(var) else {
-            return Err(format!("{} has no Real value", var.name()));
+            return Err(no_real_value(var));
         };
-        self.member_load(i).ok_or_else(|| {
-            format!(
-                "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
-                var.name(),
-                self.outputs.vertical_load,
-                self.outputs.spring_force,
-                self.outputs.alpha
-            )
-        })
+        let value = self.member_load(i);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.member_overflow(var))
+        }
     }
 
     /// Always inlined: on the input path the checks fold to compares, and

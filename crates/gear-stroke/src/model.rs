@@ -8,7 +8,7 @@ use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::{num, refusal};
 use fmi2::{Model, ModelError};
 use landing_gear_model::{
-    ForceLaw, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial, StrokePartials,
+    ForceLaw, MemberCache, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial, StrokePartials,
 };
 
 fmi2::output_map!(pub mod outputs for StrokeOutputs {
@@ -25,21 +25,20 @@ fmi2::output_map!(pub mod outputs for StrokeOutputs {
     DamperForce => damper_force,
 });
 
-/// The member loads' outputs, in the order of `MemberLoads::to_array`: computed from the
-/// free bodies of the links when they are read, not in the step.
-const MEMBER_LOADS: [Var; 8] = [
-    Var::AxialForceBC,
-    Var::AxialForceAD,
-    Var::PinForceA,
-    Var::PinForceB,
-    Var::PinForceC,
-    Var::PinForceD,
-    Var::BendingMomentDE,
-    Var::BendingMomentBF,
-];
-
+/// Which member load a variable is, in the order of `MemberLoads::to_array`: the outputs
+/// computed from the free bodies of the links when they are read, not in the step.
 fn member_index(var: Var) -> Option<usize> {
-    MEMBER_LOADS.iter().position(|&v| v == var)
+    Some(match var {
+        Var::AxialForceBC => 0,
+        Var::AxialForceAD => 1,
+        Var::PinForceA => 2,
+        Var::PinForceB => 3,
+        Var::PinForceC => 4,
+        Var::PinForceD => 5,
+        Var::BendingMomentDE => 6,
+        Var::BendingMomentBF => 7,
+        _ => return None,
+    })
 }
 
 /// Every value finite, in one compare: `0 x` is 0 for a finite x and NaN for
@@ -148,6 +147,8 @@ pub struct GearStroke {
     pub(crate) outputs: StrokeOutputs,
     /// Inputs or tunable parameters changed since the outputs were computed.
     pub(crate) dirty: bool,
+    /// The member loads last read (not state: keyed by what they came from).
+    pub(crate) member_cache: MemberCache,
 }
 
 impl GearStroke {
@@ -190,15 +191,31 @@ impl GearStroke {
         )
     }
 
-    /// Member load `i` (of [`MEMBER_LOADS`]) at the current outputs; 0 before the gear is
-    /// built, `None` where it overflows. Out of line: only a read of it pays for it.
-    #[inline(never)]
-    fn member_load(&self, i: usize) -> Option<f64> {
+    /// Member load `i` (of [`member_index`]) at the current outputs, 0 before the gear is
+    /// built; not finite where it overflows.
+    #[inline(always)]
+    fn member_load(&self, i: usize) -> f64 {
         let Some(gear) = &self.gear else {
-            return Some(0.0);
+            return 0.0;
         };
-        let value = gear.member_loads(self.stroke, &self.outputs).to_array()[i];
-        value.is_finite().then_some(value)
+        let tension = gear.member_tension(self.stroke, &self.outputs);
+        self.member_cache
+            .load(gear.members(), self.outputs.alpha, tension, i)
+    }
+
+    /// Why member load `var` cannot be read: it overflows (a huge damper force).
+    #[cold]
+    #[inline(never)]
+    fn member_overflow(&self, var: Var) -> ModelError {
+        let o = &self.outputs;
+        format!(
+            "{} is not finite at stroke = {} m and strokeRate = {} m/s (springForce = {} N, damperForce = {} N): the member loads overflow",
+            var.name(),
+            num(self.stroke),
+            num(self.stroke_rate),
+            num(o.spring_force),
+            num(o.damper_force)
+        )
     }
 
     /// The Model Exchange event indicators while the flags are `latched`.
@@ -253,6 +270,11 @@ impl GearStroke {
             ),
         })
     }
+}
+
+#[cold]
+fn no_real_value(var: Var) -> ModelError {
+    format!("{} has no Real value", var.name())
 }
 
 #[cold]
@@ -325,19 +347,14 @@ impl Model for GearStroke {
     /// the load and the forces it came from where one overflows (a huge damper force).
     fn computed_real(&self, var: Var) -> Result<f64, ModelError> {
         let Some(i) = member_index(var) else {
-            return Err(format!("{} has no Real value", var.name()));
+            return Err(no_real_value(var));
         };
-        self.member_load(i).ok_or_else(|| {
-            let o = &self.outputs;
-            format!(
-                "{} is not finite at stroke = {} m and strokeRate = {} m/s (springForce = {} N, damperForce = {} N): the member loads overflow",
-                var.name(),
-                num(self.stroke),
-                num(self.stroke_rate),
-                num(o.spring_force),
-                num(o.damper_force)
-            )
-        })
+        let value = self.member_load(i);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.member_overflow(var))
+        }
     }
 
     /// Checks a Real value for `var` without storing it (so that a vector of

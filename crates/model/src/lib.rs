@@ -27,7 +27,7 @@ mod stroke;
 
 pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
-pub use loads::{MemberLoads, Members};
+pub use loads::{MemberCache, MemberLoads, Members};
 pub use params::{ForceLaw, ParamError, Params};
 pub use rig::{DropRig, RigDerivatives, RigOutputs, RigParams, RigState, Wheel, WheelState};
 pub use sensitivity::{Partial, Rates, Sensitivities};

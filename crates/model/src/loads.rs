@@ -20,6 +20,8 @@
 //! forces in |T|): the law's W enters only through this free body, so the eq. 8 law, whose W
 //! does not balance its own spring, gets the loads of its spring's T (see docs/model.md).
 
+use std::cell::Cell;
+
 use crate::geometry::trig;
 
 /// The loads at one configuration. Axial forces and moments are signed, pin forces are the
@@ -230,5 +232,26 @@ impl Members {
             bending_moment_bf: moment_a,
         };
         (per_t, per_alpha)
+    }
+}
+
+/// The last loads [`MemberCache::load`] computed, with the lengths, angle and force they came
+/// from: the eight loads read one at a time (one `fmi2GetReal` of them) share one free body.
+#[derive(Clone, Debug, Default)]
+pub struct MemberCache {
+    key: Cell<Option<[u64; 4]>>,
+    loads: Cell<[f64; 8]>,
+}
+
+impl MemberCache {
+    /// Load `i` (in the order of [`MemberLoads::to_array`]) of `members.at(alpha, tension)`,
+    /// the free body computed once for the same four values (to the bit).
+    pub fn load(&self, members: Members, alpha: f64, tension: f64, i: usize) -> f64 {
+        let key = [members.a, members.b, alpha, tension].map(f64::to_bits);
+        if self.key.get() != Some(key) {
+            self.loads.set(members.at(alpha, tension).to_array());
+            self.key.set(Some(key));
+        }
+        self.loads.get()[i]
     }
 }
