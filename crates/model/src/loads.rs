@@ -72,29 +72,6 @@ impl MemberLoads {
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|x| x.is_finite()) && self.pin_load.is_finite()
     }
-
-    /// `per_t * dT + per_alpha * dalpha`, field by field (the chain rule through
-    /// [`Members::partials`]).
-    pub fn along(
-        per_t: &MemberLoads,
-        d_tension: f64,
-        per_alpha: &MemberLoads,
-        d_alpha: f64,
-    ) -> MemberLoads {
-        let f = |t: f64, a: f64| t * d_tension + a * d_alpha;
-        MemberLoads {
-            tension: f(per_t.tension, per_alpha.tension),
-            pin_load: f(per_t.pin_load, per_alpha.pin_load),
-            axial_force_bc: f(per_t.axial_force_bc, per_alpha.axial_force_bc),
-            axial_force_ad: f(per_t.axial_force_ad, per_alpha.axial_force_ad),
-            pin_force_a: f(per_t.pin_force_a, per_alpha.pin_force_a),
-            pin_force_b: f(per_t.pin_force_b, per_alpha.pin_force_b),
-            pin_force_c: f(per_t.pin_force_c, per_alpha.pin_force_c),
-            pin_force_d: f(per_t.pin_force_d, per_alpha.pin_force_d),
-            bending_moment_de: f(per_t.bending_moment_de, per_alpha.bending_moment_de),
-            bending_moment_bf: f(per_t.bending_moment_bf, per_alpha.bending_moment_bf),
-        }
-    }
 }
 
 /// The lengths of a linkage, for its member loads.

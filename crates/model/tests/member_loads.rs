@@ -5,7 +5,8 @@
 //! beta = 120 deg.
 
 use landing_gear_model::{
-    ForceLaw, Gear, MemberLoads, Members, Params, StrokeGear, StrokeOutputs, StrokeParams,
+    ForceLaw, Gear, MemberCache, MemberLoads, Members, Params, StrokeGear, StrokeOutputs,
+    StrokeParams,
 };
 use nalgebra::{DMatrix, DVector, Vector2};
 
@@ -497,4 +498,27 @@ fn the_stop_and_the_air() {
     );
     assert!(m.tension < 0.0 && m.axial_force_bc > 0.0, "{m:?}");
     assert!(closing(0.2, 0.3, o.alpha, &m) <= 1e-9);
+}
+
+#[test]
+fn the_cache_gives_the_free_body_of_what_it_is_asked() {
+    let cache = MemberCache::default();
+    let (nominal, wide) = (Members::new(0.2, 0.3), Members::new(0.2, 0.4));
+    for (members, alpha, t) in [
+        (nominal, 1.0, 2000.0),
+        (nominal, 1.0, 2000.0),
+        (nominal, 1.0, 2500.0),
+        (nominal, 0.9, 2500.0),
+        (wide, 0.9, 2500.0),
+        (nominal, 1.0, 2000.0),
+    ] {
+        let expected = members.at(alpha, t).to_array();
+        for (i, value) in expected.iter().enumerate() {
+            assert_eq!(
+                cache.load(members, alpha, t, i),
+                *value,
+                "{members:?} {alpha} {t} {i}"
+            );
+        }
+    }
 }
