@@ -55,6 +55,7 @@
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
     <Unit name="N.s2/m2"><BaseUnit kg="1" m="-1"/></Unit>
     <Unit name="1"/>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
@@ -161,6 +162,22 @@
       <Real unit="N.s2/m2" min="0" start="0"/></ScalarVariable>
     <!-- 30 --><ScalarVariable name="reboundFactor" valueReference="42" causality="parameter" variability="tunable" initial="exact" description="The damper's coefficient in extension (dL/dt &lt; 0, rebound) over the one in compression, under either law: c_d or c_q times this factor on rebound. 1 (default): the same both ways; real dampers 1 to about 10 (a stiffer rebound against the bounce); up to 100">
       <Real unit="1" min="0" max="100" start="1"/></ScalarVariable>
+    <!-- 31 --><ScalarVariable name="axialForceBC" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Axial force of the two-force link BC, tension positive (negative: compression, as under a load), from the free bodies of the links under the spring-axis force T: -2 b T / (3 L); T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 32 --><ScalarVariable name="axialForceAD" valueReference="29" causality="output" variability="continuous" initial="calculated" description="Axial force of the two-force link AD, tension positive: -2 b T / (3 L), equal to axialForceBC; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 33 --><ScalarVariable name="pinForceA" valueReference="30" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin A (link BF and link AD): the magnitude of AD's axial force; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 34 --><ScalarVariable name="pinForceB" valueReference="31" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin B: the magnitude of the force of link BC and the spring together on link BF (equal to pinForceD); T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="pinForceC" valueReference="32" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin C (link DE and link BC): the magnitude of BC's axial force; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 36 --><ScalarVariable name="pinForceD" valueReference="33" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin D: the magnitude of the force of link AD and the spring together on link DE; T a cos(alpha) / L for b = 1.5 a; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N"/></ScalarVariable>
+    <!-- 37 --><ScalarVariable name="bendingMomentDE" valueReference="34" causality="output" variability="continuous" initial="calculated" description="Bending moment of the three-force link DE at its middle pin C: the moment of the load at E about C, positive under a compressing load: a b T sin(alpha) cos(alpha) / (3 L), which is (a/2) W cos(alpha) for b = 1.5 a with W = T h / (3 L) the load that balances T (under forceLaw 2 twice the paper's force); T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N.m"/></ScalarVariable>
+    <!-- 38 --><ScalarVariable name="bendingMomentBF" valueReference="35" causality="output" variability="continuous" initial="calculated" description="Bending moment of the three-force link BF at its middle pin A: the moment of the load at F about A, equal to bendingMomentDE; T = springForce + damperForce (the solid coil's top-out force with strutOnly below stroke = 0; the frozen spring on the bottoming stop, which acts between E and F beside the links; 0 off the ground)">
+      <Real unit="N.m"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -179,6 +196,14 @@
       <Unknown index="21" dependencies="8 9" dependenciesKind="dependent dependent"/>
       <Unknown index="22" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="23" dependencies="8" dependenciesKind="dependent"/>
+      <Unknown index="31" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="32" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="33" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="34" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="35" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="36" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="37" dependencies="8 9" dependenciesKind="dependent dependent"/>
+      <Unknown index="38" dependencies="8 9" dependenciesKind="dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -198,6 +223,14 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -44,6 +44,14 @@ fn the_interface_is_the_issues() {
             "damperLaw",
             "c_q",
             "reboundFactor",
+            "axialForceBC",
+            "axialForceAD",
+            "pinForceA",
+            "pinForceB",
+            "pinForceC",
+            "pinForceD",
+            "bendingMomentDE",
+            "bendingMomentBF",
         ]
     );
     let caps = Var::CAPABILITIES;

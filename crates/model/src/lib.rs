@@ -10,6 +10,8 @@
 //! driven by the stroke (it returns the force, for an airframe model), and [`DropRig`] is the
 //! smallest airframe for it, a mass in a drop test. [`RollingWheel`] is the wheel under the gear:
 //! its spin-up at touchdown, the drag and the side force it gives the airframe.
+//! [`Members`] gives the loads in every link
+//! and pin from their free bodies.
 //!
 //! Pure safe Rust, no panics: invalid parameters and non-finite loads are errors.
 
@@ -19,6 +21,7 @@ mod atan;
 mod damper;
 mod gear;
 mod geometry;
+mod loads;
 mod params;
 mod predictor;
 mod rig;
@@ -29,6 +32,7 @@ mod wheel;
 pub use damper::{DamperLaw, MAX_REBOUND_FACTOR};
 pub use gear::{Gear, Limit, Solution, SolveError, State, Warm, ALPHA_TOLERANCE};
 pub use geometry::{Joints, Kinematics};
+pub use loads::{MemberCache, MemberLoads, Members};
 pub use params::{ForceLaw, ParamError, Params};
 pub use rig::{DropRig, RigDerivatives, RigOutputs, RigParams, RigState, Wheel, WheelState};
 pub use sensitivity::{Partial, Rates, Sensitivities};
