@@ -26,7 +26,7 @@ fn members(f: &Fmu) -> [f64; 8] {
 }
 
 #[test]
-fn the_eight_outputs_follow_strut_only_at_value_references_28_to_35() {
+fn the_eight_outputs_follow_reboundfactor_at_value_references_28_to_35() {
     for (i, (var, name, _)) in MEMBERS.iter().enumerate() {
         let info = var.info();
         assert_eq!(info.name, *name);
@@ -35,8 +35,9 @@ fn the_eight_outputs_follow_strut_only_at_value_references_28_to_35() {
         assert_eq!(info.variability, Variability::Continuous);
     }
     let xml = include_str!("../../../modelDescription/FourBarLandingGearStroke.xml");
+    // ScalarVariable indices 31-38: after strutOnly (27) and damperLaw, c_q, reboundFactor (28-30).
     for (i, (_, name, unit)) in MEMBERS.iter().enumerate() {
-        let index = 28 + i;
+        let index = 31 + i;
         let declared = format!("<!-- {index} --><ScalarVariable name=\"{name}\"");
         assert!(xml.contains(&declared), "{declared}");
         let at = xml.find(&declared).unwrap();
