@@ -170,16 +170,18 @@ def test_a_missing_bounce_height_is_null_in_the_parquet_and_passes_only_without_
 
     from fourbar_campaign import campaign
 
-    spec = SimpleNamespace(fixed={}, limits={"bounceHeight": 0.05})
+    spec = SimpleNamespace(fixed={}, vary={}, variables={}, limits={"bounceHeight": 0.05})
     cols = {k: [1.0, 1.0, 1.0, float("nan")] for k in engine.FIGURES}
     cols["bounceHeight"] = [0.02, float("nan"), float("nan"), float("nan")]
     cols["liftOffSpeed"] = [0.6, float("nan"), 2.0, float("nan")]
     cols.update(snapThrough=[False] * 4, bottomed=[False] * 4, status=["ok", "ok", "ok", "failed"], message=[""] * 4)
     values = np.array([[1.0], [2.0], [3.0], [4.0]])
-    t = campaign.batch_table(spec, ["rig.sinkSpeed"], values, 0, 4, cols)
+    omega_h = np.full(4, 0.01)
+    t = campaign.batch_table(spec, ["rig.sinkSpeed"], values, 0, 4, cols, omega_h)
     bounce = t.column("bounceHeight")
     assert bounce.null_count == 3 and bounce.to_pylist() == [0.02, None, None, None]
     assert t.column("pass").to_pylist() == [True, True, False, False]
+    assert t.column("failedLimits").to_pylist() == [[], [], ["bounceHeight"], None]
     assert np.isnan(t.column("liftOffSpeed").to_pylist()[1]), "the other figures keep their NaN"
 
 
