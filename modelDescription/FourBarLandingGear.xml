@@ -130,21 +130,21 @@
       <Boolean start="false"/></ScalarVariable>
     <!-- 22 --><ScalarVariable name="loadRatio" valueReference="22" causality="output" variability="continuous" initial="calculated" description="Utilisation W / capacity: 1 at the snap-through peak, negative for a pull">
       <Real unit="1"/></ScalarVariable>
-    <!-- 23 --><ScalarVariable name="axialForceBC" valueReference="23" causality="output" variability="continuous" initial="calculated" description="Axial force of the two-force link BC, tension positive (negative: compression, as under a load), from the free bodies of the links under the spring-axis force T: -2 b T / (3 L); T = springForce (in an overload, that of the held configuration)">
+    <!-- 23 --><ScalarVariable name="axialForceBC" valueReference="23" causality="output" variability="continuous" initial="calculated" description="Axial force of link BC, tension positive: -2 b T / (3 L), T = springForce (of the held configuration when overloaded)">
       <Real unit="N"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="axialForceAD" valueReference="24" causality="output" variability="continuous" initial="calculated" description="Axial force of the two-force link AD, tension positive: -2 b T / (3 L), equal to axialForceBC; T = springForce (in an overload, that of the held configuration)">
+    <!-- 24 --><ScalarVariable name="axialForceAD" valueReference="24" causality="output" variability="continuous" initial="calculated" description="Axial force of link AD, tension positive: equal to axialForceBC">
       <Real unit="N"/></ScalarVariable>
-    <!-- 25 --><ScalarVariable name="pinForceA" valueReference="25" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin A (link BF and link AD): the magnitude of AD's axial force; T = springForce (in an overload, that of the held configuration)">
+    <!-- 25 --><ScalarVariable name="pinForceA" valueReference="25" causality="output" variability="continuous" initial="calculated" description="Force at pin A (links BF, AD): |axialForceAD|">
       <Real unit="N"/></ScalarVariable>
-    <!-- 26 --><ScalarVariable name="pinForceB" valueReference="26" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin B: the magnitude of the force of link BC and the spring together on link BF (equal to pinForceD); T = springForce (in an overload, that of the held configuration)">
+    <!-- 26 --><ScalarVariable name="pinForceB" valueReference="26" causality="output" variability="continuous" initial="calculated" description="Force at pin B: link BC and the spring on link BF together; equal to pinForceD">
       <Real unit="N"/></ScalarVariable>
-    <!-- 27 --><ScalarVariable name="pinForceC" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin C (link DE and link BC): the magnitude of BC's axial force; T = springForce (in an overload, that of the held configuration)">
+    <!-- 27 --><ScalarVariable name="pinForceC" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Force at pin C (links DE, BC): |axialForceBC|">
       <Real unit="N"/></ScalarVariable>
-    <!-- 28 --><ScalarVariable name="pinForceD" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Resultant force at pin D: the magnitude of the force of link AD and the spring together on link DE; T a cos(alpha) / L for b = 1.5 a; T = springForce (in an overload, that of the held configuration)">
+    <!-- 28 --><ScalarVariable name="pinForceD" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Force at pin D: link AD and the spring on link DE together; T a cos(alpha) / L for b = 1.5 a">
       <Real unit="N"/></ScalarVariable>
-    <!-- 29 --><ScalarVariable name="bendingMomentDE" valueReference="29" causality="output" variability="continuous" initial="calculated" description="Bending moment of the three-force link DE at its middle pin C: the moment of the load at E about C, positive under a compressing load: a b T sin(alpha) cos(alpha) / (3 L), which is (a/2) W cos(alpha) for b = 1.5 a with W = T h / (3 L) the load that balances T (under forceLaw 2 twice the paper's force); T = springForce (in an overload, that of the held configuration)">
+    <!-- 29 --><ScalarVariable name="bendingMomentDE" valueReference="29" causality="output" variability="continuous" initial="calculated" description="Bending moment of link DE at pin C, positive under a compressing load: a b T sin(alpha) cos(alpha) / (3 L)">
       <Real unit="N.m"/></ScalarVariable>
-    <!-- 30 --><ScalarVariable name="bendingMomentBF" valueReference="30" causality="output" variability="continuous" initial="calculated" description="Bending moment of the three-force link BF at its middle pin A: the moment of the load at F about A, equal to bendingMomentDE; T = springForce (in an overload, that of the held configuration)">
+    <!-- 30 --><ScalarVariable name="bendingMomentBF" valueReference="30" causality="output" variability="continuous" initial="calculated" description="Bending moment of link BF at pin A: equal to bendingMomentDE">
       <Real unit="N.m"/></ScalarVariable>
   </ModelVariables>
 

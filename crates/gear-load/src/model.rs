@@ -6,9 +6,7 @@ use crate::vars::{Var, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::refusal;
 use fmi2::{Model, ModelError};
-use landing_gear_model::{
-    ForceLaw, Gear, MemberCache, Members, Params, Partial, Sensitivities, State, Warm,
-};
+use landing_gear_model::{ForceLaw, Gear, Members, Params, Partial, Sensitivities, State, Warm};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
@@ -103,8 +101,6 @@ pub struct GearLoad {
     pub(crate) solved_from: Option<Warm>,
     /// Inputs or k_s changed since the outputs were computed.
     pub(crate) dirty: bool,
-    /// The member loads last read (not state: keyed by what they came from).
-    pub(crate) member_cache: MemberCache,
     /// Load-law evaluations of the last update (for benchmarks).
     pub last_evaluations: u32,
 }
@@ -137,9 +133,10 @@ impl GearLoad {
         if self.gear.is_none() {
             return 0.0;
         }
+        // No cache: a static load case reads them now and then (the stroke-driven gear, read
+        // at every step of a landing campaign, keeps one).
         let o = &self.outputs;
-        self.member_cache
-            .load(self.members(), o.alpha, o.spring_force, i)
+        self.members().at(o.alpha, o.spring_force).to_array()[i]
     }
 
     /// Why member load `var` cannot be read: it overflows (k_s near the largest float).

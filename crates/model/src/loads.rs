@@ -96,6 +96,29 @@ struct Factors {
     moment: f64,
 }
 
+impl Factors {
+    /// The loads these factors give: the signed ones times `t`, the pin forces times `t_abs`
+    /// (|T| for the loads, the sign of T for their T derivative).
+    fn times(&self, t: f64, t_abs: f64) -> MemberLoads {
+        let axial = self.axial * t;
+        let two_force_pin = -self.axial * t_abs;
+        let three_force_pin = self.three_force_pin * t_abs;
+        let moment = self.moment * t;
+        MemberLoads {
+            tension: t,
+            pin_load: self.pin_load * t,
+            axial_force_bc: axial,
+            axial_force_ad: axial,
+            pin_force_a: two_force_pin,
+            pin_force_b: three_force_pin,
+            pin_force_c: two_force_pin,
+            pin_force_d: three_force_pin,
+            bending_moment_de: moment,
+            bending_moment_bf: moment,
+        }
+    }
+}
+
 impl Members {
     pub fn new(a: f64, b: f64) -> Members {
         Members { a, b }
@@ -128,21 +151,7 @@ impl Members {
     /// tension positive).
     pub fn at(&self, alpha: f64, tension: f64) -> MemberLoads {
         let (s, c) = trig(alpha);
-        let f = self.factors(c, s);
-        let t = tension;
-        let axial = f.axial * t;
-        MemberLoads {
-            tension: t,
-            pin_load: f.pin_load * t,
-            axial_force_bc: axial,
-            axial_force_ad: axial,
-            pin_force_a: axial.abs(),
-            pin_force_b: f.three_force_pin * t.abs(),
-            pin_force_c: axial.abs(),
-            pin_force_d: f.three_force_pin * t.abs(),
-            bending_moment_de: f.moment * t,
-            bending_moment_bf: f.moment * t,
-        }
+        self.factors(c, s).times(tension, tension.abs())
     }
 
     /// The spring-axis force whose free body carries `pin_load` (N) between E and F at
@@ -160,55 +169,39 @@ impl Members {
         let (s, c) = trig(alpha);
         let (a, b) = (self.a, self.b);
         let (l, h, r) = self.lengths(c, s);
-        let f = self.factors(c, s);
         let sign = if tension < 0.0 { -1.0 } else { 1.0 };
-        let per_t = MemberLoads {
-            tension: 1.0,
-            pin_load: f.pin_load,
-            axial_force_bc: f.axial,
-            axial_force_ad: f.axial,
-            pin_force_a: -f.axial * sign,
-            pin_force_b: f.three_force_pin * sign,
-            pin_force_c: -f.axial * sign,
-            pin_force_d: f.three_force_pin * sign,
-            bending_moment_de: f.moment,
-            bending_moment_bf: f.moment,
-        };
-        // dL/dalpha = -2ab s c / L, dh/dalpha = 6ab s c / h, dR/dalpha = (v^2 - u^2) s c / R.
+        let per_t = self.factors(c, s).times(1.0, sign);
+        // dL/dalpha = -2ab s c / L, dh/dalpha = 6ab s c / h, dR/dalpha = (v^2 - u^2) s c / R;
+        // where h = 0 (q = 0, s = 0) h = p s, and where R = 0 (v = 0, c = 0) R = u c.
         let sc = s * c;
-        let l_a = -2.0 * a * b * sc / l;
         let (p, q) = (1.5 * a + b, 1.5 * a - b);
-        // Where h = 0 (q = 0, s = 0): h = p s, so dh/dalpha = p c.
+        let (u, v) = (a / 2.0 + b / 3.0, a / 2.0 - b / 3.0);
         let h_a = if h > 0.0 {
             (p * p - q * q) * sc / h
         } else {
             p * c
         };
-        let (u, v) = (a / 2.0 + b / 3.0, a / 2.0 - b / 3.0);
-        // Where R = 0 (v = 0, c = 0): R = u c, so dR/dalpha = -u s.
         let r_a = if r > 0.0 {
             (v * v - u * u) * sc / r
         } else {
             -u * s
         };
-        let inv_l_a = -l_a / (l * l);
-        let t = tension;
-        let axial_a = -2.0 * b / 3.0 * inv_l_a * t;
-        let pin_a = (r_a / l + r * inv_l_a) * t.abs();
-        let moment_a = a * b / 3.0 * ((c * c - s * s) / l + sc * inv_l_a) * t;
-        let per_alpha = MemberLoads {
-            tension: 0.0,
-            pin_load: (h_a / l + h * inv_l_a) / 3.0 * t,
-            axial_force_bc: axial_a,
-            axial_force_ad: axial_a,
-            pin_force_a: axial_a * -sign,
-            pin_force_b: pin_a,
-            pin_force_c: axial_a * -sign,
-            pin_force_d: pin_a,
-            bending_moment_de: moment_a,
-            bending_moment_bf: moment_a,
-        };
-        (per_t, per_alpha)
+        // d(1/L)/dalpha
+        let inv_l_a = 2.0 * a * b * sc / (l * l * l);
+        let per_alpha = Factors {
+            pin_load: (h_a / l + h * inv_l_a) / 3.0,
+            axial: -2.0 * b / 3.0 * inv_l_a,
+            three_force_pin: r_a / l + r * inv_l_a,
+            moment: a * b / 3.0 * ((c * c - s * s) / l + sc * inv_l_a),
+        }
+        .times(tension, tension.abs());
+        (
+            per_t,
+            MemberLoads {
+                tension: 0.0,
+                ..per_alpha
+            },
+        )
     }
 }
 
