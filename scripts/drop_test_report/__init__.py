@@ -11,8 +11,9 @@ Modules, one job each:
   efficiency, lift-off speed of one landing;
 - runs: the landings of docs/drop-test.md;
 - certification: the drops of FAR/CS 23.723-23.727 (scripts/certify), with
-  weights (the unit's share of the weight), step_rule (the communication
-  step's rule) and ssp (the rig/gear pair of a drop-test SSP);
+  weights (the unit's share of the weight) and ssp (the rig/gear pair of a
+  drop-test SSP); the communication step's rule is the campaigns' own,
+  fourbar_campaign.step_rule;
 - figures: docs/figures/drop_test_*.png;
 - markdown: docs/drop-test.md, rendered from templates/drop-test.md.
 

@@ -33,8 +33,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from fourbar_campaign import step_rule
 
-from . import metrics, step_rule
+from . import metrics
 from .cosim import FmiStepError
 
 PA_PER_PSF = 47.880  # 1 lb/ft^2 in Pa
@@ -50,6 +51,12 @@ MAX_ITERATIONS = 30
 HEIGHT_TOLERANCE = 1e-3  # the 1.5 n height's bracket, relative to the height
 HIGHEST = 9.0  # the 1.5 n height is looked for up to 9 h (three times the limit drop's sink speed)
 METHODS = ("mechanical", "effective-weight")
+# certify's words for the step rule's pairs (fourbar_campaign.step_rule.PAIRS, in its order)
+PAIR_WORDS = (
+    "the bottoming stop under the carriage, sqrt(k_stop/m1)",
+    "the wheel on the tyre and the bottomed strut, sqrt((k_t + k_stop)/m2)",
+    "the carriage and the wheel on the top-out stop, sqrt(k_stop (1/m1 + 1/m2))",
+)
 RULE_BASIS = (
     "14 CFR 23.723-23.727 before amendment 23-64, and CS-23 up to amendment 4 (CS 23.723-23.727), "
     "which later CS-23 amendments accept as a means of compliance"
@@ -125,12 +132,12 @@ class Drops:
         simpson = forces[0] + forces[n] + sum((4 if i % 2 else 2) * forces[i] for i in range(1, n))
         self.limits["energyAtCapacity"] = float(simpson * x_cap / (3 * n))
         self.limits["frozenForce"] = float(forces[-1])
-        # the strut's largest stiffness up to the capacity, for the step rule
-        self.k_strut = float(np.max(np.abs(np.diff(forces[: n + 1]))) / (x_cap / n))
 
     def largest_step(self, m1):
-        """The step rule's largest step for the carriage m1 (step_rule.largest_step)."""
-        return step_rule.largest_step(m1, self.k_stop, self.m2, self.k_tyre, self.k_strut)
+        """(largest step in s, the pair that sets it in certify's words, its omega in rad/s) of
+        the step rule (fourbar_campaign.step_rule) for the carriage m1."""
+        omega, which = step_rule.fastest(m1, self.k_stop, self.m2, self.k_tyre)
+        return step_rule.OMEGA_H_MAX / float(omega), PAIR_WORDS[int(which)], float(omega)
 
     def check(self, m1):
         """Refuses the step where the step rule does not allow it for the carriage m1."""
@@ -138,7 +145,7 @@ class Drops:
         if self.step > h_max:
             raise InputError(
                 f"the step {self.step:g} s is too long for {pair} = {omega:.0f} rad/s (carriage {m1:.4g} kg): "
-                f"omega h <= {step_rule.OMEGA_H} needs --step {h_max:.3g} or less"
+                f"omega h <= {step_rule.OMEGA_H_MAX} needs --step {h_max:.3g} or less"
             )
 
     def reach(self, drop_mass, sink_speed):

@@ -22,7 +22,7 @@ The two-mass rig (rig wheelMass > 0, gear strutOnly = true) runs through the
 same loop: the rig steps its wheel on the tyre itself, under the same held
 strut force. Its fastest dynamics is the carriage and the wheel ringing on the
 top-out stop, sqrt(k_stop (1/m1 + 1/m2)) = 3202 rad/s for 1 kg under 40 kg on
-1e7 N/m: at 1e-5 s, omega h = 0.032 (step_rule.py).
+1e7 N/m: at 1e-5 s, omega h = 0.032 (fourbar_campaign.step_rule).
 
 Every FMI call's status must be fmi2OK: anything else raises FmiStatusError at
 once. The FMUs' log messages (logEvents and the status categories) are

@@ -21,7 +21,7 @@ REPO = Path(__file__).resolve().parents[2]
 CERTIFY = REPO / "scripts" / "certify"
 
 sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance, certification, step_rule, weights  # noqa: E402
+from drop_test_report import balance, certification, weights  # noqa: E402
 from drop_test_report.cosim import Session  # noqa: E402
 
 G = 9.81
@@ -529,16 +529,25 @@ def test_the_committed_certification_page_is_the_reports_output():
 # the step rule and the physical range
 
 
-def test_the_step_rule_names_the_stiffest_pair():
-    h, pair, omega = step_rule.largest_step(40.0, 1e7)
+def test_the_step_rule_names_the_stiffest_pair(session):
+    """certify's step rule is the campaigns' (fourbar_campaign.step_rule), in certify's words:
+    each pair against its closed form."""
+    h, pair, omega = certification.Drops(session, {}, {}).largest_step(40.0)
     assert omega == pytest.approx(500.0) and h == pytest.approx(1e-4) and "k_stop/m1" in pair
     # the contract's 3202 rad/s of 1 kg under 40 kg on 1e7 N/m, not the wheel's 3162 alone
-    h, pair, omega = step_rule.largest_step(40.0, 1e7, m2=1.0, k_tyre=1.5e5, k_strut=6e4)
-    assert omega == pytest.approx(3202, abs=0.5) and h == pytest.approx(0.05 / omega)
-    assert "top-out" in pair
-    # a tyre stiffer than the stop: the wheel on it sets the step
-    h, pair, omega = step_rule.largest_step(40.0, 1e7, m2=1.0, k_tyre=1e9, k_strut=6e4)
-    assert omega == pytest.approx(math.sqrt((1e9 + 6e4) / 1.0)) and "tyre" in pair
+    wheel = {"wheelMass": 1.0, "tyreStiffness": 1.5e5}
+    h, pair, omega = certification.Drops(session, wheel, {"strutOnly": True}).largest_step(40.0)
+    assert omega == pytest.approx(math.sqrt(1e7 * (1 / 40 + 1)), rel=1e-12) and h == pytest.approx(0.05 / omega)
+    assert omega == pytest.approx(3202, abs=0.5) and "top-out" in pair
+    # a tyre stiffer than the stop's share: the wheel between it and the bottomed strut sets the step
+    stiff = certification.Drops(session, {**wheel, "tyreStiffness": 1e9}, {"strutOnly": True})
+    h, pair, omega = stiff.largest_step(40.0)
+    assert omega == pytest.approx(math.sqrt((1e9 + 1e7) / 1.0), rel=1e-12) and "tyre" in pair
+    assert h == pytest.approx(0.05 / omega, rel=1e-12)
+    # the default step passes the nominal rigs: omega h = 0.005 alone, 0.032 with the wheel
+    for rig, gear, m1 in (({}, {}, 40.0), (wheel, {"strutOnly": True}, 39.0)):
+        h, _, _ = certification.Drops(session, rig, gear).largest_step(m1)
+        assert certification.STEP <= h
 
 
 @pytest.mark.parametrize(
