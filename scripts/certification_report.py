@@ -1,8 +1,9 @@
 """docs/certification.md: the certification drops of FAR/CS 23.725-23.727 for the
-nominal gear (40 kg on one gear, wing area 1.2 m2) and the changes a designer
-makes to meet a lower limit load factor, every number from a run of
-drop_test_report/certification.py (the core of scripts/certify) through the
-packaged FMUs.
+nominal gear (40 kg on one gear, wing area 1.2 m2), the changes a designer
+makes to meet a lower limit load factor and the damper study (the best linear
+and orifice dampers of small campaigns, drop_test_report/damper_study.py),
+every number from a run of drop_test_report/certification.py (the core of
+scripts/certify) through the packaged FMUs.
 
 Usage: scripts/certification-report [DOCS_DIR]   (default: docs/)
 """
@@ -12,7 +13,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drop_test_report import certification  # noqa: E402
+from drop_test_report import balance, certification, damper_study  # noqa: E402
 from drop_test_report.cosim import REPO, Session  # noqa: E402
 
 MASS, WING_AREA = 40.0, 1.2
@@ -166,6 +167,7 @@ def generate(docs_dir=REPO / "docs", progress=print):
             drops = certification.Drops(session, rig, gear)
             h = by_name(results[label, LIMIT])["limit"]["dropHeight"]
             methods[label] = drops.drop("effective-weight", WEIGHTS[0], "limit", h, certification.MAX_LIFT)
+        study = damper_study.run(session, WEIGHTS[0], WING_AREA, log=progress)
         unexpected = [m for m in session.log.records if m[2] != "logEvents" and m[1] >= 1]
         if unexpected:
             raise RuntimeError(f"the FMUs logged warnings or errors: {unexpected[:5]}")
@@ -313,10 +315,223 @@ def generate(docs_dir=REPO / "docs", progress=print):
         + ".",
         "",
     ]
+    lines += damper_section(study)
     path = Path(docs_dir) / "certification.md"
     path.write_text("\n".join(lines))
     progress(f"certification-report: {path}")
     return results
+
+
+# --------------------------------------------------------------------------
+# the damper study (drop_test_report/damper_study.py)
+
+GEARS = ("undamped", "linear", "orifice")
+GEAR_LABEL = {"undamped": "undamped", "linear": "linear, c_d", "orifice": "orifice, c_q and reboundFactor"}
+
+
+def mm(value):
+    """A bounce in mm, or "stays down" where the carriage never leaves the ground."""
+    return "stays down" if value is None else f"{value * 1e3:.0f}"
+
+
+def parameters(damper, gear):
+    if damper == "linear":
+        return f"c_d = {gear['c_d']:g} N·s/m"
+    if damper == "orifice":
+        return f"c_q = {gear['c_q']:g} N·s²/m², reboundFactor {gear['reboundFactor']:g}"
+    return "-"
+
+
+def flags_of(drops):
+    hits = [
+        f"{v0:g} m/s: "
+        + " and ".join(w for w, hit in (("snaps through", d["snapThrough"]), ("bottoms", d["bottomed"])) if hit)
+        for v0, d in zip(damper_study.SINK_SPEEDS, drops)
+        if d["snapThrough"] or d["bottomed"]
+    ]
+    return "; ".join(hits) or "none"
+
+
+def higher(a, b):
+    return "higher" if a > b else "lower"
+
+
+def span(values):
+    """ "0.72 to 0.95", or "0.85 at each" where they agree to the page's digits."""
+    lo, hi = format(min(values), ".2f"), format(max(values), ".2f")
+    return f"{lo} at each" if lo == hi else f"{lo} to {hi}"
+
+
+def raises(a, b):
+    """The verb for n going from b to a."""
+    return "raises" if a > b else "lowers"
+
+
+def grid_text(values):
+    """A campaign's levels: "0 to 4000 every 100" where evenly spaced, else the list."""
+    steps = {round(b - a, 9) for a, b in zip(values, values[1:])}
+    if len(values) > 2 and len(steps) == 1:
+        return f"{values[0]:g} to {values[-1]:g} every {steps.pop():g}"
+    return ", ".join(f"{v:g}" for v in values)
+
+
+UNITS_OF = {"c_d": "N·s/m", "c_q": "N·s²/m²", "reboundFactor": ""}
+
+
+def touchdown_load_factor(best, v0, m1, g=certification.DEFAULT_G):
+    """n of the orifice's force at touchdown alone on the massless wheel, c_q G0^3 v0^2/(m1 g) + L,
+    from the closed forms of the linkage (balance.Gear: G0 = h0/(3 L0))."""
+    gear = balance.Gear()
+    g0 = gear.h0 / (3.0 * gear.L0)
+    return best.gear["c_q"] * g0**3 * v0**2 / (m1 * g) + certification.MAX_LIFT
+
+
+def damper_section(study):
+    bests = {(b.rig, b.damper): b for b in study["bests"]}
+    sweeps, undamped = study["sweeps"], study["undamped"]
+    speeds = " / ".join(f"{v:g}" for v in damper_study.SINK_SPEEDS)
+    rigs = [name for name, _, _ in damper_study.RIGS]
+    limit = undamped[rigs[0]]
+    checked = sum(b.checked for b in study["bests"])
+    lines = [
+        "",
+        "## The damper study",
+        "",
+        "What a damper buys the nominal gear in n, efficiency and bounce: (a) the paper's undamped gear, (b) the "
+        "best linear damper, T_d = c_d L̇, and (c) the best orifice damper, T_d = c_q L̇ |L̇|, the oil forced "
+        "through an orifice of Milwitzky and Cook (NACA Report 1154, *Analysis of Landing-Gear Behavior*, 1953), "
+        'with a stiffer rebound, reboundFactor · c_q on extension (docs/model.md, "Damper"). Each best is found '
+        f"by a small campaign of the limit drop above (v0 = {limit['sinkSpeed']:.3f} m/s, L = "
+        f"{certification.MAX_LIFT:g} from touchdown) on the massless wheel (`DropTest.ssp`) and with the wheel "
+        "and tyre (`DropTestTwoMass.ssp`, 1 kg on 1.5e5 N/m, undamped; the dropped weight is the unit's "
+        f"{MASS:g} kg, carriage and wheel, and the lift acts on it). The grids of `docs/campaigns/damper-*.toml`: "
+        + "; ".join(
+            " by ".join(f"{name} {grid_text(values)} {UNITS_OF[name]}".rstrip() for name, values in b.grid.items())
+            + f" ({b.landings} landings)"
+            for b in study["bests"][:2]
+        )
+        + ", on either rig (a rebound factor of 1 to 10 is about the range of real dampers), run by the campaign "
+        "engine (`fourbar_campaign`) on a local Dask cluster of 2 workers. Reproduce one with `scripts/campaign "
+        "docs/campaigns/damper-orifice.toml --out target/campaigns/damper-orifice`.",
+        "",
+        f"**Best**: among the landings that neither snap through nor bottom and bounce at most h/2 = "
+        f"{study['cap'] * 1e3:.0f} mm, the lowest n; among the same n to 0.001, the lowest bounce. The bounce is "
+        "the carriage's rise above its touchdown point after its first rebound, ballistic from the lift-off under "
+        "the net gravity g (1 − L) (certify's `bounceHeight`; a landing that stays on the ground meets the cap). "
+        "The campaign's rows give n and the flags, and the bounce on the massless wheel; with the tyre, whose rows "
+        "have no bounce (their stroke is the strut's), the reference master drops the rows in the order of n until "
+        f"one meets the cap ({checked} drops). The campaign's n on the two-mass rig is F_s/(m1 g) + L, the rig's "
+        "(F_s + L W_g)/(m1 g) less L m2/m1 (0.017 here): the same order. Every number below is certify's drop "
+        "of that gear "
+        "(`certification.Drops`, the reference master at 1e-5 s); the campaigns only rank. The last column is "
+        "the campaign's lowest n without the bounce cap, with the bounce it has.",
+        "",
+        "| rig | gear | best of | best | limit n | efficiency | bounce (mm) | stroke (mm) | lowest n without the cap |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for rig in rigs:
+        d = undamped[rig]
+        lines.append(
+            f"| {rig} | undamped | - | - | {d['inertiaLoadFactor']:.2f} | {d['efficiency']:.2f} | "
+            f"{mm(d['bounceHeight'])} | {d['maxStroke'] * 1e3:.1f} | - |"
+        )
+        for damper in ("linear", "orifice"):
+            b = bests[rig, damper]
+            d, low = b.limit, b.lowest
+            lines.append(
+                f"| {rig} | {damper} | {b.landings} landings (`{b.campaign}`) | {parameters(damper, b.gear)} | "
+                f"{d['inertiaLoadFactor']:.2f} | {d['efficiency']:.2f} | {mm(d['bounceHeight'])} | "
+                f"{d['maxStroke'] * 1e3:.1f} | {low['limit']['inertiaLoadFactor']:.2f} at "
+                f"{parameters(damper, low['gear'])}, bounce {mm(low['limit']['bounceHeight'])} mm |"
+            )
+    lines += [
+        "",
+        f"Each gear at the sink speeds {speeds} m/s (L = {certification.MAX_LIFT:g}, the unit's {MASS:g} kg), "
+        "the best of its own rig:",
+        "",
+        f"| rig | gear | n at {speeds} m/s | efficiency | bounce (mm) | snaps through or bottoms |",
+        "|---|---|---|---|---|---|",
+    ]
+    for rig in rigs:
+        for gear in GEARS:
+            drops = sweeps[rig, gear]
+            label = "undamped" if gear == "undamped" else f"{gear}, {parameters(gear, bests[rig, gear].gear)}"
+            n = " / ".join(format(d["inertiaLoadFactor"], ".2f") for d in drops)
+            efficiency = " / ".join(format(d["efficiency"], ".2f") for d in drops)
+            bounce = " / ".join(mm(d["bounceHeight"]) for d in drops)
+            lines.append(f"| {rig} | {label} | {n} | {efficiency} | {bounce} | {flags_of(drops)} |")
+    lines += ["", "What each buys:", ""]
+    for rig in rigs:
+        u, lin, ori = undamped[rig], bests[rig, "linear"], bests[rig, "orifice"]
+        n_u, n_l, n_o = (x["inertiaLoadFactor"] for x in (u, lin.limit, ori.limit))
+        low = lin.lowest["limit"]
+        rebound_n = [n for _, n, _ in ori.rebound]
+        first, last = ori.rebound[0], ori.rebound[-1]
+        spread = max(rebound_n) - min(rebound_n)
+        same_n = "not at all" if spread == 0.0 else f"by at most {spread:.0e}"
+        lines.append(
+            f"- **{rig.capitalize()}, linear**: {parameters('linear', lin.gear)} {raises(n_l, n_u)} the limit "
+            f"drop's n from {n_u:.2f} to {n_l:.2f}, the efficiency from {u['efficiency']:.2f} to "
+            f"{lin.limit['efficiency']:.2f} and the bounce from {mm(u['bounceHeight'])} to "
+            f"{mm(lin.limit['bounceHeight'])} mm. Its lowest n, {low['inertiaLoadFactor']:.2f} at "
+            f"{parameters('linear', lin.lowest['gear'])}, bounces {mm(low['bounceHeight'])} mm: holding the "
+            f"bounce to h/2 costs {n_l - low['inertiaLoadFactor']:.2f} in n, because its rebound coefficient is "
+            "its compression's: more damping on the way back is more on the way in."
+        )
+        lines.append(
+            f"- **{rig.capitalize()}, orifice**: {parameters('orifice', ori.gear)} gives n = {n_o:.2f} "
+            f"({abs(n_o - n_l):.2f} {higher(n_o, n_l)} than the linear damper's under the same cap), efficiency "
+            f"{ori.limit['efficiency']:.2f}, bounce {mm(ori.limit['bounceHeight'])} mm. At that c_q the rebound "
+            f"factor changes n {same_n} and takes the bounce from {mm(first[2])} mm (factor {first[0]:g}) to "
+            f"{mm(last[2])} mm (factor {last[0]:g}): the stiffer rebound buys the bounce without touching the "
+            "compression."
+        )
+    (lin0, ori0), (lin1, ori1) = ((bests[rig, "linear"], bests[rig, "orifice"]) for rig in rigs)
+    k_tyre = 1.5e5  # DropTestTwoMass.ssp's
+    stored = [b.limit["peakTyreForce"] ** 2 / (2.0 * k_tyre) for b in (lin1, ori1)]
+    touchdown = 0.5 * MASS * limit["sinkSpeed"] ** 2
+    lines.append(
+        "- **With the tyre**: the undamped tyre stores F_t,max²/(2 k_t) at its peak force "
+        f"({stored[0]:.0f} J and {stored[1]:.0f} J under the two bests, of the {touchdown:.0f} J of the touchdown) "
+        "and gives it back elastically in the rebound, so the same bounce cap asks more damping: c_d "
+        f"{lin0.gear['c_d']:g} → {lin1.gear['c_d']:g} N·s/m and c_q {ori0.gear['c_q']:g} → {ori1.gear['c_q']:g} "
+        f"N·s²/m², at n = {lin1.limit['inertiaLoadFactor']:.2f} and {ori1.limit['inertiaLoadFactor']:.2f}."
+    )
+    hard = damper_study.SINK_SPEEDS[-1]
+    soft = damper_study.SINK_SPEEDS[0]
+    for rig in rigs:
+        n_l = [d["inertiaLoadFactor"] for d in sweeps[rig, "linear"]]
+        n_o = [d["inertiaLoadFactor"] for d in sweeps[rig, "orifice"]]
+        n_u = [d["inertiaLoadFactor"] for d in sweeps[rig, "undamped"]]
+        eff = {gear: [d["efficiency"] for d in sweeps[rig, gear]] for gear in ("linear", "orifice")}
+        text = (
+            f"- **Over the sink speeds, {rig}**: at {soft:g} m/s the orifice's n is {n_o[0]:.2f} against the "
+            f"linear's {n_l[0]:.2f} and the undamped {n_u[0]:.2f}; at {hard:g} m/s {n_o[-1]:.2f} against "
+            f"{n_l[-1]:.2f} and {n_u[-1]:.2f}."
+        )
+        if rig == rigs[0]:
+            ori = bests[rig, "orifice"]
+            n_td = touchdown_load_factor(ori, hard, MASS)
+            if abs(n_td - n_o[-1]) <= 0.02 * n_o[-1]:
+                text += (
+                    f" There the orifice's peak is its force at touchdown, c_q G0³ v0² (n = {n_td:.2f} from the "
+                    "closed form, G0 = h0/(3 L0)), which grows with the square of the sink speed: an orifice sized "
+                    "for the limit drop is stiff at a harder landing on a massless wheel."
+                )
+            else:
+                text += " The orifice's force grows with the square of the rate, the linear's with the rate."
+        elif n_o[-1] < n_l[-1]:
+            text += (
+                " The tyre starts the strut's rate from 0, which smooths the orifice's step at touchdown: here it "
+                "stays below the linear damper at the harder landing."
+            )
+        text += (
+            f" The efficiency over the three is {span(eff['linear'])} with the linear damper and "
+            f"{span(eff['orifice'])} with the orifice."
+        )
+        lines.append(text)
+    lines.append("")
+    return lines
 
 
 if __name__ == "__main__":

@@ -14,6 +14,8 @@ Modules, one job each:
   weights (the unit's share of the weight) and ssp (the rig/gear pair of a
   drop-test SSP); the communication step's rule is the campaigns' own,
   fourbar_campaign.step_rule;
+- damper_study: the damper study of docs/certification.md (the best dampers of
+  small campaigns, dropped at three sink speeds);
 - figures: docs/figures/drop_test_*.png;
 - markdown: docs/drop-test.md, rendered from templates/drop-test.md.
 
