@@ -13,7 +13,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drop_test_report import balance, certification, damper_study  # noqa: E402
+from drop_test_report import balance, certification, damper_study, metrics  # noqa: E402
 from drop_test_report.cosim import REPO, Session  # noqa: E402
 
 MASS, WING_AREA = 40.0, 1.2
@@ -262,6 +262,7 @@ def generate(docs_dir=REPO / "docs", progress=print):
         "is lighter by W_g − We while the wheel is not, so the two masses share the landing otherwise. "
         "`--lift-method effective-weight` runs every drop this way.",
         "",
+        *member_section(first),
         f"## What a designer changes to meet n = {LOWER:g}",
         "",
         f"Each table changes one thing of the nominal gear and runs the four drops again, against n = {LOWER:g} "
@@ -320,6 +321,56 @@ def generate(docs_dir=REPO / "docs", progress=print):
     path.write_text("\n".join(lines))
     progress(f"certification-report: {path}")
     return results
+
+
+# --------------------------------------------------------------------------
+# the member loads of the nominal gear
+
+
+def member_section(result):
+    """The member loads' peaks of the nominal gear in every drop, and the spring's tension
+    over the ground load against the closed form's 3L/h at the capacity."""
+    drops = [d for d in by_name(result).values() if d.get("memberLoads")]
+    names = [n for n in metrics.MEMBER_LOADS if n in drops[0]["memberLoads"]]
+    units = result["units"]
+    gear = balance.Gear()
+    x_cap = result["gear"]["strokeAtCapacity"]
+    at_capacity = 3.0 * gear.spring_length(x_cap) / (gear.h0 - x_cap)
+    lines = [
+        "### Member loads",
+        "",
+        "The peaks over each drop of the paper's undamped gear (certify's `memberLoads`, read off the gear FMU's "
+        f'outputs at every communication point; docs/model.md, "Member loads", gives their closed forms): '
+        f"{certification.PEAK_SIGN}. The bending moments are DE's at C and BF's at A, positive under a "
+        "compressing load. T/F_max is the spring's peak tension over the peak ground load (the gear force).",
+        "",
+        "| drop | F_max (N) | T/F_max | " + " | ".join(f"{n} ({units[f'memberLoads.{n}']})" for n in names) + " |",
+        "|---|---|---|" + "---|" * len(names),
+    ]
+    ratios = {}
+    for d in drops:
+        ratios[d["name"]] = d["memberLoads"]["springForce"] / d["peakForce"]
+        cells = " | ".join(f"{d['memberLoads'][n]:.1f}" for n in names)
+        lines.append(f"| {DROP_NAMES[d['name']]} | {d['peakForce']:.1f} | {ratios[d['name']]:.3f} | {cells} |")
+    closed = {d["name"]: 3.0 * gear.spring_length(d["maxStroke"]) / (gear.h0 - d["maxStroke"]) for d in drops}
+    agree = max(abs(ratios[k] / closed[k] - 1.0) for k in ratios)
+    reached = [DROP_NAMES[d["name"]] for d in drops if d["snapThrough"]]
+    where = f"which the {', '.join(reached)} drop reaches" if reached else "which no drop here reaches"
+    how = (
+        f"3L/h at the largest stroke (the exact law's W = T h/(3L), to {agree:.0e}: undamped, every peak is at the "
+        "largest stroke)"
+        if agree < 1e-6
+        else f"within {agree:.1e} of 3L/h at the largest stroke (the exact law's W = T h/(3L))"
+    )
+    lines += [
+        "",
+        "The spring pulls harder than the ground pushes, by "
+        + ", ".join(f"{ratios[k]:.3f} in the {DROP_NAMES[k]} drop" for k in ratios)
+        + f": {how}, rising as the links flatten, to {at_capacity:.3f} at the capacity (the snap-through, at a "
+        f"stroke of {x_cap * 1e3:.2f} mm), {where}.",
+        "",
+    ]
+    return lines
 
 
 # --------------------------------------------------------------------------

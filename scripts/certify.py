@@ -230,6 +230,9 @@ def main(argv):
             f"h = {w['limitDropHeight']:.4f} m"
         )
     print(certification.table(result))
+    members = certification.member_table(result)
+    if members:
+        print(members)
     try:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(result, indent=2) + "\n")

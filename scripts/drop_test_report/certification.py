@@ -664,6 +664,28 @@ def weight_entry(weight, wing_area, g, m2):
     }
 
 
+# How the printed table and the JSON read a member load's peak.
+PEAK_SIGN = (
+    "the peak over each drop is the value of the largest magnitude, with its sign (axial forces and "
+    "springForce tension positive, so a link in compression peaks negative; pin forces are magnitudes)"
+)
+
+
+def member_table(result):
+    """The printed table of the member loads: one row per drop that has them, each the
+    peak over the drop (PEAK_SIGN), the units from the gear FMU; None without any."""
+    drops = [d for d in result["drops"] if d.get("memberLoads")]
+    if not drops:
+        return None
+    names = [n for n in metrics.MEMBER_LOADS if n in drops[0]["memberLoads"]]
+    heads = [f"{n} ({result['units'][f'memberLoads.{n}']})" for n in names]
+    lines = [f"member loads: {PEAK_SIGN}", f"{'weight':<8} {'drop':<16} " + " ".join(f"{h:>{len(h)}}" for h in heads)]
+    for d in drops:
+        cells = [f"{d['memberLoads'][n]:>{len(h)}.1f}" for n, h in zip(names, heads)]
+        lines.append(f"{d['weight']:<8} {d['name']:<16} " + " ".join(cells))
+    return "\n".join(lines)
+
+
 def _cell(value, fmt, scale=1.0):
     return "-" if value is None else format(value * scale, fmt)
 
