@@ -21,7 +21,7 @@ REPO = Path(__file__).resolve().parents[2]
 CERTIFY = REPO / "scripts" / "certify"
 
 sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance, certification, weights  # noqa: E402
+from drop_test_report import balance, certification, metrics, weights  # noqa: E402
 from drop_test_report.cosim import Session  # noqa: E402
 
 G = 9.81
@@ -220,7 +220,7 @@ def test_the_mechanical_drops_follow_the_energy_balance(tricycle, weight):
         assert d["strokeMarginToCapacity"] == pytest.approx(r["gear"]["strokeAtCapacity"] - d["maxStroke"], rel=1e-12)
         assert d["strokeMarginToTravel"] == pytest.approx(r["gear"]["travel"] - d["maxStroke"], rel=1e-12)
         assert not d["snapThrough"] and not d["bottomed"] and d["peakStopForce"] == 0.0
-        assert set(d["memberLoads"]) == {"springForce"}, "the gear FMU's member-load outputs, by name"
+        assert set(d["memberLoads"]) == set(metrics.MEMBER_LOADS), "the gear FMU's member-load outputs, by name"
         assert d["memberLoads"]["springForce"] == pytest.approx(GEAR.k_s * (GEAR.spring_length(x_max) - GEAR.L0), 3e-3)
         # elastic: it leaves the ground at v0 and, with the lift on, climbs to v0^2 / (2 g (1 - L))
         assert d["liftOffSpeed"] == pytest.approx(d["sinkSpeed"], rel=2e-3)
@@ -230,6 +230,90 @@ def test_the_mechanical_drops_follow_the_energy_balance(tricycle, weight):
             assert d["bounceHeight"] is None, "a lift of the whole weight never lets it come down"
     assert drops["limit"]["pass"] is False and drops["reserve"]["pass"] is True
     assert drops["ground-load"]["pass"] is None, "23.726 is reported, not passed"
+
+
+def links_free_body(x, gear=GEAR):
+    """The member loads at stroke x of the undamped gear (exact law, b = 1.5a), by a numpy
+    solve of link DE's equilibrium (two forces and the moment about C) for the axial forces
+    N_BC, N_AD and the load W along EF under the spring's tension T = k_s (L - L0); the pins
+    carry the resultants of the forces on them, the moments are the loads' at E about C and
+    at F about A (clockwise positive, as docs/model.md draws them). BF's equilibrium is
+    checked, not used."""
+    a, b = gear.a, gear.b
+    h = gear.h0 - x
+    cos2 = ((1.5 * a + b) ** 2 - h * h) / (6 * a * b)
+    alpha = math.acos(math.sqrt(cos2))
+    e = np.array([math.cos(alpha), math.sin(alpha)])
+    c = np.zeros(2)
+    d, pin_e = -(a / 2) * e, (a / 2) * e
+    pin_b = b * np.array([math.cos(alpha), -math.sin(alpha)])
+    pin_a, pin_f = pin_b + d, pin_b - a * e
+    length = np.linalg.norm(pin_b - d)
+    tension = gear.k_s * (length - gear.L0)
+
+    def cross(r, f):
+        return r[0] * f[1] - r[1] * f[0]
+
+    n_bc, n_ad = (pin_b - c) / b, (pin_a - d) / b  # on DE at C and at D: a link in tension pulls
+    n_db = (pin_b - d) / length  # the spring on DE at D
+    u = (pin_f - pin_e) / np.linalg.norm(pin_f - pin_e)  # W presses E towards F
+    system = np.array(
+        [[n_bc[0], n_ad[0], u[0]], [n_bc[1], n_ad[1], u[1]], [0.0, cross(d - c, n_ad), cross(pin_e - c, u)]]
+    )
+    rhs = -tension * np.array([n_db[0], n_db[1], cross(d - c, n_db)])
+    axial_bc, axial_ad, load = np.linalg.solve(system, rhs)
+    # BF: BC and the spring at B, AD at A, -W u at F; forces and moments about B balance
+    on_b = axial_bc * (c - pin_b) / b - tension * n_db
+    on_a = -axial_ad * n_ad
+    on_f = -load * u
+    assert np.allclose(on_b + on_a + on_f, 0.0, atol=1e-9 * tension)
+    assert abs(cross(pin_a - pin_b, on_a) + cross(pin_f - pin_b, on_f)) < 1e-9 * tension * a
+    return load, {
+        "springForce": tension,
+        "axialForceBC": axial_bc,
+        "axialForceAD": axial_ad,
+        "pinForceA": abs(axial_ad),
+        "pinForceB": float(np.linalg.norm(on_b)),
+        "pinForceC": abs(axial_bc),
+        "pinForceD": float(np.linalg.norm(axial_ad * n_ad + tension * n_db)),
+        "bendingMomentDE": -cross(pin_e - c, load * u),
+        "bendingMomentBF": -cross(pin_f - pin_a, -load * u),
+    }
+
+
+def test_the_member_loads_peak_where_the_free_body_says(tricycle):
+    """Undamped, every load grows with the stroke: each peak is the free body's at the largest
+    stroke the drop recorded (the same communication point), to rounding; the links BC and AD
+    in compression peak negative."""
+    _, r = tricycle
+    checked = 0
+    for d in r["drops"]:
+        if not d.get("memberLoads") or d["snapThrough"] or d["bottomed"]:
+            continue
+        checked += 1
+        load, want = links_free_body(d["maxStroke"])
+        assert d["peakForce"] == pytest.approx(load, rel=1e-9), "W = T h / (3 L) from the free body"
+        for name, value in want.items():
+            assert d["memberLoads"][name] == pytest.approx(value, rel=1e-9), (d["name"], name)
+        assert d["memberLoads"]["axialForceBC"] < 0 and d["memberLoads"]["axialForceAD"] < 0
+        assert d["memberLoads"]["bendingMomentDE"] > 0
+    assert checked >= 6, "both weights' limit, reserve and 2.25 h drops"
+    for name in metrics.MEMBER_LOADS:
+        assert r["units"][f"memberLoads.{name}"] == ("N.m" if name.startswith("bending") else "N")
+
+
+def test_certify_prints_each_member_loads_peak(tricycle):
+    proc, r = tricycle
+    lines = proc.stdout.splitlines()
+    head = lines.index(next(line for line in lines if line.startswith("member loads: ")))
+    assert "the largest magnitude, with its sign" in lines[head]
+    columns = lines[head + 1].split()
+    for name in metrics.MEMBER_LOADS:
+        assert name in columns
+    rows = [line.split() for line in lines[head + 2 : head + 2 + len(r["drops"])]]
+    for d, cells in zip(r["drops"], rows):
+        assert cells[:2] == [d["weight"], d["name"]]
+        assert cells[2:] == [f"{d['memberLoads'][n]:.1f}" for n in metrics.MEMBER_LOADS]
 
 
 def test_the_landing_limit_drop_fails_at_6_with_its_reason(tricycle):
