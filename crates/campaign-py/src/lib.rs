@@ -12,7 +12,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 /// The row's figures, in the order of the results file.
-const FIGURES: [&str; 10] = [
+const FIGURES: [&str; 12] = [
     "maxStroke",
     "timeOfMaxStroke",
     "peakForce",
@@ -23,6 +23,8 @@ const FIGURES: [&str; 10] = [
     "liftOffSpeed",
     "damperDissipation",
     "bounceHeight",
+    "peakSpringForce",
+    "peakPinForce",
 ];
 const FLAGS: [&str; 2] = ["snapThrough", "bottomed"];
 
@@ -131,11 +133,13 @@ impl System {
                         f.lift_off_speed,
                         f.damper_dissipation,
                         f.bounce_height,
+                        f.peak_spring_force,
+                        f.peak_pin_force,
                     ],
                     [Some(f.snap_through), Some(f.bottomed)],
                 )
             }
-            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 10], [None; 2]),
+            Err(message) => ("failed", message.as_str(), 0, [f64::NAN; 12], [None; 2]),
         };
         d.set_item("status", status)?;
         d.set_item("message", message)?;
@@ -151,6 +155,8 @@ impl System {
             d.set_item("strokeRate", t.stroke_rate)?;
             d.set_item("force", t.force)?;
             d.set_item("damping", t.damping)?;
+            d.set_item("springForce", t.spring_force)?;
+            d.set_item("pinForce", t.pin_force)?;
             d.set_item("snapThroughFlag", t.snap_through)?;
             d.set_item("bottomedFlag", t.bottomed)?;
         }

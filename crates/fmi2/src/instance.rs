@@ -325,11 +325,27 @@ impl<M: Model> Instance<M> {
         } else {
             Outcome::Ok
         };
+        for (i, (value, &r)) in values.iter_mut().zip(vr).enumerate() {
+            let var = Self::variable(VarType::Real, r)?;
+            *value = match self.model.get_real(var) {
+                Some(x) => x,
+                // Off this loop: a call that came back into it would cost every read.
+                None => return self.get_computed_reals(&vr[i..], &mut values[i..], outcome),
+            };
+        }
+        Ok(outcome)
+    }
+
+    /// The rest of a Real read from the first value the step did not cache: the model's
+    /// [`Model::computed_real`] where [`Model::get_real`] has none.
+    #[cold]
+    #[inline(never)]
+    fn get_computed_reals(&self, vr: &[u32], values: &mut [f64], outcome: Outcome) -> Result {
         for (value, &r) in values.iter_mut().zip(vr) {
             let var = Self::variable(VarType::Real, r)?;
             *value = match self.model.get_real(var) {
                 Some(x) => x,
-                None => return error(format_args!("{} has no Real value", var.name())),
+                None => self.model.computed_real(var)?,
             };
         }
         Ok(outcome)

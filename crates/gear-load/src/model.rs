@@ -6,7 +6,9 @@ use crate::vars::{Var, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::refusal;
 use fmi2::{Model, ModelError};
-use landing_gear_model::{ForceLaw, Gear, Params, Partial, State, Warm};
+use landing_gear_model::{
+    ForceLaw, Gear, MemberCache, Members, Params, Partial, Sensitivities, State, Warm,
+};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
@@ -66,6 +68,22 @@ fmi2::output_map!(pub mod outputs for Outputs {
     LoadRatio => load_ratio,
 });
 
+/// Which member load a variable is, in the order of `MemberLoads::to_array`: the outputs
+/// computed from the free bodies of the links when they are read, not in the step.
+pub fn member_index(var: Var) -> Option<usize> {
+    Some(match var {
+        Var::AxialForceBC => 0,
+        Var::AxialForceAD => 1,
+        Var::PinForceA => 2,
+        Var::PinForceB => 3,
+        Var::PinForceC => 4,
+        Var::PinForceD => 5,
+        Var::BendingMomentDE => 6,
+        Var::BendingMomentBF => 7,
+        _ => return None,
+    })
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct GearLoad {
     /// a, b, L0 (m), k_s (N/m) and the load law, as set (checked together at
@@ -85,6 +103,8 @@ pub struct GearLoad {
     pub(crate) solved_from: Option<Warm>,
     /// Inputs or k_s changed since the outputs were computed.
     pub(crate) dirty: bool,
+    /// The member loads last read (not state: keyed by what they came from).
+    pub(crate) member_cache: MemberCache,
     /// Load-law evaluations of the last update (for benchmarks).
     pub last_evaluations: u32,
 }
@@ -102,6 +122,50 @@ impl GearLoad {
         }
         self.p.k_s = k_s;
         Ok(())
+    }
+
+    /// The links of the gear as set.
+    fn members(&self) -> Members {
+        Members::new(self.p.a, self.p.b)
+    }
+
+    /// Member load `i` (of [`member_index`]) at the current equilibrium, under the spring's
+    /// tension (in an overload, of the held configuration); 0 before the gear is built, not
+    /// finite where it overflows.
+    #[inline(always)]
+    fn member_load(&self, i: usize) -> f64 {
+        if self.gear.is_none() {
+            return 0.0;
+        }
+        let o = &self.outputs;
+        self.member_cache
+            .load(self.members(), o.alpha, o.spring_force, i)
+    }
+
+    /// Why member load `var` cannot be read: it overflows (k_s near the largest float).
+    #[cold]
+    #[inline(never)]
+    fn member_overflow(&self, var: Var) -> ModelError {
+        format!(
+            "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
+            var.name(),
+            self.outputs.vertical_load,
+            self.outputs.spring_force,
+            self.outputs.alpha
+        )
+    }
+
+    /// d(member load i)/dW and /dk_s, through the spring force and alpha.
+    fn member_partial(&self, i: usize, s: &Sensitivities) -> Partial {
+        let o = &self.outputs;
+        let (per_t, per_alpha) = self.members().partials(o.alpha, o.spring_force);
+        let (t, a) = (per_t.to_array()[i], per_alpha.to_array()[i]);
+        // A zero rate of alpha adds nothing, even where alpha's is unbounded elsewhere.
+        let chain = |dt: f64, da: f64| t * dt + if da == 0.0 { 0.0 } else { a * da };
+        Partial {
+            load: chain(s.spring_force.load, s.alpha.load),
+            k_s: chain(s.spring_force.k_s, s.alpha.k_s),
+        }
     }
 
     /// What is wrong while the load is outside the stable range.
@@ -156,9 +220,17 @@ impl GearLoad {
                     k_s: -w / (c * c) * s.capacity.k_s,
                 }
             }
-            _ => return None,
+            _ => match member_index(var) {
+                Some(i) => self.member_partial(i, &s),
+                None => return None,
+            },
         })
     }
+}
+
+#[cold]
+fn no_real_value(var: Var) -> ModelError {
+    format!("{} has no Real value", var.name())
 }
 
 /// Flags of the hidden state.
@@ -190,8 +262,23 @@ impl Model for GearLoad {
             Var::G => self.g,
             Var::Mass => self.mass,
             Var::Load => self.load,
+            // The member loads: `computed_real`.
             _ => return None,
         })
+    }
+
+    /// The member loads, computed when read from the cached configuration; an error naming
+    /// the load and its spring force where one overflows (k_s near the largest float).
+    fn computed_real(&self, var: Var) -> Result<f64, ModelError> {
+        let Some(i) = member_index(var) else {
+            return Err(no_real_value(var));
+        };
+        let value = self.member_load(i);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.member_overflow(var))
+        }
     }
 
     /// Always inlined: on the input path the checks fold to compares, and

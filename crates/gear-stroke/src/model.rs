@@ -8,8 +8,8 @@ use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::{num, refusal};
 use fmi2::{Model, ModelError};
 use landing_gear_model::{
-    DamperLaw, ForceLaw, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial, StrokePartials,
-    MAX_REBOUND_FACTOR,
+    DamperLaw, ForceLaw, MemberCache, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial,
+    StrokePartials, MAX_REBOUND_FACTOR,
 };
 
 fmi2::output_map!(pub mod outputs for StrokeOutputs {
@@ -25,6 +25,22 @@ fmi2::output_map!(pub mod outputs for StrokeOutputs {
     SpringForce => spring_force,
     DamperForce => damper_force,
 });
+
+/// Which member load a variable is, in the order of `MemberLoads::to_array`: the outputs
+/// computed from the free bodies of the links when they are read, not in the step.
+fn member_index(var: Var) -> Option<usize> {
+    Some(match var {
+        Var::AxialForceBC => 0,
+        Var::AxialForceAD => 1,
+        Var::PinForceA => 2,
+        Var::PinForceB => 3,
+        Var::PinForceC => 4,
+        Var::PinForceD => 5,
+        Var::BendingMomentDE => 6,
+        Var::BendingMomentBF => 7,
+        _ => return None,
+    })
+}
 
 /// Every value finite, in one compare: `0 x` is 0 for a finite x and NaN for
 /// an infinite or NaN one, and a sum of zeros cannot overflow.
@@ -147,6 +163,8 @@ pub struct GearStroke {
     pub(crate) outputs: StrokeOutputs,
     /// Inputs or tunable parameters changed since the outputs were computed.
     pub(crate) dirty: bool,
+    /// The member loads last read (not state: keyed by what they came from).
+    pub(crate) member_cache: MemberCache,
 }
 
 impl GearStroke {
@@ -217,6 +235,33 @@ impl GearStroke {
         )
     }
 
+    /// Member load `i` (of [`member_index`]) at the current outputs, 0 before the gear is
+    /// built; not finite where it overflows.
+    #[inline(always)]
+    fn member_load(&self, i: usize) -> f64 {
+        let Some(gear) = &self.gear else {
+            return 0.0;
+        };
+        let tension = gear.member_tension(self.stroke, &self.outputs);
+        self.member_cache
+            .load(gear.members(), self.outputs.alpha, tension, i)
+    }
+
+    /// Why member load `var` cannot be read: it overflows (a huge damper force).
+    #[cold]
+    #[inline(never)]
+    fn member_overflow(&self, var: Var) -> ModelError {
+        let o = &self.outputs;
+        format!(
+            "{} is not finite at stroke = {} m and strokeRate = {} m/s (springForce = {} N, damperForce = {} N): the member loads overflow",
+            var.name(),
+            num(self.stroke),
+            num(self.stroke_rate),
+            num(o.spring_force),
+            num(o.damper_force)
+        )
+    }
+
     /// The Model Exchange event indicators while the flags are `latched`.
     fn indicators(&self, gear: &StrokeGear, latched: u32) -> [f64; INDICATORS] {
         let [x, peak, end] = gear.indicators(self.stroke).to_array();
@@ -239,10 +284,13 @@ impl GearStroke {
     fn derivative(
         &self,
         p: &StrokePartials,
+        members: Option<&[StrokePartial; 8]>,
         var: Var,
         seeds: &[f64; 6],
     ) -> Result<f64, ModelError> {
-        let partial = select(p, var)
+        let member = member_index(var).and_then(|i| members.map(|m| m[i]));
+        let partial = member
+            .or_else(|| select(p, var))
             .ok_or_else(|| format!("{} is not an output or calculated parameter", var.name()))?;
         along(&partial, seeds).map_err(|unbounded| match unbounded {
             Some(i) => {
@@ -266,6 +314,11 @@ impl GearStroke {
             ),
         })
     }
+}
+
+#[cold]
+fn no_real_value(var: Var) -> ModelError {
+    format!("{} has no Real value", var.name())
 }
 
 #[cold]
@@ -334,8 +387,23 @@ impl Model for GearStroke {
                 .as_ref()
                 .map_or(0.0, StrokeGear::stroke_at_capacity),
             Var::Travel => self.gear.as_ref().map_or(0.0, StrokeGear::travel),
+            // The member loads: `computed_real`.
             _ => return None,
         })
+    }
+
+    /// The member loads, computed when read from the cached configuration; an error naming
+    /// the load and the forces it came from where one overflows (a huge damper force).
+    fn computed_real(&self, var: Var) -> Result<f64, ModelError> {
+        let Some(i) = member_index(var) else {
+            return Err(no_real_value(var));
+        };
+        let value = self.member_load(i);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.member_overflow(var))
+        }
     }
 
     /// Checks a Real value for `var` without storing it (so that a vector of
@@ -553,8 +621,14 @@ impl Model for GearStroke {
             seeds[i] += dv;
         }
         let p = self.partials()?;
+        let members = match &self.gear {
+            Some(gear) if unknowns.iter().any(|&v| member_index(v).is_some()) => {
+                Some(gear.member_partials(self.stroke, self.stroke_rate))
+            }
+            _ => None,
+        };
         for (value, &var) in out.iter_mut().zip(unknowns) {
-            *value = self.derivative(&p, var, &seeds)?;
+            *value = self.derivative(&p, members.as_ref(), var, &seeds)?;
         }
         Ok(())
     }
