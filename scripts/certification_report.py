@@ -364,8 +364,11 @@ def member_section(result):
     )
     lines += [
         "",
-        "The spring pulls harder than the ground pushes, by "
-        + ", ".join(f"{ratios[k]:.3f} in the {DROP_NAMES[k]} drop" for k in ratios)
+        "The spring's tension is "
+        + ", ".join(
+            f"{ratios[k]:.3f}" + (" times the ground load" if not i else "") + f" in the {DROP_NAMES[k]} drop"
+            for i, k in enumerate(ratios)
+        )
         + f": {how}, rising as the links flatten, to {at_capacity:.3f} at the capacity (the snap-through, at a "
         f"stroke of {x_cap * 1e3:.2f} mm), {where}.",
         "",
@@ -444,6 +447,7 @@ def damper_section(study):
     rigs = [name for name, _, _ in damper_study.RIGS]
     limit = undamped[rigs[0]]
     checked = sum(b.checked for b in study["bests"])
+    orifice = bests[rigs[0], "orifice"].gear
     lines = [
         "",
         "## The damper study",
@@ -475,7 +479,11 @@ def damper_section(study):
         "(F_s + L W_g)/(m1 g) less L m2/m1 (0.017 here): the same order. Every number below is certify's drop "
         "of that gear "
         "(`certification.Drops`, the reference master at 1e-5 s); the campaigns only rank. The last column is "
-        "the campaign's lowest n without the bounce cap, with the bounce it has.",
+        "the campaign's lowest n without the bounce cap, with the bounce it has. A best's limit drop again: "
+        f"`scripts/certify --aircraft-mass {MASS:g} --wing-area {WING_AREA:g} --limit-load-factor {LIMIT:g} "
+        f"--set gear.damperLaw=orifice --set gear.c_q={orifice['c_q']:g} "
+        f"--set gear.reboundFactor={orifice['reboundFactor']:g}` (with `--set rig.wheelMass=1` and that rig's "
+        "best on the wheel and tyre).",
         "",
         "| rig | gear | best of | best | limit n | efficiency | bounce (mm) | stroke (mm) | lowest n without the cap |",
         "|---|---|---|---|---|---|---|---|---|",

@@ -310,8 +310,11 @@ def test_certify_prints_each_member_loads_peak(tricycle):
     columns = lines[head + 1].split()
     for name in metrics.MEMBER_LOADS:
         assert name in columns
-    rows = [line.split() for line in lines[head + 2 : head + 2 + len(r["drops"])]]
-    for d, cells in zip(r["drops"], rows):
+    drops = [d for d in r["drops"] if d.get("memberLoads")]  # not a height never reached
+    assert len(drops) >= 6
+    rows = [line.split() for line in lines[head + 2 : head + 2 + len(drops)]]
+    assert lines[head + 2 + len(drops)].startswith("certify: wrote")
+    for d, cells in zip(drops, rows, strict=True):
         assert cells[:2] == [d["weight"], d["name"]]
         assert cells[2:] == [f"{d['memberLoads'][n]:.1f}" for n in metrics.MEMBER_LOADS]
 
@@ -603,6 +606,13 @@ def test_the_committed_certification_page_is_the_reports_output():
     every = next(line for line in page.splitlines() if line.startswith("Meeting n = 5 in every drop"))
     assert "k_s = 4e4" not in every, "k_s = 4e4 N/m snaps through in the 2.25 h drop"
     assert "k_s = 4e4 N/m (2.25 h: snaps through" in page
+    # the member loads: every output's peak, and the spring's tension over the ground load
+    # rising to the closed form's 3L/h at the capacity (182.05 mm)
+    head = next(line for line in page.splitlines() if line.startswith("| drop | F_max (N) | T/F_max |"))
+    assert all(f"| {name} (" in head for name in metrics.MEMBER_LOADS)
+    x_cap = 0.18205
+    ratio = 3 * GEAR.spring_length(x_cap) / (GEAR.h0 - x_cap)
+    assert f"to {ratio:.3f} at the capacity" in page and "1.763 times the ground load in the limit drop" in page
     import os
 
     for script in ("certify", "certification-report"):
