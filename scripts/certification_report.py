@@ -556,6 +556,18 @@ def damper_section(study):
         f"{lin0.gear['c_d']:g} → {lin1.gear['c_d']:g} N·s/m and c_q {ori0.gear['c_q']:g} → {ori1.gear['c_q']:g} "
         f"N·s²/m², at n = {lin1.limit['inertiaLoadFactor']:.2f} and {ori1.limit['inertiaLoadFactor']:.2f}."
     )
+    n_of = {(b.rig, b.damper): b.limit["inertiaLoadFactor"] for b in study["bests"]}
+    meets = [f"{damper} on the {rig} ({n:.2f})" for (rig, damper), n in n_of.items() if n <= LIMIT]
+    closest = min(n_of, key=n_of.get)
+    lines.append(
+        f"- **Against n = {LIMIT:g}** (the nominal gear's limit load factor above): "
+        + (
+            "the " + "; the ".join(meets) + " meets it under the bounce cap."
+            if meets
+            else f"no best meets it under the bounce cap; the closest is the {closest[1]} on the {closest[0]}, "
+            f"n = {n_of[closest]:.2f}, {n_of[closest] - LIMIT:.2f} over."
+        )
+    )
     hard = damper_study.SINK_SPEEDS[-1]
     soft = damper_study.SINK_SPEEDS[0]
     for rig in rigs:
