@@ -21,7 +21,7 @@ REPO = Path(__file__).resolve().parents[2]
 CERTIFY = REPO / "scripts" / "certify"
 
 sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance, certification, step_rule, weights  # noqa: E402
+from drop_test_report import balance, certification, metrics, weights  # noqa: E402
 from drop_test_report.cosim import Session  # noqa: E402
 
 G = 9.81
@@ -220,7 +220,7 @@ def test_the_mechanical_drops_follow_the_energy_balance(tricycle, weight):
         assert d["strokeMarginToCapacity"] == pytest.approx(r["gear"]["strokeAtCapacity"] - d["maxStroke"], rel=1e-12)
         assert d["strokeMarginToTravel"] == pytest.approx(r["gear"]["travel"] - d["maxStroke"], rel=1e-12)
         assert not d["snapThrough"] and not d["bottomed"] and d["peakStopForce"] == 0.0
-        assert set(d["memberLoads"]) == {"springForce"}, "the gear FMU's member-load outputs, by name"
+        assert set(d["memberLoads"]) == set(metrics.MEMBER_LOADS), "the gear FMU's member-load outputs, by name"
         assert d["memberLoads"]["springForce"] == pytest.approx(GEAR.k_s * (GEAR.spring_length(x_max) - GEAR.L0), 3e-3)
         # elastic: it leaves the ground at v0 and, with the lift on, climbs to v0^2 / (2 g (1 - L))
         assert d["liftOffSpeed"] == pytest.approx(d["sinkSpeed"], rel=2e-3)
@@ -230,6 +230,93 @@ def test_the_mechanical_drops_follow_the_energy_balance(tricycle, weight):
             assert d["bounceHeight"] is None, "a lift of the whole weight never lets it come down"
     assert drops["limit"]["pass"] is False and drops["reserve"]["pass"] is True
     assert drops["ground-load"]["pass"] is None, "23.726 is reported, not passed"
+
+
+def links_free_body(x, gear=GEAR):
+    """The member loads at stroke x of the undamped gear (exact law, b = 1.5a), by a numpy
+    solve of link DE's equilibrium (two forces and the moment about C) for the axial forces
+    N_BC, N_AD and the load W along EF under the spring's tension T = k_s (L - L0); the pins
+    carry the resultants of the forces on them, the moments are the loads' at E about C and
+    at F about A (clockwise positive, as docs/model.md draws them). BF's equilibrium is
+    checked, not used."""
+    a, b = gear.a, gear.b
+    h = gear.h0 - x
+    cos2 = ((1.5 * a + b) ** 2 - h * h) / (6 * a * b)
+    alpha = math.acos(math.sqrt(cos2))
+    e = np.array([math.cos(alpha), math.sin(alpha)])
+    c = np.zeros(2)
+    d, pin_e = -(a / 2) * e, (a / 2) * e
+    pin_b = b * np.array([math.cos(alpha), -math.sin(alpha)])
+    pin_a, pin_f = pin_b + d, pin_b - a * e
+    length = np.linalg.norm(pin_b - d)
+    tension = gear.k_s * (length - gear.L0)
+
+    def cross(r, f):
+        return r[0] * f[1] - r[1] * f[0]
+
+    n_bc, n_ad = (pin_b - c) / b, (pin_a - d) / b  # on DE at C and at D: a link in tension pulls
+    n_db = (pin_b - d) / length  # the spring on DE at D
+    u = (pin_f - pin_e) / np.linalg.norm(pin_f - pin_e)  # W presses E towards F
+    system = np.array(
+        [[n_bc[0], n_ad[0], u[0]], [n_bc[1], n_ad[1], u[1]], [0.0, cross(d - c, n_ad), cross(pin_e - c, u)]]
+    )
+    rhs = -tension * np.array([n_db[0], n_db[1], cross(d - c, n_db)])
+    axial_bc, axial_ad, load = np.linalg.solve(system, rhs)
+    # BF: BC and the spring at B, AD at A, -W u at F; forces and moments about B balance
+    on_b = axial_bc * (c - pin_b) / b - tension * n_db
+    on_a = -axial_ad * n_ad
+    on_f = -load * u
+    assert np.allclose(on_b + on_a + on_f, 0.0, atol=1e-9 * tension)
+    assert abs(cross(pin_a - pin_b, on_a) + cross(pin_f - pin_b, on_f)) < 1e-9 * tension * a
+    return load, {
+        "springForce": tension,
+        "axialForceBC": axial_bc,
+        "axialForceAD": axial_ad,
+        "pinForceA": abs(axial_ad),
+        "pinForceB": float(np.linalg.norm(on_b)),
+        "pinForceC": abs(axial_bc),
+        "pinForceD": float(np.linalg.norm(axial_ad * n_ad + tension * n_db)),
+        "bendingMomentDE": -cross(pin_e - c, load * u),
+        "bendingMomentBF": -cross(pin_f - pin_a, -load * u),
+    }
+
+
+def test_the_member_loads_peak_where_the_free_body_says(tricycle):
+    """Undamped, every load grows with the stroke: each peak is the free body's at the largest
+    stroke the drop recorded (the same communication point), to rounding; the links BC and AD
+    in compression peak negative."""
+    _, r = tricycle
+    checked = 0
+    for d in r["drops"]:
+        if not d.get("memberLoads") or d["snapThrough"] or d["bottomed"]:
+            continue
+        checked += 1
+        load, want = links_free_body(d["maxStroke"])
+        assert d["peakForce"] == pytest.approx(load, rel=1e-9), "W = T h / (3 L) from the free body"
+        for name, value in want.items():
+            assert d["memberLoads"][name] == pytest.approx(value, rel=1e-9), (d["name"], name)
+        assert d["memberLoads"]["axialForceBC"] < 0 and d["memberLoads"]["axialForceAD"] < 0
+        assert d["memberLoads"]["bendingMomentDE"] > 0
+    assert checked >= 6, "both weights' limit, reserve and 2.25 h drops"
+    for name in metrics.MEMBER_LOADS:
+        assert r["units"][f"memberLoads.{name}"] == ("N.m" if name.startswith("bending") else "N")
+
+
+def test_certify_prints_each_member_loads_peak(tricycle):
+    proc, r = tricycle
+    lines = proc.stdout.splitlines()
+    head = lines.index(next(line for line in lines if line.startswith("member loads: ")))
+    assert "the largest magnitude, with its sign" in lines[head]
+    columns = lines[head + 1].split()
+    for name in metrics.MEMBER_LOADS:
+        assert name in columns
+    drops = [d for d in r["drops"] if d.get("memberLoads")]  # not a height never reached
+    assert len(drops) >= 6
+    rows = [line.split() for line in lines[head + 2 : head + 2 + len(drops)]]
+    assert lines[head + 2 + len(drops)].startswith("certify: wrote")
+    for d, cells in zip(drops, rows, strict=True):
+        assert cells[:2] == [d["weight"], d["name"]]
+        assert cells[2:] == [f"{d['memberLoads'][n]:.1f}" for n in metrics.MEMBER_LOADS]
 
 
 def test_the_landing_limit_drop_fails_at_6_with_its_reason(tricycle):
@@ -519,6 +606,13 @@ def test_the_committed_certification_page_is_the_reports_output():
     every = next(line for line in page.splitlines() if line.startswith("Meeting n = 5 in every drop"))
     assert "k_s = 4e4" not in every, "k_s = 4e4 N/m snaps through in the 2.25 h drop"
     assert "k_s = 4e4 N/m (2.25 h: snaps through" in page
+    # the member loads: every output's peak, and the spring's tension over the ground load
+    # rising to the closed form's 3L/h at the capacity (182.05 mm)
+    head = next(line for line in page.splitlines() if line.startswith("| drop | F_max (N) | T/F_max |"))
+    assert all(f"| {name} (" in head for name in metrics.MEMBER_LOADS)
+    x_cap = 0.18205
+    ratio = 3 * GEAR.spring_length(x_cap) / (GEAR.h0 - x_cap)
+    assert f"to {ratio:.3f} at the capacity" in page and "1.763 times the ground load in the limit drop" in page
     import os
 
     for script in ("certify", "certification-report"):
@@ -529,16 +623,25 @@ def test_the_committed_certification_page_is_the_reports_output():
 # the step rule and the physical range
 
 
-def test_the_step_rule_names_the_stiffest_pair():
-    h, pair, omega = step_rule.largest_step(40.0, 1e7)
+def test_the_step_rule_names_the_stiffest_pair(session):
+    """certify's step rule is the campaigns' (fourbar_campaign.step_rule), in certify's words:
+    each pair against its closed form."""
+    h, pair, omega = certification.Drops(session, {}, {}).largest_step(40.0)
     assert omega == pytest.approx(500.0) and h == pytest.approx(1e-4) and "k_stop/m1" in pair
     # the contract's 3202 rad/s of 1 kg under 40 kg on 1e7 N/m, not the wheel's 3162 alone
-    h, pair, omega = step_rule.largest_step(40.0, 1e7, m2=1.0, k_tyre=1.5e5, k_strut=6e4)
-    assert omega == pytest.approx(3202, abs=0.5) and h == pytest.approx(0.05 / omega)
-    assert "top-out" in pair
-    # a tyre stiffer than the stop: the wheel on it sets the step
-    h, pair, omega = step_rule.largest_step(40.0, 1e7, m2=1.0, k_tyre=1e9, k_strut=6e4)
-    assert omega == pytest.approx(math.sqrt((1e9 + 6e4) / 1.0)) and "tyre" in pair
+    wheel = {"wheelMass": 1.0, "tyreStiffness": 1.5e5}
+    h, pair, omega = certification.Drops(session, wheel, {"strutOnly": True}).largest_step(40.0)
+    assert omega == pytest.approx(math.sqrt(1e7 * (1 / 40 + 1)), rel=1e-12) and h == pytest.approx(0.05 / omega)
+    assert omega == pytest.approx(3202, abs=0.5) and "top-out" in pair
+    # a tyre stiffer than the stop's share: the wheel between it and the bottomed strut sets the step
+    stiff = certification.Drops(session, {**wheel, "tyreStiffness": 1e9}, {"strutOnly": True})
+    h, pair, omega = stiff.largest_step(40.0)
+    assert omega == pytest.approx(math.sqrt((1e9 + 1e7) / 1.0), rel=1e-12) and "tyre" in pair
+    assert h == pytest.approx(0.05 / omega, rel=1e-12)
+    # the default step passes the nominal rigs: omega h = 0.005 alone, 0.032 with the wheel
+    for rig, gear, m1 in (({}, {}, 40.0), (wheel, {"strutOnly": True}, 39.0)):
+        h, _, _ = certification.Drops(session, rig, gear).largest_step(m1)
+        assert certification.STEP <= h
 
 
 @pytest.mark.parametrize(
