@@ -324,6 +324,7 @@ TWO_MASS_SSP = REPO / "target" / "ssp" / "DropTestTwoMass.ssp"
 TWO_MASS_LANDINGS = [
     {},
     {"gear.c_d": 1500.0, "rig.tyreDamping": 50.0, "rig.sinkSpeed": 2.5},
+    {"rig.liftFactor": 0.667, "rig.mass": 39.0, "rig.sinkSpeed": 2.16529},
 ]
 
 
@@ -348,6 +349,8 @@ def test_two_mass_landing_bit_for_bit_with_cosim(tmp_path, i):
         diff = np.nonzero(a != b)[0]
         assert len(diff) == 0, f"{name} differs first at point {diff[0]}: {a[diff[0]]!r} vs {b[diff[0]]!r}"
     assert r["maxStroke"] == ref.stroke.max() and r["peakForce"] == ref.force.max()
+    # n as the rig FMU itself gives it: the lift device carries liftFactor (m1 + m2) g
+    assert r["inertiaLoadFactor"] == pytest.approx(ref.inertiaLoadFactor.max(), rel=1e-12)
 
 
 def gear_outputs_at(points, c_d, tmp_path):

@@ -147,8 +147,30 @@ pub struct Landing {
     pub mass: f64,
     pub g: f64,
     pub lift_factor: f64,
+    /// The rig's wheel m2 (kg; 0: the single-mass rig).
+    pub wheel_mass: f64,
     /// Communication steps taken (fewer than stop_time / step after a stop).
     pub steps: usize,
+}
+
+impl Landing {
+    /// The peak gear force over the carriage's weight, `peakForce / (m1 g)`.
+    pub fn peak_load_factor(&self) -> f64 {
+        self.figures.peak_force / (self.mass * self.g)
+    }
+
+    /// The limit inertia load factor with the lift applied mechanically, as DropTestRig's
+    /// `inertiaLoadFactor`: `peakLoadFactor + L` on the single-mass rig; with a wheel the
+    /// lift device carries L (m1 + m2) g on the carriage, so `(F_s + L (m1 + m2) g)/(m1 g)`.
+    pub fn inertia_load_factor(&self) -> f64 {
+        if self.wheel_mass == 0.0 {
+            self.peak_load_factor() + self.lift_factor
+        } else {
+            let weight = self.mass * self.g;
+            (self.figures.peak_force + self.lift_factor * (self.mass + self.wheel_mass) * self.g)
+                / weight
+        }
+    }
 }
 
 type Slot = (usize, usize);
@@ -663,7 +685,8 @@ impl System {
         let lift_factor = self
             .parameter(LIFT_FACTOR)?
             .ok_or("the figures need rig.liftFactor")?;
-        let single_mass = !matches!(self.parameter(WHEEL_MASS)?, Some(m) if m != 0.0);
+        let wheel_mass = self.parameter(WHEEL_MASS)?.unwrap_or(0.0);
+        let single_mass = wheel_mass == 0.0;
         let descent = g * (1.0 - lift_factor);
         let damper_degree = self.damper_degree()?;
         let range = Range::of(
@@ -783,6 +806,7 @@ impl System {
             mass,
             g,
             lift_factor,
+            wheel_mass,
             steps: taken,
         })
     }

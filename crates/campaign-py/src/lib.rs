@@ -117,7 +117,7 @@ impl System {
         let (status, message, steps, figures, flags) = match &outcome.result {
             Ok(l) => {
                 let f = &l.figures;
-                let peak_load_factor = f.peak_force / (l.mass * l.g);
+                let peak_load_factor = l.peak_load_factor();
                 (
                     "ok",
                     outcome.warnings.as_str(),
@@ -127,7 +127,7 @@ impl System {
                         f.time_of_max_stroke,
                         f.peak_force,
                         peak_load_factor,
-                        peak_load_factor + l.lift_factor,
+                        l.inertia_load_factor(),
                         f.absorbed_energy,
                         f.efficiency,
                         f.lift_off_speed,
