@@ -128,7 +128,8 @@ pub fn drop_test(fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
 /// `DropTestTwoMass.ssp`: the two-mass drop test, the gear as a strut (strutOnly =
 /// true) between the 40 kg mass and the example wheel of docs/model.md (1 kg on a
 /// 1.5e5 N/m tyre), 2 m/s, no lift, 0 to 0.3 s at 1e-5 s: the wheel hanging on the
-/// top-out stop (k_stop = 1e7 N/m on 1 kg) rings at 3162 rad/s, and omega h = 0.032.
+/// top-out stop (k_stop = 1e7 N/m) rings against the 40 kg at sqrt(k_stop (1/m1 + 1/m2)) =
+/// 3202 rad/s, and omega h = 0.032.
 pub fn drop_test_two_mass(fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
     use crate::ssp::Value;
     drop_test_ssp(
