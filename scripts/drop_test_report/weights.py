@@ -50,7 +50,7 @@ def given(unit_mass, aircraft_mass, option="--unit-mass"):
     _positive(option, unit_mass)
     if unit_mass > aircraft_mass:
         raise ShareError(f"{option} {unit_mass:g} kg is above the aeroplane's mass {aircraft_mass:g} kg")
-    return Share(unit_mass / aircraft_mass, f"given ({option} {unit_mass:g} kg of {aircraft_mass:g} kg)")
+    return Share(unit_mass / aircraft_mass, f"given by {option} {unit_mass:g}")
 
 
 def from_positions(x_nose, x_main, x_cg, unit="main", main_units=2, cg_height=None):
