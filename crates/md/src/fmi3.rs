@@ -800,7 +800,7 @@ mod tests {
     #[test]
     fn model_structure_and_derivatives_are_by_value_reference() {
         let mut shifted = RIG.to_string();
-        for vr in (1..=24).rev() {
+        for vr in (1..=25).rev() {
             shifted = shifted.replace(
                 &format!("valueReference=\"{vr}\""),
                 &format!("valueReference=\"{}\"", vr + 10),
@@ -819,7 +819,8 @@ mod tests {
                 (24, s("17 19 28 30")),
                 (32, s("16 28 30")),
                 (33, s("28")),
-                (34, s("16"))
+                (34, s("16")),
+                (35, s("16 28 30"))
             ]
         );
         assert_eq!(
