@@ -840,7 +840,7 @@ mod tests {
             initial,
             [17, 18, 19, 20, 21, 22, 23, 24, 28, 29, 30, 31, 32, 33, 34, 35]
         );
-        assert_eq!(structure(&root, "InitialUnknown")[3].1, s("11 12 13 16"));
+        assert_eq!(structure(&root, "InitialUnknown")[3].1, s("11 12 13 16 25"));
     }
 
     #[test]
