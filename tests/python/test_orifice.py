@@ -378,7 +378,8 @@ def test_two_mass_orifice_landing_against_the_oracle(session):
 
 
 def test_the_campaign_engines_figures_of_an_orifice_landing(oracles, tmp_path):
-    engine = pytest.importorskip("fourbar_campaign._engine", reason="run scripts/python-env (builds the engine)")
+    from fourbar_campaign import _engine as engine  # built into .venv by scripts/python-env
+
     system = engine.System(str(SSP), str(tmp_path / "unpacked"))
     params = [("gear.damperLaw", 2.0), ("gear.c_q", 1500.0), ("gear.reboundFactor", 4.0)]
     r = system.run(params, 0.2, 1e-5, early_stop=False, record=True)
