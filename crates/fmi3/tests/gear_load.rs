@@ -1,46 +1,24 @@
 //! The FMI 3.0 C API of FourBarLandingGear, in process (`common`).
 mod common;
 
-use common::{Fmu3, Kind3};
+use common::{check_member_loads_declared, Fmu3, Kind3};
 use fmi3::types::*;
 use gear_load::vars::{Var, Variable};
 use gear_load::GearLoad;
-use landing_gear_md::fmi3::render_fmi3;
 use landing_gear_model::{Gear, Members, Params};
 
 fmi3_tests!(gear_load::GearLoad);
-
-const MEMBERS: [&str; 8] = [
-    "axialForceBC",
-    "axialForceAD",
-    "pinForceA",
-    "pinForceB",
-    "pinForceC",
-    "pinForceD",
-    "bendingMomentDE",
-    "bendingMomentBF",
-];
 
 /// The member loads are Float64 outputs of the FMI 3.0 interface, at value references 23 to
 /// 30, depending on mass and load, and read through fmi3GetFloat64 they are the free body of
 /// the solved configuration under its spring force.
 #[test]
 fn the_member_loads_as_fmi3_outputs() {
-    let xml = render_fmi3(include_str!(
-        "../../../modelDescription/FourBarLandingGear.xml"
-    ))
-    .unwrap();
-    for (i, name) in MEMBERS.iter().enumerate() {
-        let unit = if i >= 6 { "N.m" } else { "N" };
-        let declared = format!("<Float64 name=\"{name}\" valueReference=\"{}\"", 23 + i);
-        let at = xml.find(&declared).unwrap_or_else(|| panic!("{declared}"));
-        let end = at + xml[at..].find("/>").unwrap();
-        let element = &xml[at..end];
-        assert!(element.contains("causality=\"output\""), "{element}");
-        assert!(element.contains(&format!("unit=\"{unit}\"")), "{element}");
-        let output = format!("<Output valueReference=\"{}\" dependencies=\"7 8\"", 23 + i);
-        assert!(xml.contains(&output), "{output}");
-    }
+    check_member_loads_declared(
+        include_str!("../../../modelDescription/FourBarLandingGear.xml"),
+        23,
+        "7 8",
+    );
     let f = Fmu3::<GearLoad>::initialized(Kind3::Cs);
     let gear = Gear::new(Params::NOMINAL).unwrap();
     let members = Members::new(0.2, 0.3);

@@ -812,3 +812,34 @@ macro_rules! fmi3_tests {
         }
     };
 }
+
+/// The eight member-load outputs of both gear FMUs, in value-reference order.
+pub const MEMBERS: [&str; 8] = [
+    "axialForceBC",
+    "axialForceAD",
+    "pinForceA",
+    "pinForceB",
+    "pinForceC",
+    "pinForceD",
+    "bendingMomentDE",
+    "bendingMomentBF",
+];
+
+/// The FMI 3.0 rendering of a gear's modelDescription `source` declares the member loads as
+/// Float64 outputs at `first_vr`.., in N (the bending moments in N.m), each an Output
+/// depending on `dependencies`.
+pub fn check_member_loads_declared(source: &str, first_vr: u32, dependencies: &str) {
+    let xml = landing_gear_md::fmi3::render_fmi3(source).unwrap();
+    for (i, name) in MEMBERS.iter().enumerate() {
+        let vr = first_vr + i as u32;
+        let unit = if i >= 6 { "N.m" } else { "N" };
+        let declared = format!("<Float64 name=\"{name}\" valueReference=\"{vr}\"");
+        let at = xml.find(&declared).unwrap_or_else(|| panic!("{declared}"));
+        let end = at + xml[at..].find("/>").unwrap();
+        let element = &xml[at..end];
+        assert!(element.contains("causality=\"output\""), "{element}");
+        assert!(element.contains(&format!("unit=\"{unit}\"")), "{element}");
+        let output = format!("<Output valueReference=\"{vr}\" dependencies=\"{dependencies}\"");
+        assert!(xml.contains(&output), "{output}");
+    }
+}
