@@ -1,4 +1,4 @@
-"""scripts/campaign on a real Dask cluster started here: a `dask scheduler`
+"""`fourbar campaign` (scripts/campaign) on a real Dask cluster started here: a `dask scheduler`
 and `dask worker` processes on 127.0.0.1 (bounded: the scheduler stops when
 idle, the workers when it is gone, and the test ends them), one of them in a
 mount namespace where the checkout's target/ is an empty tmpfs.
@@ -27,7 +27,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 import xml.etree.ElementTree as ET
 import zipfile
@@ -37,7 +36,7 @@ import numpy as np
 import pytest
 
 try:
-    import fourbar_campaign._engine  # noqa: F401
+    import fourbar._engine  # noqa: F401
     import pyarrow.parquet as pq
 except ImportError as error:
     raise ImportError(
@@ -49,7 +48,6 @@ SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 TWO_MASS_SSP = REPO / "target" / "ssp" / "DropTestTwoMass.ssp"
 VENV = REPO / ".venv" / "bin"
 SMOKE = REPO / "tests" / "campaign" / "smoke.toml"
-sys.path.insert(0, str(REPO / "scripts"))
 
 CI = os.environ.get("CI") == "true"
 PYTHON = str(VENV / "python")
@@ -91,7 +89,7 @@ def write(tmp_path, text, name="spec.toml"):
 
 def campaign(*args, check=True, **kw):
     r = subprocess.run(
-        [PYTHON, "-m", "fourbar_campaign.cli", *map(str, args)], capture_output=True, text=True, timeout=300, **kw
+        [PYTHON, "-m", "fourbar", "campaign", *map(str, args)], capture_output=True, text=True, timeout=300, **kw
     )
     if check:
         assert r.returncode == 0, r.stdout + r.stderr
@@ -193,13 +191,13 @@ class Cluster:
 def hang_batches(cluster, name):
     """Makes worker `name` hang in every batch it is given, until it is
     killed: while it holds one, no campaign can finish. (The task names
-    fourbar_campaign.worker.run_batch, which the worker looks up when the task
+    fourbar.campaign.worker.run_batch, which the worker looks up when the task
     arrives: patched here before any does.)"""
 
     def patch():
         import threading
 
-        from fourbar_campaign import worker
+        from fourbar.campaign import worker
 
         def hanging(*args, **kwargs):
             threading.Event().wait()
@@ -249,7 +247,7 @@ def on_cluster(cluster, tmp_path_factory):
 
 
 def test_hidden_worker_sees_no_target_and_runs_batches(cluster, on_cluster):
-    from fourbar_campaign import worker
+    from fourbar.campaign import worker
 
     def probe():
         return (REPO / "target" / "fmu").exists(), worker.opened()
@@ -331,7 +329,7 @@ def test_rows_carry_the_bound_parameters_and_every_unit(on_cluster):
     """The SSP's bound parameters (geometry, the rig's nominal landing) the
     spec neither fixes nor varies are columns with the file's value; every
     parameter's field has its modelDescription unit, every figure its own."""
-    from fourbar_campaign import columns, worker
+    from fourbar.campaign import columns, worker
 
     out, _ = on_cluster
     t = pq.read_table(out / "results.parquet")
@@ -355,13 +353,13 @@ def test_rows_carry_the_bound_parameters_and_every_unit(on_cluster):
 
 
 def test_every_figure_has_a_unit():
-    from fourbar_campaign import columns, worker
+    from fourbar.campaign import columns, worker
 
     assert set(worker.FIGURES) <= set(columns.FIGURE_UNITS)
 
 
 def test_rows_bit_for_bit_with_cosim(on_cluster):
-    from drop_test_report.cosim import Session
+    from fourbar.droptest.cosim import Session
 
     out, _ = on_cluster
     d = pq.read_table(out / "results.parquet").to_pydict()
@@ -415,7 +413,7 @@ def test_worker_killed_mid_run(cluster, tmp_path):
         address = hang_batches(cluster, "victim")
         out = tmp_path / "out"
         p = subprocess.Popen(
-            [PYTHON, "-m", "fourbar_campaign.cli", str(spec), "--out", str(out), "--scheduler", cluster.address],
+            [PYTHON, "-m", "fourbar", "campaign", str(spec), "--out", str(out), "--scheduler", cluster.address],
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
@@ -468,7 +466,7 @@ def test_sigint_mid_run_keeps_the_parts_and_the_rerun_finishes(cluster, tmp_path
         cluster.wait_for(3)
         address = hang_batches(cluster, "stuck")
         p = subprocess.Popen(
-            [PYTHON, "-m", "fourbar_campaign.cli", str(spec), "--out", str(out), "--scheduler", cluster.address],
+            [PYTHON, "-m", "fourbar", "campaign", str(spec), "--out", str(out), "--scheduler", cluster.address],
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
@@ -517,8 +515,8 @@ def test_scripts_campaign_smoke(tmp_path):
     ],
 )
 def test_spec_refusals(tmp_path, over, extra, expected):
-    from fourbar_campaign import cli
-    from fourbar_campaign import spec as spec_mod
+    from fourbar.campaign import cli
+    from fourbar.campaign import spec as spec_mod
 
     text = spec_text(**over).replace("[limits]", extra + "\n[limits]")
     with pytest.raises(spec_mod.SpecError) as e:
@@ -538,8 +536,8 @@ def test_spec_refusal_on_the_command_line(tmp_path):
 
 
 def test_samplers_deterministic_from_the_seed(tmp_path):
-    from fourbar_campaign import cli, sampling
-    from fourbar_campaign import spec as spec_mod
+    from fourbar.campaign import cli, sampling
+    from fourbar.campaign import spec as spec_mod
 
     for sampler in ("sobol", "random", "lhs", "grid"):
         s = spec_mod.load(write(tmp_path, spec_text(sampler=f'"{sampler}"')), cli._variables)
@@ -579,7 +577,7 @@ def test_the_step_rule_against_the_eigenfrequencies_of_the_two_mass_rig():
     bottomed landing within 7 % (step_rule's docstring); and the README's and
     docs/model.md's numbers: 1e-4 s for 40 kg on the default stop, 3202 rad/s
     for the 1 kg wheel under 40 kg on the top-out stop."""
-    from fourbar_campaign import step_rule
+    from fourbar.campaign import step_rule
 
     assert step_rule.largest_step(40.0, 1e7) == pytest.approx(1e-4)
     omega, which = step_rule.fastest(40.0, 1e7, 1.0, 1.5e5)
@@ -610,7 +608,7 @@ def test_a_coarse_step_is_refused_with_the_largest_step_allowed(tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
     # the lightest mass (35 kg) on the 1 kg wheel rings fastest: sqrt(k_stop (1/m1 + 1/m2))
-    from fourbar_campaign import cli, sampling, spec
+    from fourbar.campaign import cli, sampling, spec
 
     s = spec.load(two_mass_spec(tmp_path, "2e-3"), cli._variables)
     _, values = sampling.draw(s)
@@ -668,7 +666,7 @@ def test_a_campaign_where_every_landing_fails_exits_3(tmp_path):
 def test_an_unstable_landing_is_a_failed_row_in_the_engine(tmp_path):
     """The engine alone: the two-mass landing at 2e-3 s stops where its state
     leaves the physical range, with the reason; at 1e-5 s it is ok."""
-    from fourbar_campaign._engine import System
+    from fourbar._engine import System
 
     s = System(str(TWO_MASS_SSP), str(tmp_path / "unpacked"))
     r = s.run([], 0.3, 2e-3)
@@ -691,7 +689,7 @@ def test_report_counts_each_limit(on_cluster):
 def test_pass_map_ticks_do_not_run_together():
     """The design sweep's k_s axis (6e4 to 1.4e5 N/m): a few ticks in
     engineering notation, each label short."""
-    from fourbar_campaign import report
+    from fourbar.campaign import report
 
     plt = report._plt()
     fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -734,13 +732,13 @@ def test_samples_zero_is_one_line(tmp_path):
     r = campaign(write(tmp_path, spec_text(samples="0")), "--out", tmp_path / "out", check=False)
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == [
-        f"scripts/campaign: {tmp_path / 'spec.toml'}: samples = 0: must be a positive integer (the number of landings)"
+        f"fourbar campaign: {tmp_path / 'spec.toml'}: samples = 0: must be a positive integer (the number of landings)"
     ]
 
 
 def test_a_missing_system_names_the_path_it_looked_for(tmp_path):
-    from fourbar_campaign import cli
-    from fourbar_campaign import spec as spec_mod
+    from fourbar.campaign import cli
+    from fourbar.campaign import spec as spec_mod
 
     (tmp_path / "sub").mkdir()
     spec = write(tmp_path / "sub", spec_text(system='"../../target/ssp/DropTest.ssp"'))
@@ -774,8 +772,8 @@ def test_the_readme_spec_saved_at_the_repository_root_loads():
     campaign: its system resolves from the spec's folder."""
     import tempfile
 
-    from fourbar_campaign import cli
-    from fourbar_campaign import spec as spec_mod
+    from fourbar.campaign import cli
+    from fourbar.campaign import spec as spec_mod
 
     text = readme_campaign_spec()
     assert "save it as SPEC.toml at the repository root" in (REPO / "README.md").read_text()
@@ -789,18 +787,18 @@ def test_the_readme_spec_saved_at_the_repository_root_loads():
 
 
 def test_docs_campaigns_names_the_installed_version_and_the_exit_statuses():
-    """docs/campaigns.md is generated with the installed fourbar_campaign,
+    """docs/campaigns.md is generated with the installed fourbar package,
     whose version is the workspace's (Cargo.toml, the one place), and says the
     exit statuses."""
     import re
     import tomllib
 
-    import fourbar_campaign
+    import fourbar
 
     workspace = tomllib.loads((REPO / "Cargo.toml").read_text())["workspace"]["package"]["version"]
-    assert fourbar_campaign.__version__ == workspace
+    assert fourbar.__version__ == workspace
     page = (REPO / "docs" / "campaigns.md").read_text()
-    assert re.search(r"`fourbar_campaign` (\S+) ", page).group(1) == workspace
+    assert re.search(r"`fourbar` (\S+) ", page).group(1) == workspace
     # the exit statuses, as the README and cli.py give them
     assert "3 when it ran but every landing failed" in page
     readme = (REPO / "README.md").read_text()

@@ -1,5 +1,5 @@
-"""The compiled campaign master (fourbar_campaign._engine, crates/campaign-engine)
-against the reference master of scripts/drop_test_report/cosim.py: the same
+"""The compiled campaign master (fourbar._engine, crates/campaign-engine)
+against the reference master of python/fourbar/droptest/cosim.py: the same
 landings bit for bit, the figures as metrics.py computes them, the stop after
 a lift-off for good changing no figure, fmi2Reset between landings, a refused
 landing as a failed row, and the SSP's component order not mattering."""
@@ -10,17 +10,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fourbar.droptest.cosim import Session
+from fourbar.droptest.metrics import summary
 
 try:
-    from fourbar_campaign import _engine as engine
+    from fourbar import _engine as engine
 except ImportError as error:
     raise ImportError(f"{error}: run scripts/python-env (it builds the campaign engine)") from error
 
 REPO = Path(__file__).resolve().parents[2]
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report.cosim import Session  # noqa: E402
-from drop_test_report.metrics import summary  # noqa: E402
 
 STEP, STOP = 1e-5, 0.3
 # Landings of docs/drop-test.md: undamped, damped (lifting off and staying on
@@ -168,7 +167,7 @@ def test_a_missing_bounce_height_is_null_in_the_parquet_and_passes_only_without_
     on the ground (no bounce) and fails one that lifts off and never comes back."""
     from types import SimpleNamespace
 
-    from fourbar_campaign import campaign
+    from fourbar.campaign import campaign
 
     spec = SimpleNamespace(fixed={}, vary={}, variables={}, limits={"bounceHeight": 0.05})
     cols = {k: [1.0, 1.0, 1.0, float("nan")] for k in engine.FIGURES}
@@ -275,8 +274,8 @@ def test_variables_and_guids(system):
 def test_the_ssp_parameter_bindings_are_applied(system, tmp_path):
     """A copy of DropTest.ssp binding rig.mass = 60 kg and rig.sinkSpeed = 3
     m/s: the same landing as those values given per run, and the maximum stroke
-    of the energy balance (scripts/drop_test_report/balance.py) within 0.1 %."""
-    from drop_test_report import balance
+    of the energy balance (python/fourbar/droptest/balance.py) within 0.1 %."""
+    from fourbar.droptest import balance
 
     with zipfile.ZipFile(SSP) as z:
         entries = {n: z.read(n) for n in z.namelist()}
@@ -306,7 +305,7 @@ def test_a_worker_needs_only_the_engine(tmp_path):
 
     code = f"""
 import sys
-from fourbar_campaign import worker
+from fourbar.campaign import worker
 out = worker.run_batch(open({str(SSP)!r}, "rb").read(), [("rig.liftFactor", 0.0)], ["rig.sinkSpeed"], [[2.0]],
                        0.05, 1e-5)
 assert out["status"] == ["ok"], out

@@ -11,18 +11,16 @@ The command line's verdicts, JSON and refusals are checked as a user meets them.
 import json
 import math
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fourbar.droptest import balance, certification, metrics, weights
+from fourbar.droptest.cosim import Session
 
 REPO = Path(__file__).resolve().parents[2]
 CERTIFY = REPO / "scripts" / "certify"
 
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance, certification, metrics, weights  # noqa: E402
-from drop_test_report.cosim import Session  # noqa: E402
 
 G = 9.81
 GEAR = balance.Gear()
@@ -142,17 +140,9 @@ OLD_KEYS = {
 }
 
 
-def load_certify_script():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("certify_script", REPO / "scripts" / "certify.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_the_take_off_share_follows_its_own_options():
-    script = load_certify_script()
+    from fourbar.certify import cli as script
+
     base = ["--wing-area", "2.4", "--limit-load-factor", "6", "--aircraft-mass", "90", "--takeoff-mass", "100"]
     landing, takeoff = script.parse([*base, "--unit-mass", "40"]).weights
     assert (landing.unit_mass, takeoff.unit_mass) == (40.0, pytest.approx(400 / 9))
@@ -624,7 +614,7 @@ def test_the_committed_certification_page_is_the_reports_output():
 
 
 def test_the_step_rule_names_the_stiffest_pair(session):
-    """certify's step rule is the campaigns' (fourbar_campaign.step_rule), in certify's words:
+    """certify's step rule is the campaigns' (fourbar.campaign.step_rule), in certify's words:
     each pair against its closed form."""
     h, pair, omega = certification.Drops(session, {}, {}).largest_step(40.0)
     assert omega == pytest.approx(500.0) and h == pytest.approx(1e-4) and "k_stop/m1" in pair
@@ -693,7 +683,7 @@ def test_the_json_traces_the_run(tricycle):
         fmu = r["fmus"][role]
         assert fmu["guid"] == md.guid and fmu["version"] == version and fmu["modelName"] == name
         assert fmu["file"] == f"target/fmu/{name}.fmu"
-    assert r["commandLine"].startswith("scripts/certify --aircraft-mass 90 --wing-area 2.4 --x-nose 0")
+    assert r["commandLine"].startswith("fourbar certify --aircraft-mass 90 --wing-area 2.4 --x-nose 0")
     assert r["ssp"] is None
     missing = {key for key, _ in leaves({k: v for k, v in r.items() if k != "units"}) if key not in r["units"]}
     assert not missing, missing

@@ -1,4 +1,4 @@
-"""The damper study of docs/certification.md (scripts/drop_test_report/damper_study.py).
+"""The damper study of docs/certification.md (python/fourbar/droptest/damper_study.py).
 
 Oracles: the best of a campaign against a brute-force reading of its definition
 over random rows, and the page's best against scripts/certify run again with
@@ -7,15 +7,13 @@ those parameters (the page is reproducible from the command line)."""
 import json
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fourbar.droptest import damper_study
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import damper_study  # noqa: E402
 
 PAGE = REPO / "docs" / "certification.md"
 

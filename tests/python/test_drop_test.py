@@ -2,20 +2,19 @@
 
 - target/ssp/DropTest.ssp (from `cargo run --release`) read as XML, and run
   by three masters: OMSimulator, fmpy's simulate_ssp and libcosim;
-- the two FMUs coupled by the fixed-step master of scripts/drop_test_report
+- the two FMUs coupled by the fixed-step master of python/fourbar/droptest
   (Gauss-Seidel, rig first, zero-order hold; see its cosim.py), which checks
   that every FMI call returns fmi2OK: the energy balance, the order of the
   error, the damper, snap-through and the stop;
 - scripts/drop-test's core on a coarse step.
 
 The expected maximum strokes come from the energy balance of physics.md
-solved in Python (scripts/drop_test_report/balance.py: closed-form geometry
+solved in Python (python/fourbar/droptest/balance.py: closed-form geometry
 and bisection), never from the FMUs under test; the nominal one is also held
 against physics.md's 70.62 mm, which the Rust core's tests derive on their own.
 """
 
 import csv
-import importlib.util
 import json
 import os
 import subprocess
@@ -28,16 +27,15 @@ from pathlib import Path
 import fmi_tools
 import numpy as np
 import pytest
+from fourbar.droptest import balance
+from fourbar.droptest.cosim import FmiStatusError, Session
+from fourbar.droptest.metrics import summary
 
 REPO = Path(__file__).resolve().parents[2]
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 RIG_FMU = REPO / "target" / "fmu" / "DropTestRig.fmu"
 GEAR_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance  # noqa: E402
-from drop_test_report.cosim import FmiStatusError, Session  # noqa: E402
-from drop_test_report.metrics import summary  # noqa: E402
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -504,12 +502,11 @@ def test_the_rig_refuses_lift_and_sink_speed_outside_their_bounds(session, param
 
 
 def test_drop_test_script_on_a_coarse_step(tmp_path):
-    """The script's core (scripts/drop_test.py generate) at 1e-4 s into a
+    """The script's core (fourbar.droptest.cli.generate) at 1e-4 s into a
     temporary docs folder: the figures, the page, and its checks of its own
     prose all pass."""
-    spec = importlib.util.spec_from_file_location("drop_test_main", REPO / "scripts" / "drop_test.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    from fourbar.droptest import cli as module
+
     start = time.monotonic()
     r = module.generate(tmp_path, step_size=1e-4, progress=lambda _: None)
     elapsed = time.monotonic() - start

@@ -1,7 +1,7 @@
 """The orifice damper (damperLaw = 2) and its rebound factor through the packaged FMUs.
 
 - single-mass and two-mass landings (the reference master of
-  scripts/drop_test_report/cosim.py) against accurate solutions of physics.md's
+  python/fourbar/droptest/cosim.py) against accurate solutions of physics.md's
   equations: scipy's solve_ivp at rtol 1e-10, the gear's force written here
   from the contract's closed form (the joint positions of docs/model.md), not
   from the FMUs, balance.py or metrics.py;
@@ -13,21 +13,19 @@
 """
 
 import ctypes
-import sys
 from pathlib import Path
 
 import fmpy
 import numpy as np
 import pytest
 from fmpy.fmi2 import FMU2Model, FMU2Slave
+from fourbar.droptest.cosim import Session
+from fourbar.droptest.metrics import summary
 
 REPO = Path(__file__).resolve().parents[2]
 GEAR_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 RIG_FMU = REPO / "target" / "fmu" / "DropTestRig.fmu"
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report.cosim import Session  # noqa: E402
-from drop_test_report.metrics import summary  # noqa: E402
 
 A, B, L0, K_S, K_STOP = 0.2, 0.3, 0.24, 1e5, 1e7
 M, G, V0 = 40.0, 9.81, 2.0
@@ -378,7 +376,7 @@ def test_two_mass_orifice_landing_against_the_oracle(session):
 
 
 def test_the_campaign_engines_figures_of_an_orifice_landing(oracles, tmp_path):
-    from fourbar_campaign import _engine as engine  # built into .venv by scripts/python-env
+    from fourbar import _engine as engine  # built into .venv by scripts/python-env
 
     system = engine.System(str(SSP), str(tmp_path / "unpacked"))
     params = [("gear.damperLaw", 2.0), ("gear.c_q", 1500.0), ("gear.reboundFactor", 4.0)]

@@ -1,30 +1,25 @@
-"""The report (scripts/report.py and its package scripts/fourbar_report): the
+"""The report (`fourbar report`, the package python/fourbar/report): the
 paper's tables and figures computed by driving the packaged FMU through fmpy,
 checked against the printed values, the closed forms of docs/model.md and the
 claims its prose makes."""
 
-import importlib.util
 import math
-import sys
 import time
 
 import numpy as np
 import pytest
 from conftest import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from fourbar_report import figures, geometry, markdown, tables  # noqa: E402
-from fourbar_report.fmu import Session, Unreachable  # noqa: E402
+from fourbar.report import figures, geometry, markdown, tables
+from fourbar.report.fmu import Session, Unreachable
 
 SCALES = (0.5, 0.75, 1.0, 1.25, 1.5)
 REL = 1e-9
 
 
 def _load_report():
-    spec = importlib.util.spec_from_file_location("fourbar_report_main", REPO / "scripts" / "report.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    from fourbar.report import cli
+
+    return cli
 
 
 @pytest.fixture(scope="module")
@@ -281,5 +276,5 @@ def test_ks_scaling_and_fixed_l0_models(run):
 
 
 def test_missing_fmu_says_how_to_build(report, tmp_path):
-    with pytest.raises(FileNotFoundError, match="cargo run --release"):
+    with pytest.raises(FileNotFoundError, match="cargo build --release"):
         report.generate(tmp_path, fmu_path=tmp_path / "missing.fmu")

@@ -175,10 +175,8 @@ def test_model_exchange_finds_the_lift_off_where_the_damper_pulls(fmu_log):
     """At a fixed stroke of 20 mm a rebound growing faster makes W = k_s (L - L0) G + c_d G^2 xdot
     negative: CVode stops on the fourth event indicator and contact ends there, though the
     stroke stays positive; the force is 0 from then on."""
-    import sys
 
-    sys.path.insert(0, str(REPO / "scripts"))
-    from drop_test_report import balance
+    from fourbar.droptest import balance
 
     c_d, x = 3000.0, 0.02
     gear = balance.Gear()

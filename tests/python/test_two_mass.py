@@ -3,7 +3,7 @@ on FourBarLandingGearStroke as a strut (strutOnly = true).
 
 - target/ssp/DropTestTwoMass.ssp read as XML, and run by OMSimulator, fmpy's
   simulate_ssp and libcosim;
-- the landing through the reference master (scripts/drop_test_report/cosim.py)
+- the landing through the reference master (python/fourbar/droptest/cosim.py)
   against an accurate solution of physics.md's equations (scipy's Radau at
   rtol 1e-10, the strut force written here from the closed forms of
   balance.py, not taken from the FMUs);
@@ -24,6 +24,8 @@ from pathlib import Path
 import fmi_tools
 import numpy as np
 import pytest
+from fourbar.droptest import balance
+from fourbar.droptest.cosim import Session
 from test_drop_test import LIBCOSIM_RUN, NS, omsimulator_lua, read_csv
 
 REPO = Path(__file__).resolve().parents[2]
@@ -32,9 +34,6 @@ RIG_FMU = REPO / "target" / "fmu" / "DropTestRig.fmu"
 GEAR_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 LOAD_FMU = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
 
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance  # noqa: E402
-from drop_test_report.cosim import Session  # noqa: E402
 
 M1, M2, G, K_T, K_STOP, V0 = 40.0, 1.0, 9.81, 1.5e5, 1e7, 2.0
 WHEEL = {"wheelMass": M2, "tyreStiffness": K_T, "strutOnly": True}
@@ -239,7 +238,7 @@ def test_damper_dissipation_is_the_energy_the_landing_loses(session):
     """metrics' damperDissipation (the integral of damping strokeRate^2 dt) against the
     work-energy balance of the single-mass rig: what the mass lost less what the spring
     still holds; and the net work of the first cycle is not it where the mass stays down."""
-    from drop_test_report.metrics import summary
+    from fourbar.droptest.metrics import summary
 
     landing = session.land(1e-5, 0.3, c_d=3000.0)
     s = summary(landing, M1, G)

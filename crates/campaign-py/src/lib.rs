@@ -1,4 +1,4 @@
-//! `fourbar_campaign._engine`: the campaign master (crates/campaign-engine) for
+//! `fourbar._engine`: the campaign master (crates/campaign-engine) for
 //! Python. `System(ssp, workdir)` unpacks and loads the SSP's FMUs and
 //! instantiates them once; `System.run(params, stop_time, step)` runs one
 //! landing (the GIL released meanwhile) and returns its row as a dict.
@@ -28,7 +28,7 @@ const FIGURES: [&str; 12] = [
 ];
 const FLAGS: [&str; 2] = ["snapThrough", "bottomed"];
 
-#[pyclass(module = "fourbar_campaign._engine")]
+#[pyclass(module = "fourbar._engine")]
 struct System {
     inner: Master,
 }

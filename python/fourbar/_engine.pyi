@@ -1,0 +1,30 @@
+"""The compiled campaign master (crates/campaign-py over crates/campaign-engine):
+the types of the extension module, for the type checker."""
+
+from os import PathLike
+from typing import Any
+
+FIGURES: list[str]
+"""The landing's figures, in the order of a row."""
+FLAGS: list[str]
+"""The landing's physics-limit flags."""
+
+class System:
+    """An SSP's FMI 2.0 Co-Simulation FMUs, unpacked into workdir and instantiated once."""
+
+    def __init__(self, ssp: str | PathLike[str], workdir: str | PathLike[str]) -> None: ...
+    def variables(self) -> list[dict[str, Any]]:
+        """Every variable: component, name, type, causality, variability, start, min, max, unit."""
+    def components(self) -> list[tuple[str, str, str]]:
+        """(component, model name, GUID) in execution order."""
+    def bindings(self) -> list[tuple[str, float | int | bool]]:
+        """The SSP's parameter bindings: (component.variable, value)."""
+    def run(
+        self,
+        params: list[tuple[str, float]],
+        stop_time: float,
+        step: float,
+        early_stop: bool = True,
+        record: bool = False,
+    ) -> dict[str, Any]:
+        """One landing: status, message, steps, the figures and flags (and with record the points)."""

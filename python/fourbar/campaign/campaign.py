@@ -1,0 +1,435 @@
+"""A campaign run on Dask: the samples cut into batches, one task per batch,
+each batch's rows written as its own parquet part as soon as it finishes, the
+parts merged into results.parquet.
+
+- DIR/campaign.json names the campaign (the spec's canonical form with the
+  SSP's hash): a rerun with the same spec does only the batches without a part,
+  and a different spec in the same DIR is refused.
+- Parts are written by the client, atomically (a temporary file renamed), one
+  per batch: a batch Dask reruns after a lost worker still gives one part, so
+  no row is missing or doubled.
+- results.parquet is the parts' rows sorted by sample, with the FMUs' GUIDs,
+  the project version and the spec in its metadata and each field's unit in
+  the field's; it depends on the spec alone, so an interrupted and resumed
+  campaign writes the same file.
+- Before anything runs, every landing's step is checked against the step rule
+  (fourbar.campaign.step_rule, with that landing's parameters): a campaign
+  with a landing past it is refused (CoarseStep) unless allow_coarse_step,
+  and every row says its omegaH and coarseStep."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from . import __version__, columns, sampling, step_rule, worker
+
+PARTS = "parts"
+RESULTS = "results.parquet"
+# Figures stored as null, not NaN, where they have no value: the bounce height of
+# a landing that never lifts off (no bounce) or lifts off with the lift at or
+# above the weight (it never comes back), or of a rig with a wheel of its own.
+NULL_WHEN_MISSING = ("bounceHeight",)
+
+
+class CampaignError(Exception):
+    """A campaign that cannot go on: one line for the user."""
+
+
+class CoarseStep(CampaignError):
+    """A spec whose step the step rule refuses: bad input, one line."""
+
+
+def batches(n, size):
+    return [(b, lo, min(lo + size, n)) for b, lo in enumerate(range(0, n, size))]
+
+
+def bound_parameters(spec):
+    """The parameters the SSP binds and the spec neither fixes nor varies:
+    [(name, the file's value)], in the order of the system's variables."""
+    return [
+        (k, v["bound"])
+        for k, v in spec.variables.items()
+        if "bound" in v and k not in spec.fixed and k not in spec.vary
+    ]
+
+
+def _arrow_type(value):
+    if isinstance(value, bool):
+        return pa.bool_()
+    if isinstance(value, int):
+        return pa.int64()
+    return pa.float64()
+
+
+def _field(spec, name, type_):
+    u = columns.unit(name, spec.variables)
+    return pa.field(name, type_, metadata={b"unit": u.encode()} if u else None)
+
+
+def schema(spec, names):
+    fields = [pa.field("sample", pa.int64())]
+    fields += [_field(spec, k, _arrow_type(v)) for k, v in bound_parameters(spec)]
+    fields += [_field(spec, k, pa.float64()) for k in spec.fixed]
+    fields += [_field(spec, k, pa.float64()) for k in names]
+    fields += [_field(spec, columns.OMEGA_H, pa.float64()), pa.field(columns.COARSE_STEP, pa.bool_())]
+    fields += [_field(spec, k, pa.float64()) for k in worker.FIGURES]
+    fields += [pa.field(k, pa.bool_()) for k in worker.FLAGS]
+    if spec.limits:
+        fields += [pa.field("pass", pa.bool_()), pa.field("failedLimits", pa.list_(pa.string()))]
+    fields += [pa.field("status", pa.string()), pa.field("message", pa.string())]
+    return pa.schema(fields)
+
+
+def exceeded(spec, cols, i):
+    """The names of the limits landing i exceeds, in the spec's order (a
+    flag's limit: the flag set); None for a failed landing (nothing computed)."""
+    if cols["status"][i] != "ok":
+        return None
+    out = []
+    for k, limit in spec.limits.items():
+        v = cols[k][i]
+        if limit is False:
+            if v:
+                out.append(k)
+        elif k == "bounceHeight" and v != v:
+            # No bounce height: a landing that never lifts off does not bounce (it
+            # passes); one that lifts off and never comes back fails.
+            if cols["liftOffSpeed"][i] == cols["liftOffSpeed"][i]:
+                out.append(k)
+        elif not (v <= limit):
+            out.append(k)
+    return out
+
+
+def parameter_values(spec, names, values, name):
+    """Parameter `name` in each landing: its column where varied, else the
+    spec's fixed value, the SSP's binding or the modelDescription's start;
+    None where the system has no such variable."""
+    if name in names:
+        return values[:, names.index(name)]
+    if name in spec.fixed:
+        return spec.fixed[name]
+    v = spec.variables.get(name)
+    if v is None:
+        return None
+    return float(v["bound"]) if "bound" in v else v["start"]
+
+
+def step_check(spec, names, values):
+    """(omega h, index into step_rule.PAIRS) of every landing's fastest pair;
+    NaN where the system lacks the rule's parameters, or a landing's values
+    have no frequency (a mass the FMU will refuse)."""
+    n = len(values)
+    args = {k: parameter_values(spec, names, values, name) for k, name in step_rule.PARAMETERS.items()}
+    if args["mass"] is None or args["k_stop"] is None:
+        return np.full(n, np.nan), np.zeros(n, dtype=np.int64)
+    args = {k: 0.0 if v is None else v for k, v in args.items()}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        omega, which = step_rule.fastest(**args)
+    shape = (n,)
+    return np.broadcast_to(omega * spec.step, shape).copy(), np.broadcast_to(which, shape).copy()
+
+
+def _down(x, digits=3):
+    """x rounded down to `digits` significant digits."""
+    e = int(np.floor(np.log10(x))) - digits + 1
+    return float(np.floor(x / 10.0**e) * 10.0**e)
+
+
+def coarse_step_line(spec, omega_h, which, allowed):
+    """The one line that says how many landings are past the step rule and
+    the largest step that it allows for all of them."""
+    coarse = omega_h > step_rule.OMEGA_H_MAX
+    i = int(np.nanargmax(omega_h))
+    largest = spec.step * step_rule.OMEGA_H_MAX / omega_h[i]
+    nice = step_rule.nice_step(largest, spec.stop_time)
+    where = (
+        f"the step rule (omega h <= {step_rule.OMEGA_H_MAX}) allows at most {_down(largest):.3g} s "
+        f"(sample {i}: {step_rule.PAIRS[which[i]]} at {omega_h[i] / spec.step:.0f} rad/s, omega h = {omega_h[i]:.3g})"
+    )
+    head = f"step = {spec.step:g} s is too coarse for {int(coarse.sum())} of {len(coarse)} landings: {where}"
+    if allowed:
+        return head + "; run anyway (--allow-coarse-step): their rows say coarseStep = true"
+    return (
+        head
+        + (f"; use step = {nice:g} or less" if nice else "")
+        + ", or --allow-coarse-step to run them anyway (their rows say coarseStep = true)"
+    )
+
+
+def batch_table(spec, names, values, lo, hi, cols, omega_h):
+    n = hi - lo
+    failed = np.array([s != "ok" for s in cols["status"]], dtype=bool)
+    data = {"sample": pa.array(np.arange(lo, hi, dtype=np.int64))}
+    for k, v in bound_parameters(spec):
+        data[k] = pa.array([v] * n, type=_arrow_type(v))
+    for k, v in spec.fixed.items():
+        data[k] = pa.array(np.full(n, v, dtype=np.float64))
+    for j, k in enumerate(names):
+        data[k] = pa.array(values[lo:hi, j])
+    w = omega_h[lo:hi]
+    data[columns.OMEGA_H] = pa.array(w, mask=np.isnan(w))
+    data[columns.COARSE_STEP] = pa.array(w > step_rule.OMEGA_H_MAX, type=pa.bool_())
+    # A failed landing computed nothing: its figures and flags are null.
+    for k in worker.FIGURES:
+        values = np.asarray(cols[k], dtype=np.float64)
+        missing = failed | np.isnan(values) if k in NULL_WHEN_MISSING else failed
+        data[k] = pa.array(values, mask=missing)
+    for k in worker.FLAGS:
+        data[k] = pa.array(cols[k], type=pa.bool_())
+    if spec.limits:
+        over = [exceeded(spec, cols, i) for i in range(n)]
+        data["pass"] = pa.array([o == [] for o in over], type=pa.bool_())
+        data["failedLimits"] = pa.array(over, type=pa.list_(pa.string()))
+    data["status"] = pa.array(cols["status"], type=pa.string())
+    data["message"] = pa.array(cols["message"], type=pa.string())
+    return pa.table(data, schema=schema(spec, names))
+
+
+def metadata(spec, components):
+    return {
+        b"fourbar.campaign": json.dumps(
+            {
+                "name": spec.name,
+                "project_version": __version__,
+                "components": [{"name": c, "model": m, "guid": g} for c, m, g in components],
+                "spec": json.loads(spec.canonical()),
+                "step_rule": {"omega_h_max": step_rule.OMEGA_H_MAX, "pairs": list(step_rule.PAIRS)},
+            },
+            sort_keys=True,
+        ).encode()
+    }
+
+
+class Progress:
+    """A one-line bar with the rate and the ETA on stderr."""
+
+    def __init__(self, total, done, rows_per_batch, out=sys.stderr):
+        self.total, self.done, self.start_done = total, done, done
+        self.rows = rows_per_batch
+        self.t0 = time.monotonic()
+        self.out = out
+        self.tty = out.isatty()
+        self.last = -1.0
+
+    def update(self, k=1):
+        self.done += k
+        now = time.monotonic()
+        if not self.tty and self.done < self.total and now - self.last < 5:
+            return
+        self.last = now
+        elapsed = now - self.t0
+        new = self.done - self.start_done
+        eta = elapsed / new * (self.total - self.done) if new else float("nan")
+        width = 30
+        fill = int(width * self.done / max(self.total, 1))
+        line = (
+            f"[{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} batches, {elapsed:.1f} s, ETA {eta:.1f} s"
+        )
+        self.out.write(("\r" + line) if self.tty else (line + "\n"))
+        if self.tty and self.done >= self.total:
+            self.out.write("\n")
+        self.out.flush()
+
+
+def _client(workers, scheduler, log):
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except Exception as e:  # OSError, TimeoutError: no scheduler there
+            raise CampaignError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
+        return client, None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(
+        n_workers=n, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
+    )
+    return Client(cluster), cluster
+
+
+def _dashboard(client):
+    try:
+        if "dashboard" in client.scheduler_info().get("services", {}):
+            return client.dashboard_link
+    except Exception:
+        pass
+    return None
+
+
+def run(
+    spec,
+    out_dir,
+    workers=None,
+    scheduler=None,
+    log=print,
+    progress_out=sys.stderr,
+    stop_after=None,
+    allow_coarse_step=False,
+):
+    """Runs (or finishes) the campaign into out_dir; returns the results
+    table and the run's facts (workers, wall time, batches run, coarse-step
+    landings). Refuses a step past the step rule (CoarseStep, before anything
+    is written) unless allow_coarse_step.
+    stop_after: stop after that many new batches as if interrupted (tests)."""
+    names, values = sampling.draw(spec)
+    omega_h, which = step_check(spec, names, values)
+    coarse = int((omega_h > step_rule.OMEGA_H_MAX).sum())
+    if coarse and not allow_coarse_step:
+        raise CoarseStep(coarse_step_line(spec, omega_h, which, allowed=False))
+    if coarse:
+        log("warning: " + coarse_step_line(spec, omega_h, which, allowed=True))
+    out = Path(out_dir)
+    parts = out / PARTS
+    parts.mkdir(parents=True, exist_ok=True)
+    manifest = out / "campaign.json"
+    canonical = spec.canonical()
+    if manifest.is_file():
+        if json.loads(manifest.read_text()).get("spec") != json.loads(canonical):
+            raise CampaignError(
+                f"{out} holds another campaign (its campaign.json differs from this spec): "
+                "use another --out or delete it"
+            )
+    else:
+        manifest.write_text(json.dumps({"spec": json.loads(canonical)}, indent=1, sort_keys=True) + "\n")
+
+    n = len(values)
+    all_batches = batches(n, spec.batch_size)
+    todo = [b for b in all_batches if not (parts / f"batch-{b[0]:06d}.parquet").is_file()]
+    components = worker.system(spec.ssp_bytes).components()
+    # wall_time: the whole call (cluster start included); compute_time: from
+    # sending the FMUs to the last batch back.
+    facts = {
+        "samples": n,
+        "batches": len(all_batches),
+        "batches_run": 0,
+        "workers": 0,
+        "wall_time": 0.0,
+        "compute_time": 0.0,
+        "dashboard": None,
+        "coarse_step": coarse,
+    }
+    log(
+        f"campaign {spec.name}: {n} landings in {len(all_batches)} batches of {spec.batch_size}, "
+        f"{len(all_batches) - len(todo)} already done"
+    )
+    t0 = time.monotonic()
+    if todo:
+        client, cluster = _client(workers, scheduler, log)
+        try:
+            facts["workers"] = len(client.scheduler_info()["workers"])
+            facts["dashboard"] = _dashboard(client)
+            where = scheduler or f"a local cluster of {facts['workers']} workers"
+            log(
+                f"running on {where}"
+                + (f"; dashboard: {facts['dashboard']}" if facts["dashboard"] else "; the scheduler has no dashboard")
+            )
+            t_submit = time.monotonic()
+            ssp = client.scatter(spec.ssp_bytes, broadcast=True, hash=True)
+            tag = spec.digest()[:12]
+            futures = {}
+            for b, lo, hi in todo:
+                f = client.submit(
+                    worker.run_batch,
+                    ssp,
+                    list(spec.fixed.items()),
+                    names,
+                    values[lo:hi].tolist(),
+                    spec.stop_time,
+                    spec.step,
+                    key=f"landings-{tag}-{b:06d}",
+                    pure=False,
+                    retries=2,
+                )
+                futures[f] = (b, lo, hi)
+            bar = Progress(len(all_batches), len(all_batches) - len(todo), spec.batch_size, progress_out)
+            written = 0
+            with _interrupt() as interrupted:
+                for f in _completed(futures, interrupted):
+                    b, lo, hi = futures.pop(f)
+                    try:
+                        cols = f.result()
+                    except Exception as e:
+                        raise CampaignError(f"batch {b} (samples {lo}-{hi - 1}) failed on the cluster: {e}") from None
+                    table = batch_table(spec, names, values, lo, hi, cols, omega_h)
+                    path = parts / f"batch-{b:06d}.parquet"
+                    tmp = path.with_suffix(f".tmp-{os.getpid()}")
+                    pq.write_table(table, tmp)
+                    os.replace(tmp, path)
+                    bar.update()
+                    written += 1
+                    if stop_after is not None and written >= stop_after:
+                        for g in futures:
+                            g.cancel()
+                        raise KeyboardInterrupt
+            facts["batches_run"] = written
+            facts["compute_time"] = time.monotonic() - t_submit
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    facts["wall_time"] = time.monotonic() - t0
+    table = merge(spec, names, out, all_batches, components)
+    return table, facts
+
+
+@contextlib.contextmanager
+def _interrupt():
+    """While the batches come back, Ctrl-C sets an event that the loop reads
+    at its next poll: a KeyboardInterrupt raised by the signal itself can land
+    inside a finalizer (a dask Future's __del__), where Python ignores it and
+    the campaign would go on waiting. A second Ctrl-C interrupts at once."""
+    interrupted = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield interrupted
+        return
+
+    def handler(signum, frame):
+        interrupted.set()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield interrupted
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _completed(futures, interrupted, poll=0.1):
+    """The futures as they complete; KeyboardInterrupt once `interrupted` is set."""
+    from dask.distributed import as_completed
+
+    pending = as_completed(futures)
+    while not pending.is_empty():
+        if interrupted.is_set():
+            raise KeyboardInterrupt
+        ready = pending.next_batch(block=False)
+        if not ready:
+            interrupted.wait(poll)
+        yield from ready
+
+
+def merge(spec, names, out, all_batches, components):
+    tables = []
+    for b, lo, hi in all_batches:
+        t = pq.read_table(out / PARTS / f"batch-{b:06d}.parquet")
+        if t.num_rows != hi - lo or t.column("sample").to_pylist() != list(range(lo, hi)):
+            raise CampaignError(f"part of batch {b} does not hold samples {lo}-{hi - 1}: delete it and rerun")
+        tables.append(t)
+    table = pa.concat_tables(tables).sort_by("sample")
+    table = table.cast(schema(spec, names)).replace_schema_metadata(metadata(spec, components))
+    tmp = out / (RESULTS + ".tmp")
+    pq.write_table(table, tmp)
+    os.replace(tmp, out / RESULTS)
+    return table
