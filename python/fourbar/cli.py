@@ -7,8 +7,10 @@ this build does not have (`land`, python/fourbar/land/, where it is missing)."""
 
 from __future__ import annotations
 
+import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from . import __version__
 
@@ -20,6 +22,14 @@ SUBCOMMANDS = {
     "report": ("fourbar.report.cli", "the seed paper's figures and tables from the FMU (docs/validation.md)"),
     "land": ("fourbar.land.cli", "a landing of an airframe on the gear (JSBSim)"),
 }
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with a bad option as one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        sys.stderr.write(f"{self.prog}: {message} (try --help)\n")
+        sys.exit(2)
 
 
 def usage() -> str:

@@ -122,6 +122,16 @@ def test_fourbar_help_lists_the_subcommands(installed):
     assert r.returncode == 2 and len(r.stderr.splitlines()) == 1 and "unknown subcommand" in r.stderr
 
 
+def test_fourbar_land_says_where_this_build_has_none(installed, wheel):
+    """`land` is a slot: a build without python/fourbar/land says so in one line, exit 2."""
+    bin_dir, work = installed
+    r = run([bin_dir / "fourbar", "land", "--help"], work)
+    if "fourbar/land/cli.py" in zipfile.ZipFile(wheel).namelist():
+        assert r.returncode == 0, r.stderr
+    else:
+        assert (r.returncode, r.stderr) == (2, "fourbar land: not available in this build\n")
+
+
 def comparable(result):
     """The certify JSON less where its FMU files are (the package's, or target/fmu)."""
     out = json.loads(json.dumps(result))
@@ -138,9 +148,10 @@ def test_certify_from_the_wheel_is_the_checkouts_bit_for_bit(installed, tmp_path
     from_wheel = json.loads((work / "wheel.json").read_text())
     assert Path(from_wheel["fmus"]["gear"]["file"]).is_relative_to(bin_dir.parent)
 
-    r = run([CHECKOUT_PYTHON, "-m", "fourbar", "certify", *CERTIFY, "--json", tmp_path / "repo.json"], REPO)
+    # the same command line (its JSON records it), with this checkout's package
+    r = run([CHECKOUT_PYTHON, "-m", "fourbar", "certify", *CERTIFY, "--json", "wheel.json"], tmp_path)
     assert r.returncode in (0, 1), r.stderr
-    in_repo = json.loads((tmp_path / "repo.json").read_text())
+    in_repo = json.loads((tmp_path / "wheel.json").read_text())
     assert in_repo["fmus"]["gear"]["file"] == "target/fmu/FourBarLandingGearStroke.fmu"
 
     limit = [d for d in from_wheel["drops"] if d["name"] == "limit"]

@@ -27,7 +27,9 @@ import sys
 import tempfile
 import time
 import zipfile
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from .. import fmus
 
@@ -36,7 +38,7 @@ STEP, STOP = 1e-5, 0.3
 BEGIN, END = "<!-- campaign-bench:begin -->", "<!-- campaign-bench:end -->"
 
 
-def unpack(tmp):
+def unpack(tmp: Path) -> dict[str, tuple[Path, str]]:
     with zipfile.ZipFile(SSP) as z:
         z.extractall(tmp / "ssp")
     out = {}
@@ -48,7 +50,7 @@ def unpack(tmp):
     return out
 
 
-def python_loop(fmus, steps):
+def python_loop(fmus: Mapping[str, tuple[Path, str]], steps: int) -> tuple[float, float]:
     """The fastest Python master: (wall, CPU) seconds per landing, the best of 5."""
     import xml.etree.ElementTree as ET
 
@@ -73,9 +75,9 @@ def python_loop(fmus, steps):
         FREE(lambda p: libc.free(ctypes.c_void_p(p))),
     ]
     cb = Callbacks(keep[0], keep[1], keep[2], None, None)
-    inst = {}
+    inst: dict[str, tuple[Any, dict[str, int], bytes, bytes]] = {}
     for name, (d, ident) in fmus.items():
-        md = ET.parse(d / "modelDescription.xml").getroot()
+        md: Any = ET.parse(d / "modelDescription.xml").getroot()
         vr = {v.get("name"): int(v.get("valueReference")) for v in md.iter("ScalarVariable")}
         lib = ctypes.CDLL(str(d / "binaries" / "linux64" / f"{ident}.so"), mode=os.RTLD_LOCAL)
         lib.fmi2Instantiate.restype = ctypes.c_void_p
@@ -102,9 +104,9 @@ def python_loop(fmus, steps):
             ctypes.c_double,
         ]
         inst[name] = (lib, vr, md.get("guid").encode(), (d / "resources").as_uri().encode())
-    times = []
+    times: list[tuple[float, float]] = []
     for _ in range(5):
-        comps = {}
+        comps: dict[str, Any] = {}
         for name, (lib, _vr, guid, uri) in inst.items():
             c = lib.fmi2Instantiate(name.encode(), 1, guid, uri, ctypes.byref(cb), 0, 0)
             lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
@@ -160,7 +162,7 @@ print(best)
 """
 
 
-def libcosim(tmp, steps):
+def libcosim(tmp: Path, steps: int) -> float | None:
     r = subprocess.run(
         [sys.executable, "-c", LIBCOSIM, str(tmp / "ssp"), str(int(round(STEP * 1e9))), str(steps)],
         capture_output=True,
@@ -172,7 +174,7 @@ def libcosim(tmp, steps):
     return float(r.stdout.strip().splitlines()[-1])
 
 
-def engine(tmp):
+def engine(tmp: Path) -> dict[str, tuple[float, int, float]]:
     from .._engine import System
 
     s = System(str(SSP), str(tmp / "engine"))
@@ -189,7 +191,7 @@ def engine(tmp):
     return out
 
 
-def spec_file(tmp, name, samples, vary, batch_size=50, limits=""):
+def spec_file(tmp: Path, name: str, samples: int, vary: str, batch_size: int = 50, limits: str = "") -> Path:
     p = tmp / f"{name}.toml"
     p.write_text(
         f'name = "{name}"\nsystem = "{SSP}"\nstop_time = {STOP}\nstep = {STEP}\nsamples = {samples}\n'
@@ -198,7 +200,7 @@ def spec_file(tmp, name, samples, vary, batch_size=50, limits=""):
     return p
 
 
-def campaign_time(tmp, spec_path, workers):
+def campaign_time(tmp: Path, spec_path: Path, workers: int) -> tuple[float, float]:
     """(compute time, CPU seconds of the workers) of the campaign on a local
     cluster of `workers` started here (so that its start is not counted)."""
     from dask.distributed import Client, LocalCluster
@@ -227,7 +229,7 @@ ENVELOPE = """"rig.sinkSpeed" = { uniform = [1.0, 3.0] }
 "gear.c_d" = { uniform = [0.0, 2000.0] }"""
 
 
-def main():
+def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--markdown", help="rewrite the campaign section of this file")
     ap.add_argument("--repeats", type=int, default=3, help="runs of each scaling campaign (the fastest counts)")
@@ -260,7 +262,7 @@ def main():
         )
         env = spec_file(tmp, "envelope", 2000, ENVELOPE)
         # interleaved repeats, the fastest of each: the machine's other jobs come and go
-        runs = {1: [], 2: []}
+        runs: dict[int, list[tuple[float, float]]] = {1: [], 2: []}
         for _ in range(args.repeats):
             for w in (1, 2):
                 runs[w].append(campaign_time(tmp, env, w))

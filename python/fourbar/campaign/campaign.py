@@ -26,13 +26,19 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
+from numpy.typing import NDArray
 
 from . import __version__, columns, sampling, step_rule, worker
+
+if TYPE_CHECKING:
+    from .spec import Spec
 
 PARTS = "parts"
 RESULTS = "results.parquet"
@@ -50,11 +56,11 @@ class CoarseStep(CampaignError):
     """A spec whose step the step rule refuses: bad input, one line."""
 
 
-def batches(n, size):
+def batches(n: int, size: int) -> list[tuple[int, int, int]]:
     return [(b, lo, min(lo + size, n)) for b, lo in enumerate(range(0, n, size))]
 
 
-def bound_parameters(spec):
+def bound_parameters(spec: Spec) -> list[tuple[str, Any]]:
     """The parameters the SSP binds and the spec neither fixes nor varies:
     [(name, the file's value)], in the order of the system's variables."""
     return [
@@ -64,7 +70,7 @@ def bound_parameters(spec):
     ]
 
 
-def _arrow_type(value):
+def _arrow_type(value: object) -> pa.DataType:
     if isinstance(value, bool):
         return pa.bool_()
     if isinstance(value, int):
@@ -72,12 +78,12 @@ def _arrow_type(value):
     return pa.float64()
 
 
-def _field(spec, name, type_):
+def _field(spec: Spec, name: str, type_: pa.DataType) -> pa.Field:
     u = columns.unit(name, spec.variables)
     return pa.field(name, type_, metadata={b"unit": u.encode()} if u else None)
 
 
-def schema(spec, names):
+def schema(spec: Spec, names: Sequence[str]) -> pa.Schema:
     fields = [pa.field("sample", pa.int64())]
     fields += [_field(spec, k, _arrow_type(v)) for k, v in bound_parameters(spec)]
     fields += [_field(spec, k, pa.float64()) for k in spec.fixed]
@@ -91,7 +97,7 @@ def schema(spec, names):
     return pa.schema(fields)
 
 
-def exceeded(spec, cols, i):
+def exceeded(spec: Spec, cols: Mapping[str, Sequence[Any]], i: int) -> list[str] | None:
     """The names of the limits landing i exceeds, in the spec's order (a
     flag's limit: the flag set); None for a failed landing (nothing computed)."""
     if cols["status"][i] != "ok":
@@ -112,7 +118,9 @@ def exceeded(spec, cols, i):
     return out
 
 
-def parameter_values(spec, names, values, name):
+def parameter_values(
+    spec: Spec, names: list[str], values: NDArray[np.float64], name: str
+) -> NDArray[np.float64] | float | None:
     """Parameter `name` in each landing: its column where varied, else the
     spec's fixed value, the SSP's binding or the modelDescription's start;
     None where the system has no such variable."""
@@ -126,7 +134,9 @@ def parameter_values(spec, names, values, name):
     return float(v["bound"]) if "bound" in v else v["start"]
 
 
-def step_check(spec, names, values):
+def step_check(
+    spec: Spec, names: list[str], values: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """(omega h, index into step_rule.PAIRS) of every landing's fastest pair;
     NaN where the system lacks the rule's parameters, or a landing's values
     have no frequency (a mass the FMU will refuse)."""
@@ -134,20 +144,20 @@ def step_check(spec, names, values):
     args = {k: parameter_values(spec, names, values, name) for k, name in step_rule.PARAMETERS.items()}
     if args["mass"] is None or args["k_stop"] is None:
         return np.full(n, np.nan), np.zeros(n, dtype=np.int64)
-    args = {k: 0.0 if v is None else v for k, v in args.items()}
+    given: dict[str, Any] = {k: 0.0 if v is None else v for k, v in args.items()}
     with np.errstate(invalid="ignore", divide="ignore"):
-        omega, which = step_rule.fastest(**args)
+        omega, which = step_rule.fastest(**given)
     shape = (n,)
     return np.broadcast_to(omega * spec.step, shape).copy(), np.broadcast_to(which, shape).copy()
 
 
-def _down(x, digits=3):
+def _down(x: float, digits: int = 3) -> float:
     """x rounded down to `digits` significant digits."""
     e = int(np.floor(np.log10(x))) - digits + 1
     return float(np.floor(x / 10.0**e) * 10.0**e)
 
 
-def coarse_step_line(spec, omega_h, which, allowed):
+def coarse_step_line(spec: Spec, omega_h: NDArray[np.float64], which: NDArray[np.int64], allowed: bool) -> str:
     """The one line that says how many landings are past the step rule and
     the largest step that it allows for all of them."""
     coarse = omega_h > step_rule.OMEGA_H_MAX
@@ -168,7 +178,15 @@ def coarse_step_line(spec, omega_h, which, allowed):
     )
 
 
-def batch_table(spec, names, values, lo, hi, cols, omega_h):
+def batch_table(
+    spec: Spec,
+    names: list[str],
+    values: NDArray[np.float64],
+    lo: int,
+    hi: int,
+    cols: Mapping[str, Sequence[Any]],
+    omega_h: NDArray[np.float64],
+) -> pa.Table:
     n = hi - lo
     failed = np.array([s != "ok" for s in cols["status"]], dtype=bool)
     data = {"sample": pa.array(np.arange(lo, hi, dtype=np.int64))}
@@ -197,7 +215,7 @@ def batch_table(spec, names, values, lo, hi, cols, omega_h):
     return pa.table(data, schema=schema(spec, names))
 
 
-def metadata(spec, components):
+def metadata(spec: Spec, components: Iterable[tuple[str, str, str]]) -> dict[bytes, bytes]:
     return {
         b"fourbar.campaign": json.dumps(
             {
@@ -215,7 +233,7 @@ def metadata(spec, components):
 class Progress:
     """A one-line bar with the rate and the ETA on stderr."""
 
-    def __init__(self, total, done, rows_per_batch, out=sys.stderr):
+    def __init__(self, total: int, done: int, rows_per_batch: int, out: TextIO = sys.stderr) -> None:
         self.total, self.done, self.start_done = total, done, done
         self.rows = rows_per_batch
         self.t0 = time.monotonic()
@@ -223,7 +241,7 @@ class Progress:
         self.tty = out.isatty()
         self.last = -1.0
 
-    def update(self, k=1):
+    def update(self, k: int = 1) -> None:
         self.done += k
         now = time.monotonic()
         if not self.tty and self.done < self.total and now - self.last < 5:
@@ -243,7 +261,7 @@ class Progress:
         self.out.flush()
 
 
-def _client(workers, scheduler, log):
+def _client(workers: int | None, scheduler: str | None, log: Callable[[str], object]) -> tuple[Any, Any]:
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
@@ -259,7 +277,7 @@ def _client(workers, scheduler, log):
     return Client(cluster), cluster
 
 
-def _dashboard(client):
+def _dashboard(client: Any) -> str | None:
     try:
         if "dashboard" in client.scheduler_info().get("services", {}):
             return client.dashboard_link
@@ -269,15 +287,15 @@ def _dashboard(client):
 
 
 def run(
-    spec,
-    out_dir,
-    workers=None,
-    scheduler=None,
-    log=print,
-    progress_out=sys.stderr,
-    stop_after=None,
-    allow_coarse_step=False,
-):
+    spec: Spec,
+    out_dir: str | Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    log: Callable[[str], object] = print,
+    progress_out: TextIO = sys.stderr,
+    stop_after: int | None = None,
+    allow_coarse_step: bool = False,
+) -> tuple[pa.Table, dict[str, Any]]:
     """Runs (or finishes) the campaign into out_dir; returns the results
     table and the run's facts (workers, wall time, batches run, coarse-step
     landings). Refuses a step past the step rule (CoarseStep, before anything
@@ -310,7 +328,7 @@ def run(
     components = worker.system(spec.ssp_bytes).components()
     # wall_time: the whole call (cluster start included); compute_time: from
     # sending the FMUs to the last batch back.
-    facts = {
+    facts: dict[str, Any] = {
         "samples": n,
         "batches": len(all_batches),
         "batches_run": 0,
@@ -385,7 +403,7 @@ def run(
 
 
 @contextlib.contextmanager
-def _interrupt():
+def _interrupt() -> Iterator[threading.Event]:
     """While the batches come back, Ctrl-C sets an event that the loop reads
     at its next poll: a KeyboardInterrupt raised by the signal itself can land
     inside a finalizer (a dask Future's __del__), where Python ignores it and
@@ -395,7 +413,7 @@ def _interrupt():
         yield interrupted
         return
 
-    def handler(signum, frame):
+    def handler(signum: int, frame: object) -> None:
         interrupted.set()
         signal.signal(signal.SIGINT, signal.default_int_handler)
 
@@ -406,7 +424,7 @@ def _interrupt():
         signal.signal(signal.SIGINT, previous)
 
 
-def _completed(futures, interrupted, poll=0.1):
+def _completed(futures: Iterable[Any], interrupted: threading.Event, poll: float = 0.1) -> Iterator[Any]:
     """The futures as they complete; KeyboardInterrupt once `interrupted` is set."""
     from dask.distributed import as_completed
 
@@ -420,7 +438,13 @@ def _completed(futures, interrupted, poll=0.1):
         yield from ready
 
 
-def merge(spec, names, out, all_batches, components):
+def merge(
+    spec: Spec,
+    names: Sequence[str],
+    out: Path,
+    all_batches: Iterable[tuple[int, int, int]],
+    components: Iterable[tuple[str, str, str]],
+) -> pa.Table:
     tables = []
     for b, lo, hi in all_batches:
         t = pq.read_table(out / PARTS / f"batch-{b:06d}.parquet")

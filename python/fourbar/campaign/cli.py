@@ -18,6 +18,8 @@ import argparse
 import os
 import shlex
 import sys
+from pathlib import Path
+from typing import Any, NoReturn
 
 PROG = "fourbar campaign"
 ALL_FAILED = 3
@@ -25,12 +27,12 @@ STOP_AFTER = "FOURBAR_CAMPAIGN_TEST_STOP_AFTER"
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         sys.stderr.write(f"{PROG}: {message} (try --help)\n")
         sys.exit(2)
 
 
-def _variables(ssp):
+def _variables(ssp: str | Path) -> list[dict[str, Any]]:
     import tempfile
 
     from .._engine import System
@@ -48,7 +50,7 @@ def _variables(ssp):
     return variables
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     p = _Parser(prog=PROG, description="Runs a landing campaign on Dask (see README, 'Landing campaigns').")
     p.add_argument("spec", help="the campaign spec (TOML)")
@@ -64,11 +66,12 @@ def main(argv=None):
     args = p.parse_args(argv)
     if args.workers is not None and args.workers < 1:
         p.error("--workers must be at least 1")
-    stop_after = os.environ.get(STOP_AFTER)
-    if stop_after is not None:
-        if not stop_after.isdigit() or int(stop_after) < 1:
-            p.error(f"{STOP_AFTER} = {stop_after!r}: must be a positive integer")
-        stop_after = int(stop_after)
+    stop_after_text = os.environ.get(STOP_AFTER)
+    stop_after = None
+    if stop_after_text is not None:
+        if not stop_after_text.isdigit() or int(stop_after_text) < 1:
+            p.error(f"{STOP_AFTER} = {stop_after_text!r}: must be a positive integer")
+        stop_after = int(stop_after_text)
 
     from . import campaign, report
     from . import spec as spec_mod

@@ -50,7 +50,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args()
-    workers = args.workers or os.cpu_count()
+    workers = args.workers or os.cpu_count() or 1
 
     load = os.getloadavg()[0]
     parts = []

@@ -14,14 +14,21 @@ modelDescription for parameters)."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import columns, step_rule
 
+if TYPE_CHECKING:
+    import pyarrow as pa
 
-def _plt():
+    from .spec import Spec
+
+
+def _plt() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -30,7 +37,7 @@ def _plt():
     return plt
 
 
-def _fmt(x):
+def _fmt(x: object) -> str:
     if x is None:
         return "-"
     if isinstance(x, (bool, np.bool_)):
@@ -44,18 +51,18 @@ def _fmt(x):
     return str(x)
 
 
-def _cell(x):
+def _cell(x: object) -> str:
     return _fmt(x).replace("|", "/")
 
 
-def design_pair(spec):
+def design_pair(spec: Spec) -> list[str] | None:
     varied = list(spec.vary)
     gear = [k for k in varied if not k.startswith("rig.")]
     pair = gear[:2] if len(gear) >= 2 else varied[:2]
     return pair if len(pair) == 2 else None
 
 
-def _engineering_axis(axis):
+def _engineering_axis(axis: Any) -> None:
     """Ticks of a parameter's axis: at most 6, in engineering notation
     (60 k, 100 k; the unit is in the axis label), so that the labels of a
     wide range never run together."""
@@ -65,13 +72,15 @@ def _engineering_axis(axis):
     axis.set_major_formatter(EngFormatter(sep=" "))
 
 
-def _table(header, rows):
+def _table(header: Sequence[str], rows: Iterable[Iterable[object]]) -> list[str]:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in rows]
     return lines
 
 
-def write(spec, table, facts, out_dir, command=None):
+def write(
+    spec: Spec, table: pa.Table, facts: Mapping[str, Any], out_dir: str | Path, command: str | None = None
+) -> None:
     out = Path(out_dir)
     figs = out / "figures"
     figs.mkdir(parents=True, exist_ok=True)
@@ -102,15 +111,15 @@ def write(spec, table, facts, out_dir, command=None):
         (k, v["bound"]) for k, v in variables.items() if "bound" in v and k not in spec.fixed and k not in spec.vary
     ]
 
-    def head_unit(k):
+    def head_unit(k: str) -> str:
         u = columns.unit(k, variables)
         return f" ({u})" if u else ""
 
-    def prose_unit(k):
+    def prose_unit(k: str) -> str:
         u = columns.unit(k, variables)
         return f" {u}" if u and u != "1" else ""
 
-    def value(k, v):
+    def value(k: str, v: object) -> str:
         return f"`{k}` = {_fmt(v) if not isinstance(v, float) else f'{v:g}'}{prose_unit(k)}"
 
     if bound:
@@ -118,7 +127,7 @@ def write(spec, table, facts, out_dir, command=None):
     if spec.fixed:
         lines += ["Fixed: " + ", ".join(value(k, v) for k, v in spec.fixed.items()) + ".", ""]
 
-    def varied(k, kind, v):
+    def varied(k: str, kind: str, v: Sequence[float]) -> str:
         return f"`{k}` {kind} {v}{prose_unit(k)}"
 
     lines += ["Varied: " + ", ".join(varied(k, kind, v) for k, (kind, v) in spec.vary.items()) + ".", ""]

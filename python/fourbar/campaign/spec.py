@@ -15,8 +15,10 @@ import json
 import math
 import sys
 import tomllib
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from .._engine import FIGURES as LIMITABLE  # the figures a limit may bound (pass: each at or below it)
 from .._engine import FLAGS
@@ -33,7 +35,7 @@ RESULTS_FORMAT = 2
 class SpecError(Exception):
     """A refused spec: .errors is the list of one-line messages."""
 
-    def __init__(self, errors):
+    def __init__(self, errors: Iterable[str]) -> None:
         super().__init__("\n".join(errors))
         self.errors = list(errors)
 
@@ -48,16 +50,16 @@ class Spec:
     samples: int
     seed: int
     sampler: str
-    fixed: dict  # name -> float
-    vary: dict  # name -> (kind, list of floats)
-    limits: dict  # figure -> float or bool
+    fixed: dict[str, float]  # name -> float
+    vary: dict[str, tuple[str, list[float]]]  # name -> (kind, list of floats)
+    limits: dict[str, float | bool]  # figure -> float or bool
     batch_size: int = DEFAULT_BATCH
     ssp_bytes: bytes = field(default=b"", repr=False)
     # component.variable -> the engine's variable dict (type, causality,
     # start, min, max, unit; "bound": the SSP's value where it binds one)
-    variables: dict = field(default_factory=dict, repr=False)
+    variables: dict[str, dict[str, Any]] = field(default_factory=dict, repr=False)
 
-    def canonical(self):
+    def canonical(self) -> str:
         """What decides the rows: the same text for the same campaign."""
         return json.dumps(
             {
@@ -77,23 +79,23 @@ class Spec:
             sort_keys=True,
         )
 
-    def digest(self):
+    def digest(self) -> str:
         return hashlib.sha256(self.canonical().encode()).hexdigest()
 
 
-def _number(x):
+def _number(x: object) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
-def _finite(x):
+def _finite(x: Any) -> bool:
     return _number(x) and math.isfinite(x)
 
 
-def _bound(x):
+def _bound(x: float | None) -> str:
     return "> 0" if x == sys.float_info.min else f"{x:g}"
 
 
-def declared_bounds(v):
+def declared_bounds(v: Mapping[str, Any]) -> str:
     """A variable's declared bounds as the modelDescription gives them, in words."""
     unit = f" {v['unit']}" if v.get("unit") not in (None, "1") else ""
     lo, hi = v.get("min"), v.get("max")
@@ -104,12 +106,12 @@ def declared_bounds(v):
     return f"max {_bound(hi)}{unit}"
 
 
-def outside(v, x):
+def outside(v: Mapping[str, Any], x: float) -> bool:
     """Whether x is outside the declared bounds of variable v."""
     return (v.get("min") is not None and x < v["min"]) or (v.get("max") is not None and x > v["max"])
 
 
-def _wholly_outside(v, kind, values):
+def _wholly_outside(v: Mapping[str, Any], kind: str, values: Sequence[float]) -> bool:
     """Whether a range has no value within v's declared bounds: a uniform's
     [lo, hi] or every listed value (a normal reaches everywhere)."""
     if kind == "normal" or (v.get("min") is None and v.get("max") is None):
@@ -120,11 +122,11 @@ def _wholly_outside(v, kind, values):
     return (v.get("max") is not None and lo > v["max"]) or (v.get("min") is not None and hi < v["min"])
 
 
-def load(path, variables_of):
+def load(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any]]]) -> Spec:
     """Reads and checks the spec at path. variables_of(ssp_path) gives the
     system's variables (dicts with component, name, type, causality)."""
     path = Path(path)
-    errors = []
+    errors: list[str] = []
     try:
         text = path.read_text()
     except OSError as e:
@@ -151,7 +153,7 @@ def load(path, variables_of):
         if k not in known:
             errors.append(f"unknown key {k!r} (known: {', '.join(sorted(known))})")
 
-    def get(key, check, what, default=None, required=True):
+    def get(key: str, check: Callable[[Any], bool], what: str, default: Any = None, required: bool = True) -> Any:
         if key not in doc:
             if required:
                 errors.append(f"{key}: missing ({what})")
@@ -198,8 +200,8 @@ def load(path, variables_of):
         errors.append("samples: missing (a positive integer, the number of landings)")
 
     ssp_bytes = b""
-    system = None
-    variables = None
+    system: Path | None = None
+    variables: dict[str, dict[str, Any]] | None = None
     if system_text:
         system = Path(system_text)
         if not system.is_absolute():
@@ -213,7 +215,7 @@ def load(path, variables_of):
             except Exception as e:  # the engine's refusal of the SSP, one line
                 errors.append(f"system: {system_text}: {e}")
 
-    def parameter(section, key):
+    def parameter(section: str, key: str) -> dict[str, Any] | None:
         """Checks key names a parameter; returns its variable or None."""
         if variables is None:
             return None
@@ -233,7 +235,7 @@ def load(path, variables_of):
             return None
         return v
 
-    fixed = {}
+    fixed: dict[str, float] = {}
     raw_fixed = doc.get("fixed", {})
     if not isinstance(raw_fixed, dict):
         errors.append("fixed: must be a table of component.variable = value")
@@ -306,7 +308,7 @@ def load(path, variables_of):
         if v is not None:
             vary[key] = (kind, [float(x) for x in values])
 
-    limits = {}
+    limits: dict[str, float | bool] = {}
     raw_limits = doc.get("limits", {})
     if not isinstance(raw_limits, dict):
         errors.append("limits: must be a table of figure = largest allowed value")
@@ -327,6 +329,7 @@ def load(path, variables_of):
 
     if errors:
         raise SpecError(errors)
+    assert system is not None  # else an error above
     return Spec(
         path=path,
         name=name,
@@ -345,7 +348,7 @@ def load(path, variables_of):
     )
 
 
-def _missing_hint(system_text, spec_path):
+def _missing_hint(system_text: str, spec_path: Path) -> str:
     """Why a system file may be missing: where a relative one is looked for,
     and, for an SSP that a checkout's build makes, the command that makes it."""
     system = Path(system_text)

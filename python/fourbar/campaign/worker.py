@@ -13,25 +13,27 @@ import hashlib
 import os
 import tempfile
 import threading
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 # FIGURES, FLAGS: the row's figures and flags, in the results file's order.
 from .._engine import FIGURES, FLAGS, System  # noqa: F401
 
 _local = threading.local()
-_opened = []  # (sha256, folder) of every System this process opened
+_opened: list[tuple[str, str]] = []  # (sha256, folder) of every System this process opened
 
 
-def opened():
+def opened() -> list[tuple[str, str]]:
     """What this worker process unpacked and opened: [(sha256, folder)]."""
     return list(_opened)
 
 
-def cache_root():
+def cache_root() -> Path:
     return Path(os.environ.get("FOURBAR_CAMPAIGN_CACHE", Path(tempfile.gettempdir()) / "fourbar-campaign"))
 
 
-def unpack(ssp_bytes):
+def unpack(ssp_bytes: bytes) -> tuple[Path, Path]:
     """The SSP's bytes as a file of the worker's cache, and the folder its FMUs
     unpack into: (ssp_path, folder), both named by the bytes' hash."""
     digest = hashlib.sha256(ssp_bytes).hexdigest()[:32]
@@ -45,10 +47,10 @@ def unpack(ssp_bytes):
     return path, root / digest
 
 
-def system(ssp_bytes):
+def system(ssp_bytes: bytes) -> System:
     """This thread's System for the SSP, opened once."""
     digest = hashlib.sha256(ssp_bytes).digest()
-    cache = getattr(_local, "systems", None)
+    cache: dict[bytes, System] | None = getattr(_local, "systems", None)
     if cache is None:
         cache = _local.systems = {}
     if digest not in cache:
@@ -58,15 +60,23 @@ def system(ssp_bytes):
     return cache[digest]
 
 
-def run_batch(ssp_bytes, fixed, names, rows, stop_time, step, early_stop=True):
+def run_batch(
+    ssp_bytes: bytes,
+    fixed: Iterable[tuple[str, float]],
+    names: Sequence[str],
+    rows: Iterable[Iterable[float]],
+    stop_time: float,
+    step: float,
+    early_stop: bool = True,
+) -> dict[str, list[Any]]:
     """Landings with the parameters fixed (name, value pairs) and rows[i]
     (values in the order of names): a dict of columns, 'status', 'message',
     'steps' and the figures, one entry per row."""
     s = system(ssp_bytes)
-    fixed = [(k, float(v)) for k, v in fixed]
-    out = {k: [] for k in ("status", "message", "steps", *FIGURES, *FLAGS)}
+    pairs = [(k, float(v)) for k, v in fixed]
+    out: dict[str, list[Any]] = {k: [] for k in ("status", "message", "steps", *FIGURES, *FLAGS)}
     for values in rows:
-        r = s.run(fixed + list(zip(names, map(float, values))), stop_time, step, early_stop)
+        r = s.run(pairs + list(zip(names, map(float, values))), stop_time, step, early_stop)
         for k in out:
             out[k].append(r[k])
     return out

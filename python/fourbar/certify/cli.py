@@ -25,6 +25,7 @@ import shlex
 import sys
 import tempfile
 from pathlib import Path
+from typing import Any, NoReturn
 
 from ..droptest import certification, ssp, weights
 from ..droptest.cosim import GEAR_FMU, RIG_FMU, FmiStatusError, Session
@@ -42,11 +43,11 @@ GONE = (
 class Parser(argparse.ArgumentParser):
     """argparse, with its errors as one line and exit status 2."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         raise certification.InputError(message)
 
 
-def parse(argv):
+def parse(argv: list[str]) -> argparse.Namespace:
     if any(a == "--mass" or a.startswith("--mass=") for a in argv):
         raise certification.InputError(GONE)
     parser = Parser(prog=PROG, description=__doc__.split("\n\n")[0], allow_abbrev=False)
@@ -108,13 +109,13 @@ def parse(argv):
     return args
 
 
-def _mass(option, value):
+def _mass(option: str, value: float) -> float:
     if not (math.isfinite(value) and value > 0.0):
         raise certification.InputError(f"{option} must be positive")
     return value
 
 
-def design_weights(args):
+def design_weights(args: argparse.Namespace) -> list[certification.Weight]:
     """[landing Weight, take-off Weight] from the options."""
     landing = _mass("--aircraft-mass", args.aircraft_mass)
     takeoff = landing if args.takeoff_mass is None else _mass("--takeoff-mass", args.takeoff_mass)
@@ -157,16 +158,17 @@ def design_weights(args):
     ]
 
 
-def fmu_message(session, error):
+def fmu_message(session: Session, error: Exception) -> str:
     """The FMU's own words for a refused call (its last error-level log message)."""
     errors = [m for (_, status, _, m) in session.log.records if status >= 3]
     return f"{error}: {errors[-1]}" if errors else str(error)
 
 
-def bindings(system, session):
+def bindings(system: ssp.DropTestSsp, session: Session) -> tuple[dict[str, float | int | bool], list[str]]:
     """The SSP's parameter bindings as --set would give them, less those the drops set
     themselves: (base, ignored)."""
-    base, ignored = {}, []
+    base: dict[str, float | int | bool] = {}
+    ignored: list[str] = []
     for role, values in (("rig", system.rig_bindings), ("gear", system.gear_bindings)):
         for name, (_, value) in values.items():
             key = f"{role}.{name}"
@@ -180,9 +182,9 @@ def bindings(system, session):
     return base, ignored
 
 
-def certify(args, argv, folder):
+def certify(args: argparse.Namespace, argv: list[str], folder: str) -> dict[str, Any]:
     """The run: the JSON's dict, or an InputError / FmiStatusError / ValueError."""
-    trace = {"commandLine": " ".join([PROG, shlex.join(argv)]) if argv else PROG, "ssp": None}
+    trace: dict[str, Any] = {"commandLine": " ".join([PROG, shlex.join(argv)]) if argv else PROG, "ssp": None}
     if args.ssp is not None:
         system = ssp.read(args.ssp, folder)
         rig_fmu, gear_fmu = system.rig_fmu, system.gear_fmu
@@ -214,7 +216,7 @@ def certify(args, argv, folder):
     return result
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     """`fourbar certify`: argv the arguments after the subcommand (default sys.argv[1:])."""
     argv = sys.argv[1:] if argv is None else argv
     try:

@@ -11,7 +11,9 @@ Usage: scripts/certification-report [DOCS_DIR]   (default: docs/)
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from .. import fmus
 from ..droptest import balance, certification, damper_study, metrics
@@ -75,17 +77,17 @@ DROP_NAMES = {
 }
 
 
-def by_name(result):
+def by_name(result: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """The landing weight's drops by name (the take-off weight is the same here)."""
     return {d["name"]: d for d in result["drops"] if d["weight"] == "landing"}
 
 
-def compared(a, b):
+def compared(a: float, b: float) -> str:
     """How n = a compares with n = b, to the table's 0.01."""
     return "the same to 0.01 as" if abs(a - b) < 0.01 else ("lower than" if a < b else "higher than")
 
 
-def holds(d):
+def holds(d: Mapping[str, Any]) -> bool:
     """A drop the gear holds: its verdict where it has one, else neither a snap-through,
     nor bottoming, nor a failed landing (the 23.726 drops, reported only)."""
     if d.get("dropHeight") is None:
@@ -95,12 +97,12 @@ def holds(d):
     return not (d["failed"] or d["snapThrough"] or d["bottomed"])
 
 
-def met(result):
+def met(result: Mapping[str, Any]) -> list[str]:
     """The drops the gear meets, by the page's names."""
     return [DROP_NAMES[name] for name, d in by_name(result).items() if holds(d)]
 
 
-def limitations(result):
+def limitations(result: Mapping[str, Any]) -> list[tuple[str, str]]:
     """(drop name, "snaps through" / "bottoms" / both) for each drop that reaches a limit of the gear."""
     found = []
     for name, d in by_name(result).items():
@@ -112,17 +114,17 @@ def limitations(result):
     return found
 
 
-def limited_in(result):
+def limited_in(result: Mapping[str, Any]) -> str:
     """The table's cell: which drops snap through or bottom."""
     return "; ".join(f"{name}: {what}" for name, what in limitations(result)) or "none"
 
 
-def cell(value, spec, scale=1.0):
+def cell(value: float | None, spec: str, scale: float = 1.0) -> str:
     """A number of the table, or "failed" where the drop's landing left the physical range."""
     return "failed" if value is None else format(value * scale, spec)
 
 
-def height_cell(d):
+def height_cell(d: Mapping[str, Any]) -> str:
     if d["failed"]:
         return "failed"
     if d.get("dropHeight") is None:
@@ -130,7 +132,7 @@ def height_cell(d):
     return f"{d['dropHeight']:.3f} (n = {d['inertiaLoadFactor']:.2f})"
 
 
-def row(label, result):
+def row(label: str, result: Mapping[str, Any]) -> str:
     d = by_name(result)
     lim, res, gnd, high = d["limit"], d["reserve"], d["ground-load"], d["ground-load-1.5n"]
     every = len(met(result)) == len(DROP_NAMES)
@@ -154,8 +156,11 @@ METHODS_HEADER = (
 )
 
 
-def generate(docs_dir=REPO / "docs", progress=print):
-    results, methods = {}, {}
+def generate(
+    docs_dir: str | Path = REPO / "docs", progress: Callable[[str], object] = print
+) -> dict[tuple[str, float], dict[str, Any]]:
+    results: dict[tuple[str, float], dict[str, Any]] = {}
+    methods: dict[str, dict[str, Any]] = {}
     with Session() as session:
         runs = [(label, sets, LIMIT) for label, sets in NOMINAL]
         runs += [(label, sets, LOWER) for _, group in DESIGN for label, sets in group]
@@ -167,9 +172,9 @@ def generate(docs_dir=REPO / "docs", progress=print):
             rig, gear = certification.split_sets(sets)
             if rig.get("wheelMass", 0.0) > 0.0:
                 gear.setdefault("strutOnly", True)
-            drops = certification.Drops(session, rig, gear)
+            method_drops = certification.Drops(session, rig, gear)
             h = by_name(results[label, LIMIT])["limit"]["dropHeight"]
-            methods[label] = drops.drop("effective-weight", WEIGHTS[0], "limit", h, certification.MAX_LIFT)
+            methods[label] = method_drops.drop("effective-weight", WEIGHTS[0], "limit", h, certification.MAX_LIFT)
         study = damper_study.run(session, WEIGHTS[0], WING_AREA, log=progress)
         unexpected = [m for m in session.log.records if m[2] != "logEvents" and m[1] >= 1]
         if unexpected:
@@ -251,7 +256,7 @@ def generate(docs_dir=REPO / "docs", progress=print):
             f"{e['deflection'] * 1e3:.2f} | {e['iterations']} |"
         )
 
-    def gap(label):
+    def gap(label: str) -> float:
         return abs(methods[label]["inertiaLoadFactor"] - n[label])
 
     x_mech = {label: by_name(results[label, LIMIT])["limit"]["maxStroke"] for label, _ in NOMINAL}
@@ -271,7 +276,8 @@ def generate(docs_dir=REPO / "docs", progress=print):
         f"Each table changes one thing of the nominal gear and runs the four drops again, against n = {LOWER:g} "
         f"(so the 1.5 n height is the one that develops {1.5 * LOWER:g}).",
     ]
-    every, limit_only = [], []
+    every: list[str] = []
+    limit_only: list[str] = []
     for title, group in DESIGN:
         lines += ["", f"### {title}", "", HEADER]
         for label, _ in group:
@@ -330,7 +336,7 @@ def generate(docs_dir=REPO / "docs", progress=print):
 # the member loads of the nominal gear
 
 
-def member_section(result):
+def member_section(result: Mapping[str, Any]) -> list[str]:
     """The member loads' peaks of the nominal gear in every drop, and the spring's tension
     over the ground load against the closed form's 3L/h at the capacity."""
     drops = [d for d in by_name(result).values() if d.get("memberLoads")]
@@ -386,12 +392,12 @@ GEARS = ("undamped", "linear", "orifice")
 GEAR_LABEL = {"undamped": "undamped", "linear": "linear, c_d", "orifice": "orifice, c_q and reboundFactor"}
 
 
-def mm(value):
+def mm(value: float | None) -> str:
     """A bounce in mm, or "stays down" where the carriage never leaves the ground."""
     return "stays down" if value is None else f"{value * 1e3:.0f}"
 
 
-def parameters(damper, gear):
+def parameters(damper: str, gear: Mapping[str, Any]) -> str:
     if damper == "linear":
         return f"c_d = {gear['c_d']:g} N·s/m"
     if damper == "orifice":
@@ -399,7 +405,7 @@ def parameters(damper, gear):
     return "-"
 
 
-def flags_of(drops):
+def flags_of(drops: Iterable[Mapping[str, Any]]) -> str:
     hits = [
         f"{v0:g} m/s: "
         + " and ".join(w for w, hit in (("snaps through", d["snapThrough"]), ("bottoms", d["bottomed"])) if hit)
@@ -409,22 +415,22 @@ def flags_of(drops):
     return "; ".join(hits) or "none"
 
 
-def higher(a, b):
+def higher(a: float, b: float) -> str:
     return "higher" if a > b else "lower"
 
 
-def span(values):
+def span(values: Iterable[float]) -> str:
     """ "0.72 to 0.95", or "0.85 at each" where they agree to the page's digits."""
     lo, hi = format(min(values), ".2f"), format(max(values), ".2f")
     return f"{lo} at each" if lo == hi else f"{lo} to {hi}"
 
 
-def raises(a, b):
+def raises(a: float, b: float) -> str:
     """The verb for n going from b to a."""
     return "raises" if a > b else "lowers"
 
 
-def grid_text(values):
+def grid_text(values: Sequence[float]) -> str:
     """A campaign's levels: "0 to 4000 every 100" where evenly spaced, else the list."""
     steps = {round(b - a, 9) for a, b in zip(values, values[1:])}
     if len(values) > 2 and len(steps) == 1:
@@ -435,7 +441,7 @@ def grid_text(values):
 UNITS_OF = {"c_d": "N·s/m", "c_q": "N·s²/m²", "reboundFactor": ""}
 
 
-def touchdown_load_factor(best, v0, m1, g=certification.DEFAULT_G):
+def touchdown_load_factor(best: damper_study.Best, v0: float, m1: float, g: float = certification.DEFAULT_G) -> float:
     """n of the orifice's force at touchdown alone on the massless wheel, c_q G0^3 v0^2/(m1 g) + L,
     from the closed forms of the linkage (balance.Gear: G0 = h0/(3 L0))."""
     gear = balance.Gear()
@@ -443,7 +449,7 @@ def touchdown_load_factor(best, v0, m1, g=certification.DEFAULT_G):
     return best.gear["c_q"] * g0**3 * v0**2 / (m1 * g) + certification.MAX_LIFT
 
 
-def damper_section(study):
+def damper_section(study: Mapping[str, Any]) -> list[str]:
     bests = {(b.rig, b.damper): b for b in study["bests"]}
     sweeps, undamped = study["sweeps"], study["undamped"]
     speeds = " / ".join(f"{v:g}" for v in damper_study.SINK_SPEEDS)
@@ -560,7 +566,7 @@ def damper_section(study):
     )
     n_of = {(b.rig, b.damper): b.limit["inertiaLoadFactor"] for b in study["bests"]}
     meets = [f"{damper} on the {rig} ({n:.2f})" for (rig, damper), n in n_of.items() if n <= LIMIT]
-    closest = min(n_of, key=n_of.get)
+    closest = min(n_of, key=lambda k: n_of[k])
     lines.append(
         f"- **Against n = {LIMIT:g}** (the nominal gear's limit load factor above): "
         + (

@@ -11,7 +11,6 @@ Importable: generate(docs_dir, step_size) writes everything and returns the numb
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ..cli import Parser
 from ..fmus import REPO
 from . import figures, markdown, runs
 from .cosim import Session
@@ -80,7 +80,7 @@ def generate(
 def main(argv: list[str] | None = None) -> int:
     """`fourbar drop-test`: argv the arguments after the subcommand (default sys.argv[1:])."""
     argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    parser = Parser(prog=PROG, description=__doc__.split("\n\n")[0])
     parser.add_argument(
         "docs",
         nargs="?",

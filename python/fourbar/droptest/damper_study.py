@@ -20,12 +20,18 @@ on it), the campaign's only rank."""
 from __future__ import annotations
 
 import shutil
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import fmus
 from . import certification
+
+if TYPE_CHECKING:
+    from ..campaign.spec import Spec
+    from .cosim import Session
 
 REPO = fmus.repository()
 
@@ -35,7 +41,10 @@ SINK_SPEEDS = (1.5, 2.2, 3.0)  # m/s
 BOUNCE_CAP = 0.5  # of the limit drop height h
 SAME_N = 5e-4  # two n the same to the tables' 0.001
 WHEEL = {"wheelMass": 1.0}  # the two-mass SSP's wheel on its 1.5e5 N/m tyre
-RIGS = (("massless wheel", "DropTest.ssp", {}), ("wheel and tyre", "DropTestTwoMass.ssp", WHEEL))
+RIGS: tuple[tuple[str, str, dict[str, float]], ...] = (
+    ("massless wheel", "DropTest.ssp", {}),
+    ("wheel and tyre", "DropTestTwoMass.ssp", WHEEL),
+)
 # (damper, the campaign of each rig, the gear parameters its rows vary)
 CAMPAIGNS = (
     ("linear", ("damper-linear", "damper-linear-two-mass"), ("c_d",)),
@@ -51,24 +60,24 @@ class Best:
     damper: str
     rig: str
     campaign: str
-    gear: dict  # gear parameters (without strutOnly)
+    gear: dict[str, float]  # gear parameters (without strutOnly)
     landings: int  # the campaign's
     admissible: int  # neither flag set
     checked: int  # reference-master drops run for the bounce (two-mass)
-    limit: dict  # the reference master's limit drop of this gear
-    lowest: dict  # the campaign's lowest n without the bounce cap: {"gear", "limit"}
-    rebound: list  # orifice: (reboundFactor, n, bounce) of the rows at the best c_q
-    grid: dict  # gear parameter -> the sorted values its campaign lands
+    limit: dict[str, Any]  # the reference master's limit drop of this gear
+    lowest: dict[str, Any]  # the campaign's lowest n without the bounce cap: {"gear", "limit"}
+    rebound: list[tuple[float, float, float | None]]  # orifice: (reboundFactor, n, bounce) of the rows at the best c_q
+    grid: dict[str, list[float]]  # gear parameter -> the sorted values its campaign lands
 
 
-def gear_of(damper, row, names):
+def gear_of(damper: str, row: Mapping[str, Any], names: Iterable[str]) -> dict[str, float]:
     gear = {name: float(row[f"gear.{name}"]) for name in names}
     if damper == "orifice":
         gear["damperLaw"] = ORIFICE
     return gear
 
 
-def select(rows, bounce_of, cap):
+def select(rows: Sequence[Mapping[str, Any]], bounce_of: Callable[[int], float | None], cap: float) -> int | None:
     """The best row (index) of rows (dicts with inertiaLoadFactor, snapThrough,
     bottomed): among those with neither flag and bounce_of(i) at most cap (None:
     stays down, meets it), the lowest n; among those within SAME_N of it, the
@@ -78,7 +87,8 @@ def select(rows, bounce_of, cap):
         (i for i, r in enumerate(rows) if not (r["snapThrough"] or r["bottomed"])),
         key=lambda i: rows[i]["inertiaLoadFactor"],
     )
-    meets, n_best = {}, None
+    meets: dict[int, float] = {}
+    n_best = None
     for i in order:
         n = rows[i]["inertiaLoadFactor"]
         if n_best is not None and n > n_best + SAME_N:
@@ -88,10 +98,12 @@ def select(rows, bounce_of, cap):
             meets[i] = -np.inf if bounce is None else bounce
             if n_best is None:
                 n_best = n
-    return min(meets, key=meets.get) if meets else None
+    return min(meets, key=lambda i: meets[i]) if meets else None
 
 
-def run_campaigns(workers=2, log=print):
+def run_campaigns(
+    workers: int = 2, log: Callable[[str], object] = print
+) -> dict[str, tuple[Spec, list[dict[str, Any]]]]:
     """Every campaign of CAMPAIGNS on one local cluster: {name: (spec, rows)}, rows a
     list of dicts (the results table's, failed rows refused)."""
     from dask.distributed import LocalCluster
@@ -100,7 +112,7 @@ def run_campaigns(workers=2, log=print):
 
     names = [name for _, pair, _ in CAMPAIGNS for name in pair]
     specs = {name: spec.load(SPECS / f"{name}.toml", cli._variables) for name in names}
-    out = {}
+    out: dict[str, tuple[Spec, list[dict[str, Any]]]] = {}
     cluster = LocalCluster(
         n_workers=workers, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0", host="127.0.0.1"
     )
@@ -119,7 +131,7 @@ def run_campaigns(workers=2, log=print):
     return out
 
 
-def check_spec(spec, weight, h, g, rig):
+def check_spec(spec: Spec, weight: certification.Weight, h: float, g: float, rig: Mapping[str, float]) -> None:
     """The campaign is the limit drop: its mass, sink speed and lift are certify's."""
     want = {
         "rig.mass": weight.unit_mass - rig.get("wheelMass", 0.0),
@@ -134,13 +146,15 @@ def check_spec(spec, weight, h, g, rig):
 class Study:
     """The drops of the study on one session, for the unit `weight`."""
 
-    def __init__(self, session, weight, wing_area):
+    def __init__(self, session: Session, weight: certification.Weight, wing_area: float) -> None:
         self.session, self.weight = session, weight
         self.g = certification.DEFAULT_G
         self.h = certification.limit_drop_height(weight.aircraft_mass, wing_area, self.g)[0]
         self.drops = 0
 
-    def drop(self, rig, gear, sink_speed=None):
+    def drop(
+        self, rig: Mapping[str, float], gear: Mapping[str, Any], sink_speed: float | None = None
+    ) -> dict[str, Any]:
         """certify's mechanical drop of this gear at sink_speed (default: the limit drop's)."""
         gear = dict(gear, strutOnly=True) if rig.get("wheelMass", 0.0) > 0.0 else dict(gear)
         height = self.h if sink_speed is None else sink_speed**2 / (2.0 * self.g)
@@ -148,18 +162,26 @@ class Study:
         drops = certification.Drops(self.session, rig, gear)
         return drops.drop("mechanical", self.weight, "limit", height, certification.MAX_LIFT)
 
-    def best(self, damper, campaign, names, spec, rows, rig):
+    def best(
+        self,
+        damper: str,
+        campaign: str,
+        names: Sequence[str],
+        spec: Spec,
+        rows: Sequence[dict[str, Any]],
+        rig: Mapping[str, float],
+    ) -> Best:
         """The campaign's best (select) with the reference master's limit drop of it."""
         check_spec(spec, self.weight, self.h, self.g, rig)
         before = self.drops
-        cache = {}
+        cache: dict[int, dict[str, Any]] = {}
 
-        def limit_of(i):
+        def limit_of(i: int) -> dict[str, Any]:
             if i not in cache:
                 cache[i] = self.drop(rig, gear_of(damper, rows[i], names))
             return cache[i]
 
-        def bounce_of(i):
+        def bounce_of(i: int) -> float | None:
             if rig:  # the two-mass rows have no bounce: the reference master's
                 return limit_of(i)["bounceHeight"]
             return None if rows[i]["bounceHeight"] is None else float(rows[i]["bounceHeight"])
@@ -173,7 +195,8 @@ class Study:
         if limit["failed"] or limit["snapThrough"] or limit["bottomed"] or (limit["bounceHeight"] or 0.0) > cap:
             raise RuntimeError(f"campaign {campaign}: the reference master's drop of its best misses the criterion")
         lowest = select(rows, lambda i: None, cap)  # no bounce cap
-        rebound = []
+        assert lowest is not None  # row i meets the cap, so some row meets no cap
+        rebound: list[tuple[float, float, float | None]] = []
         if damper == "orifice":
             same = [j for j, r in enumerate(rows) if r["gear.c_q"] == rows[i]["gear.c_q"]]
             rebound = [
@@ -194,21 +217,29 @@ class Study:
             grid={name: sorted({r[f"gear.{name}"] for r in rows}) for name in names},
         )
 
-    def sweep(self, rig, gear):
+    def sweep(self, rig: Mapping[str, float], gear: Mapping[str, Any]) -> list[dict[str, Any]]:
         """The drops at SINK_SPEEDS."""
         return [self.drop(rig, gear, v0) for v0 in SINK_SPEEDS]
 
 
-def rig_name(rig):
+def rig_name(rig: Mapping[str, float]) -> str:
     return next(name for name, _, r in RIGS if r == rig)
 
 
-def run(session, weight, wing_area, workers=2, log=print):
+def run(
+    session: Session,
+    weight: certification.Weight,
+    wing_area: float,
+    workers: int = 2,
+    log: Callable[[str], object] = print,
+) -> dict[str, Any]:
     """The study: {"bests": [Best], "undamped": {rig name: its limit drop}, "sweeps": {(rig
     name, "undamped" / "linear" / "orifice"): [drop at each of SINK_SPEEDS]}, "h", "cap", "drops"}."""
     campaigns = run_campaigns(workers, log)
     study = Study(session, weight, wing_area)
-    bests, sweeps, undamped = [], {}, {}
+    bests: list[Best] = []
+    sweeps: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    undamped: dict[str, dict[str, Any]] = {}
     for k, (rig_label, _, rig) in enumerate(RIGS):
         undamped[rig_label] = study.drop(rig, {})
         sweeps[rig_label, "undamped"] = study.sweep(rig, {})

@@ -4,7 +4,16 @@ FMU at strokeRate 0."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from .cosim import Landing
+    from .metrics import Summary
 
 TIME = "drop_test_time.png"
 LOOPS = "drop_test_loops.png"
@@ -13,7 +22,7 @@ FIGURES = (TIME, LOOPS, HARD)
 DAMPER_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
 
 
-def _plt():
+def _plt() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -22,13 +31,13 @@ def _plt():
     return plt
 
 
-def _save(fig, path):
+def _save(fig: Any, path: str | Path) -> str | Path:
     fig.savefig(path, dpi=100, metadata={"Software": None})
     _plt().close(fig)
     return path
 
 
-def _by_speed(results):
+def _by_speed(results: Mapping[tuple[float, float], tuple[Landing, Summary]]) -> tuple[list[float], list[float]]:
     speeds = sorted({v0 for v0, _ in results})
     dampers = sorted({c for _, c in results})
     return speeds, dampers
@@ -37,7 +46,7 @@ def _by_speed(results):
 AIRBORNE = "stroke < 0: wheel in the air"
 
 
-def _shade_airborne(ax, label=True):
+def _shade_airborne(ax: Any, label: bool = True) -> None:
     """Shades the negative strokes of a stroke axis (mm), where the wheel is
     off the ground, and says so."""
     low, high = ax.get_ylim()
@@ -48,11 +57,13 @@ def _shade_airborne(ax, label=True):
             ax.text(0.02, 0.03, AIRBORNE, transform=ax.transAxes, fontsize=8.5, color="0.3")
 
 
-def _damper_label(c_d):
+def _damper_label(c_d: float) -> str:
     return "c_d = 0 (no damper)" if c_d == 0 else f"c_d = {c_d:g} N·s/m"
 
 
-def time_histories(results, path, t_end=0.2):
+def time_histories(
+    results: Mapping[tuple[float, float], tuple[Landing, Summary]], path: str | Path, t_end: float = 0.2
+) -> str | Path:
     """Stroke (top) and force (bottom) against time, one column per sink speed."""
     plt = _plt()
     speeds, dampers = _by_speed(results)
@@ -83,7 +94,11 @@ def time_histories(results, path, t_end=0.2):
     return _save(fig, path)
 
 
-def loops(results, static, path):
+def loops(
+    results: Mapping[tuple[float, float], tuple[Landing, Summary]],
+    static: tuple[NDArray[np.float64], NDArray[np.float64]],
+    path: str | Path,
+) -> str | Path:
     """Force against stroke over the first cycle (loading and unloading), over
     the static curve; one panel per sink speed. static = (strokes, forces)."""
     plt = _plt()
@@ -114,7 +129,9 @@ def loops(results, static, path):
     return _save(fig, path)
 
 
-def hard(hard_results, limits, path):
+def hard(
+    hard_results: Mapping[float, tuple[Landing, Summary]], limits: Mapping[str, float], path: str | Path
+) -> str | Path:
     """Undamped landings around snap-through and bottoming: force and stroke
     against time."""
     plt = _plt()

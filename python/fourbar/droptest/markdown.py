@@ -11,31 +11,38 @@ from __future__ import annotations
 
 import math
 import string
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from . import balance
 from .cosim import FMU_REL
 from .figures import HARD, LOOPS, TIME
 from .runs import MASS
 
+if TYPE_CHECKING:
+    from .cosim import Landing
+    from .metrics import Summary
+
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "drop-test.md"
 CRITICAL_C_D = 5196.2  # N.s/m, docs/model.md: critical damping of 40 kg on the unloaded gear
 
 
-def versions():
+def versions() -> str:
     import fmpy
     import matplotlib
 
     return f"fmpy {fmpy.__version__}, numpy {np.__version__}, matplotlib {matplotlib.__version__}"
 
 
-def template_fields(template):
+def template_fields(template: str) -> set[str]:
     return {name for _, name, _, _ in string.Formatter().parse(template) if name}
 
 
-def fill(template, values):
+def fill(template: str, values: Mapping[str, Any]) -> str:
     """template.format_map(values), refusing a field without a value and a
     value without a field."""
     names = template_fields(template)
@@ -45,21 +52,21 @@ def fill(template, values):
     return template.format_map(values)
 
 
-def condition(message):
+def condition(message: str) -> str:
     """'contact begins' out of 'fmi2DoStep: t = 0.1 s: contact begins: the wheel ...'."""
     parts = message.split(": ")
     return parts[2] if len(parts) > 2 else message
 
 
-def lift_off(s):
+def lift_off(s: Summary) -> str:
     return f"{s['lift_off_speed']:.3f}" if s["lifts_off"] else "stays on the ground"
 
 
-def yes_no(flag):
+def yes_no(flag: NDArray[np.bool_]) -> str:
     return "yes" if flag.any() else "no"
 
 
-def landing_rows(results):
+def landing_rows(results: Mapping[tuple[float, float], tuple[Landing, Summary]]) -> list[str]:
     rows = []
     for (v0, c_d), (_, s) in sorted(results.items()):
         # undamped, the loop's area is rounding of either sign: shown as its size
@@ -73,7 +80,7 @@ def landing_rows(results):
     return rows
 
 
-def balance_rows(rows):
+def balance_rows(rows: Iterable[Mapping[str, Any]]) -> list[str]:
     return [
         f"| {r['sink_speed']:g} | {r['balance'] * 1e3:.3f} | {r['cosim'] * 1e3:.3f} | {r['error']:+.2e} | "
         f"{r['absorbed']:.3f} | {r['required']:.3f} | {r['spring_energy']:.3f} | {r['lift_off_speed']:.4f} |"
@@ -81,7 +88,7 @@ def balance_rows(rows):
     ]
 
 
-def convergence_rows(rows):
+def convergence_rows(rows: Iterable[Mapping[str, Any]]) -> list[str]:
     out = []
     for r in rows:
         ratio = f"{r['ratio']:.3f}" if "ratio" in r else ""
@@ -89,7 +96,7 @@ def convergence_rows(rows):
     return out
 
 
-def hard_rows(hard):
+def hard_rows(hard: Mapping[float, tuple[Landing, Summary]]) -> list[str]:
     rows = []
     for v0, (landing, s) in sorted(hard.items()):
         beyond = s["max_stroke"] - landing.limits["travel"]
@@ -102,7 +109,7 @@ def hard_rows(hard):
     return rows
 
 
-def stop_rows(stop, period):
+def stop_rows(stop: tuple[float, Iterable[Mapping[str, Any]]], period: float) -> list[str]:
     _, rows = stop
     return [
         f"| {r['step'] * 1e3:g} | {period / r['step']:.0f} | {r['overshoot'] * 1e3:.3f} | {r['error']:+.2%} | "
@@ -111,12 +118,12 @@ def stop_rows(stop, period):
     ]
 
 
-def _claim(ok, text):
+def _claim(ok: bool, text: str) -> None:
     if not ok:
         raise AssertionError(f"docs/drop-test.md would claim what the numbers do not show: {text}")
 
 
-def check_claims(r):
+def check_claims(r: Mapping[str, Any]) -> None:
     """Every statement of the template's prose that depends on the numbers."""
     results, dampers, speeds = r["landings"], r["dampers"], r["sink_speeds"]
     _claim(len(dampers) == 3 and dampers[0] == 0.0, "three dampers, the first c_d = 0")
@@ -159,7 +166,7 @@ def check_claims(r):
     _claim(all(1.9 < row["ratio"] < 2.1 for row in convergence if "ratio" in row), "halving the step halves the error")
 
 
-def fields(r):
+def fields(r: Mapping[str, Any]) -> dict[str, Any]:
     check_claims(r)
     results, dampers, speeds = r["landings"], r["dampers"], r["sink_speeds"]
     none, mid, stiff = dampers
@@ -170,7 +177,7 @@ def fields(r):
     limits = next(iter(r["hard"].values()))[0].limits
     v_top = max(speeds)
 
-    def span(c_d, key="efficiency"):
+    def span(c_d: float, key: str = "efficiency") -> tuple[float, float]:
         values = [summary[(v, c_d)][key] for v in speeds]
         return min(values), max(values)
 
@@ -223,7 +230,7 @@ def fields(r):
     }
 
 
-def spike_force(c_d, sink_speed, gear=None):
+def spike_force(c_d: float, sink_speed: float, gear: balance.Gear | None = None) -> float:
     """The damper's force at touchdown, c_d G0^2 v0, with G0 = dL/dx = h0 / (3 L0)
     at the unloaded state (exact law)."""
     gear = gear or balance.Gear()
@@ -231,5 +238,5 @@ def spike_force(c_d, sink_speed, gear=None):
     return c_d * g0 * g0 * sink_speed
 
 
-def render(r, template_path=TEMPLATE):
+def render(r: Mapping[str, Any], template_path: Path = TEMPLATE) -> str:
     return fill(template_path.read_text(), fields(r))

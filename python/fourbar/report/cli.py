@@ -15,12 +15,12 @@ Importable: generate(docs_dir) writes everything and returns the numbers.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ..cli import Parser
 from ..fmus import REPO
 from . import figures, markdown, tables
 from .fmu import FMI2_ERROR, FMI2_WARNING, FMU_PATH, Session
@@ -37,7 +37,7 @@ def generate(
     docs_dir = Path(docs_dir)
     figs = docs_dir / "figures"
     figs.mkdir(parents=True, exist_ok=True)
-    r = {}
+    r: dict[str, Any] = {}
     with Session(fmu_path) as session:
         r["nominal"] = tables.nominal_states(session)
         r["table4"] = tables.table4(session)
@@ -86,7 +86,7 @@ def generate(
 def main(argv: list[str] | None = None) -> int:
     """`fourbar report [DOCS_DIR]`: argv the arguments after the subcommand (default sys.argv[1:])."""
     argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    parser = Parser(prog=PROG, description=__doc__.split("\n\n")[0])
     parser.add_argument(
         "docs",
         nargs="?",

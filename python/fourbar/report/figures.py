@@ -6,15 +6,19 @@ from __future__ import annotations
 
 import io
 import math
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 from PIL import Image
 
+from .fmu import Outputs, Session
 from .geometry import KS_FACTORS, LAWS, MASS, NOMINAL, SCALES, W40, deg, joints, model_params, rad, theta3
 from .tables import FIT_BETAS_DEG, PRINTED_TABLE3, configuration
 
 
-def _plt():
+def _plt() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -23,13 +27,15 @@ def _plt():
     return plt
 
 
-def _save(fig, path):
+def _save(fig: Any, path: str | Path) -> str | Path:
     fig.savefig(path, dpi=110, metadata={"Software": None})
     _plt().close(fig)
     return path
 
 
-def _zigzag(p, q, turns=7, width=0.012):
+def _zigzag(
+    p: NDArray[np.float64], q: NDArray[np.float64], turns: int = 7, width: float = 0.012
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     d = q - p
     n = np.array([-d[1], d[0]]) / np.linalg.norm(d)
     t = np.linspace(0.0, 1.0, 2 * turns + 3)
@@ -39,12 +45,12 @@ def _zigzag(p, q, turns=7, width=0.012):
     return pts[:, 0], pts[:, 1]
 
 
-def fig1_linkage(session, path):
+def fig1_linkage(session: Session, path: str | Path) -> tuple[str | Path, list[dict[str, float]]]:
     """The linkage at beta0, 120, 135, peak (FMU) and 150 deg (geometric)."""
     plt = _plt()
     g1, g2 = session.gear(law=1), session.gear(law=2)
     p = g1.geometry
-    cases = [("unloaded", g1.unloaded, g2.unloaded)]
+    cases: list[tuple[str, Outputs | None, Outputs | None]] = [("unloaded", g1.unloaded, g2.unloaded)]
     for b in (120.0, 135.0):
         cases.append(("loaded", g1.at_beta(rad(b)), g2.at_beta(rad(b))))
     cases.append(("snap-through", g1.peak, g2.peak))
@@ -52,7 +58,7 @@ def fig1_linkage(session, path):
     fig, axes = plt.subplots(1, len(cases), figsize=(16, 6.4), sharey=True)
     checks = []
     for ax, (label, o1, o2) in zip(axes, cases):
-        if o1 is None:
+        if o1 is None or o2 is None:  # the geometric case has neither
             alpha = math.pi - rad(150.0)
             j, style = joints(alpha, p["a"], p["b"]), "--"
             title = "geometric: $\\beta$ = 150.00°\nbeyond the snap-through:\nno static load reaches it"
@@ -98,7 +104,7 @@ def fig1_linkage(session, path):
     return _save(fig, path), checks
 
 
-def fig2_angles(session, path):
+def fig2_angles(session: Session, path: str | Path) -> tuple[str | Path, list[dict[str, float]]]:
     """alpha and beta against theta3, beta 120-160 deg."""
     plt = _plt()
     g = session.gear(law=2)
@@ -136,7 +142,7 @@ def fig2_angles(session, path):
     return _save(fig, path), checks
 
 
-def fig3_load_deflection(session, path):
+def fig3_load_deflection(session: Session, path: str | Path) -> str | Path:
     """W against x for Models 1-5, both laws, capacities marked."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(11, 6.5))
@@ -172,7 +178,7 @@ def fig3_load_deflection(session, path):
     return _save(fig, path)
 
 
-def fig4_ks(session, path):
+def fig4_ks(session: Session, path: str | Path) -> tuple[str | Path, Any]:
     """W against x for k_s = 0.6-1.4 k_s0, Model 1; k_s tuned between steps."""
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(13, 6), sharey=True)
@@ -211,7 +217,7 @@ def fig4_ks(session, path):
     return _save(fig, path), caps
 
 
-def fig5_stiffness(session, path, fitted_slope):
+def fig5_stiffness(session: Session, path: str | Path, fitted_slope: float) -> str | Path:
     """Tangent stiffness against deflection, nominal gear, both laws."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(11, 6.5))
@@ -274,7 +280,7 @@ FMU_FIGURE_DPI = 100
 FMU_FIGURE_COLOURS = 48
 
 
-def fmu_figure(session, path):
+def fmu_figure(session: Session, path: str | Path) -> str | Path:
     """Load and tangent stiffness against deflection of the nominal gear
     (the FMU's defaults), both laws, with the 40 kg point and the capacity."""
     plt = _plt()

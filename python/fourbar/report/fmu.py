@@ -10,9 +10,12 @@ import ctypes
 import math
 import shutil
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any, Self
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .. import fmus
 from .geometry import NOMINAL
@@ -40,27 +43,29 @@ class Unreachable(ValueError):
     """A configuration no static load reaches (beyond the snap-through)."""
 
 
-_LOGS = []  # fmpy's logger proxy is process-global: its target must never be freed
+LogRecord = tuple[str, int, str, str]  # (instance, status, category, message)
+Outputs = dict[str, Any]  # output name -> value (float, overloaded a bool)
+_LOGS: list[FmuLog] = []  # fmpy's logger proxy is process-global: its target must never be freed
 
 
 class FmuLog:
     """Collects the FMU's log messages: (instance, status, category, message)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         from fmpy.fmi2 import fmi2CallbackLoggerTYPE
 
-        self.records = []
+        self.records: list[LogRecord] = []
         self._thunk = fmi2CallbackLoggerTYPE(self._log)
-        self._keep = []  # callback structs must outlive their instances
+        self._keep: list[Any] = []  # callback structs must outlive their instances
         _LOGS.append(self)
 
-    def _log(self, env, name, status, category, message):
-        def text(b):
+    def _log(self, env: object, name: bytes | None, status: int, category: bytes | None, message: bytes | None) -> None:
+        def text(b: bytes | None) -> str:
             return b.decode("utf-8", "replace") if b is not None else ""
 
         self.records.append((text(name), int(status), text(category), text(message)))
 
-    def callbacks(self):
+    def callbacks(self) -> Any:
         from fmpy import calloc, free
         from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions
         from fmpy.logging import addLoggerProxy
@@ -74,7 +79,7 @@ class FmuLog:
         self._keep.append(cb)
         return cb
 
-    def at_least(self, status):
+    def at_least(self, status: int) -> list[LogRecord]:
         return [r for r in self.records if r[1] >= status]
 
 
@@ -84,7 +89,7 @@ class Gear:
     Each solve sets mass = 0 and load = W (so W is the total load) and does one
     doStep, which solves the equilibrium; outputs are read after the step."""
 
-    def __init__(self, session, name, params, law):
+    def __init__(self, session: Session, name: str, params: Mapping[str, float], law: int) -> None:
         from fmpy.fmi2 import FMU2Slave
 
         self.session, self.law, self.name = session, law, name
@@ -113,7 +118,7 @@ class Gear:
         self.beta_solves, self.worst_beta_error = 0, 0.0
         self._refresh()
 
-    def _refresh(self):
+    def _refresh(self) -> None:
         self.unloaded = self.solve(0.0)
         self.capacity = self.unloaded["capacity"]
         # W = capacity is the last equilibrium; the FMU flags the limit itself
@@ -122,24 +127,24 @@ class Gear:
         if not self.peak["overloaded"]:
             raise RuntimeError(f"{self.name}: the FMU does not flag its capacity as the limit")
 
-    def param(self, name):
+    def param(self, name: str) -> float:
         return self.slave.getReal([self.vr[name]])[0]
 
     @property
-    def geometry(self):
+    def geometry(self) -> dict[str, float]:
         """a, b, L0, k_s as the FMU holds them."""
         return {k: self.param(k) for k in ("a", "b", "L0", "k_s")}
 
-    def set_k_s(self, k_s):
+    def set_k_s(self, k_s: float) -> None:
         self.slave.setReal([self.vr["k_s"]], [float(k_s)])  # tunable between steps
         self._refresh()
 
-    def outputs(self):
+    def outputs(self) -> Outputs:
         out = dict(zip(REAL_OUTPUTS, self.slave.getReal([self.vr[n] for n in REAL_OUTPUTS])))
         out["overloaded"] = bool(self.slave.getBoolean([self.vr["overloaded"]])[0])
         return out
 
-    def solve(self, W, mass=0.0):
+    def solve(self, W: float, mass: float = 0.0) -> Outputs:
         """Equilibrium under the total load mass*g + W."""
         self.slave.setReal([self.vr["mass"], self.vr["load"]], [float(mass), float(W)])
         self.slave.doStep(self.t, 1.0)
@@ -147,14 +152,14 @@ class Gear:
         self.steps += 1
         return self.outputs()
 
-    def sweep(self, n=121):
+    def sweep(self, n: int = 121) -> dict[str, NDArray[Any]]:
         """Outputs for n loads from 0 to the capacity, spaced so that the
         deflections are roughly even (W is quadratic in x near the peak)."""
         t = np.linspace(0.0, 1.0, n)
         rows = [self.solve(self.capacity * (1.0 - (1.0 - ti) ** 2)) for ti in t]
         return {k: np.array([r[k] for r in rows]) for k in rows[0]}
 
-    def at_beta(self, beta, tol=1e-13):
+    def at_beta(self, beta: float, tol: float = 1e-13) -> Outputs:
         """The equilibrium whose beta output is `beta` (rad), found by a
         bracketed Newton iteration on the load: dW/dbeta = k_t dx/dbeta with
         k_t the FMU's stiffness output and dx/dbeta the secant of its last two
@@ -188,12 +193,12 @@ class Gear:
             prev, W = out, W_next
         raise RuntimeError(f"{self.name}: no load found for beta = {math.degrees(beta)} deg")
 
-    def _solved(self, out, err):
+    def _solved(self, out: Outputs, err: float) -> Outputs:
         self.beta_solves += 1
         self.worst_beta_error = max(self.worst_beta_error, abs(err))
         return out
 
-    def free(self):
+    def free(self) -> None:
         if not self._freed:
             self._freed = True
             self.slave.freeInstance()
@@ -202,7 +207,7 @@ class Gear:
 class Session:
     """The FMU extracted once; gears cached by (parameters, law)."""
 
-    def __init__(self, fmu_path=FMU_PATH):
+    def __init__(self, fmu_path: str | Path = FMU_PATH) -> None:
         import fmpy
 
         fmu_path = Path(fmu_path)
@@ -214,9 +219,9 @@ class Session:
         self._tmp = tempfile.mkdtemp(prefix="fourbar-report-")
         self.unzipped = fmpy.extract(str(fmu_path), unzipdir=self._tmp)
         self.log = FmuLog()
-        self._gears = {}
+        self._gears: dict[tuple[tuple[tuple[str, float], ...], int], Gear] = {}
 
-    def gear(self, params=None, law=1):
+    def gear(self, params: Mapping[str, float] | None = None, law: int = 1) -> Gear:
         params = dict(NOMINAL if params is None else params)
         key = (tuple(sorted(params.items())), law)
         if key not in self._gears:
@@ -224,7 +229,7 @@ class Session:
             self._gears[key] = Gear(self, name, params, law)
         return self._gears[key]
 
-    def try_initialize(self, params, law=1):
+    def try_initialize(self, params: Mapping[str, float], law: int = 1) -> tuple[bool, list[str]]:
         """(ok, error messages) for parameters the FMU may refuse."""
         from fmpy.fmi1 import FMICallException
 
@@ -236,23 +241,23 @@ class Session:
             return False, [m for (_, s, _, m) in self.log.records[before:] if s >= FMI2_ERROR]
 
     @property
-    def total_steps(self):
+    def total_steps(self) -> int:
         return sum(g.steps for g in self._gears.values())
 
     @property
-    def beta_solves(self):
+    def beta_solves(self) -> tuple[int, float]:
         """(number of load solves for a beta, largest |beta - target| rad)."""
         gears = self._gears.values()
         return sum(g.beta_solves for g in gears), max((g.worst_beta_error for g in gears), default=0.0)
 
-    def close(self):
+    def close(self) -> None:
         for g in self._gears.values():
             g.free()
         self._gears.clear()
         shutil.rmtree(self._tmp, ignore_errors=True)
 
-    def __enter__(self):
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()

@@ -7,8 +7,11 @@ configurations beyond the snap-through (no load reaches them)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 NOMINAL = {"a": 0.2, "b": 0.3, "L0": 0.24, "k_s": 1e5}  # the paper's Table 1
 MASS, G = 40.0, 9.81
@@ -18,20 +21,20 @@ KS_FACTORS = (0.6, 0.8, 1.0, 1.2, 1.4)  # the paper's Figure 8
 LAWS = {1: "exact (virtual work)", 2: "paper eq. 8"}
 
 
-def model_params(s):
+def model_params(s: float) -> dict[str, float]:
     """Model of scale s (Table 2): a, b and L0 all scaled."""
     return {"a": 0.2 * s, "b": 0.3 * s, "L0": 0.24 * s, "k_s": NOMINAL["k_s"]}
 
 
-def deg(x):
+def deg(x: float) -> float:
     return math.degrees(x)
 
 
-def rad(x):
+def rad(x: float) -> float:
     return math.radians(x)
 
 
-def joints(alpha, a, b):
+def joints(alpha: float, a: float, b: float) -> dict[str, NDArray[np.float64]]:
     """Joint positions A-F as 2-vectors."""
     e = np.array([math.cos(alpha), math.sin(alpha)])
     B = b * np.array([math.cos(alpha), -math.sin(alpha)])
@@ -39,24 +42,24 @@ def joints(alpha, a, b):
     return {"A": B + D, "B": B, "C": np.zeros(2), "D": D, "E": E, "F": B - a * e}
 
 
-def spring_length(alpha, a, b):
+def spring_length(alpha: float, a: float, b: float) -> float:
     return math.sqrt(a * a / 4 + b * b + a * b * math.cos(2 * alpha))  # eq. 2
 
 
-def x_m(alpha, a, b):
+def x_m(alpha: float, a: float, b: float) -> float:
     return (1.5 * a + b) * math.sin(alpha)  # eq. 6
 
 
-def theta3(alpha, a, b):
+def theta3(alpha: float, a: float, b: float) -> float:
     return math.atan((b - a / 2) / (b + a / 2) * math.tan(alpha))  # eq. 5
 
 
-def theta4(alpha, a, b):
+def theta4(alpha: float, a: float, b: float) -> float:
     L, xx, c = spring_length(alpha, a, b), a * math.cos(alpha), b - a / 2  # eqs. 3, 4
     return math.acos((L * L + c * c - xx * xx) / (2 * L * c))
 
 
-def load_closed_form(alpha, a, b, L0, k_s, law):
+def load_closed_form(alpha: float, a: float, b: float, L0: float, k_s: float, law: int) -> float:
     """W of docs/model.md (exact: T h / (3L); eq. 8: T a sin(alpha) / (2L))."""
     L = spring_length(alpha, a, b)
     T = k_s * (L - L0)
@@ -66,7 +69,9 @@ def load_closed_form(alpha, a, b, L0, k_s, law):
     return T * a * math.sin(alpha) / (2 * L)
 
 
-def configuration_checks(law, params, out):
+def configuration_checks(
+    law: int, params: Mapping[str, float], out: Mapping[str, Any]
+) -> tuple[dict[str, NDArray[np.float64]], dict[str, float]]:
     """Joints from the FMU's alpha output, and their differences to the FMU's
     other outputs (all should be at rounding level)."""
     a, b = params["a"], params["b"]

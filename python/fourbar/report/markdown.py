@@ -8,7 +8,9 @@ the two cannot drift apart silently."""
 from __future__ import annotations
 
 import string
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -19,32 +21,32 @@ from .tables import PRINTED_TABLE3, PRINTED_TABLE4
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "validation.md"
 
 
-def rel(ours, printed):
+def rel(ours: float, printed: float) -> float:
     return (ours - printed) / printed
 
 
-def half_unit(text):
+def half_unit(text: str) -> float:
     """Half a unit of the last printed digit of a number printed as `text`."""
     decimals = len(text.split(".")[1]) if "." in text else 0
     return 0.5 * 10.0 ** (-decimals)
 
 
-def spread(values):
-    return (max(values) - min(values)) / np.mean(values)
+def spread(values: Sequence[float]) -> float:
+    return float((max(values) - min(values)) / np.mean(values))
 
 
-def versions():
+def versions() -> str:
     import fmpy
     import matplotlib
 
     return f"fmpy {fmpy.__version__}, numpy {np.__version__}, matplotlib {matplotlib.__version__}"
 
 
-def cell(text):
+def cell(text: object) -> str:
     return str(text).replace("|", "\\|")
 
 
-def nominal_rows(n):
+def nominal_rows(n: Mapping[Any, Any]) -> list[str]:
     rows = []
     for state in ("unloaded", "40 kg", "peak"):
         for law in LAWS:
@@ -59,7 +61,7 @@ def nominal_rows(n):
     return rows
 
 
-def table4_rows(t4):
+def table4_rows(t4: Mapping[int, Mapping[str, Any]]) -> tuple[list[str], float]:
     rows, worst = [], 0.0
     for i, row in t4.items():
         pm, pd = PRINTED_TABLE4[i]
@@ -74,7 +76,7 @@ def table4_rows(t4):
     return rows, worst
 
 
-def table3_rows(t3):
+def table3_rows(t3: Mapping[tuple[int, int], Mapping[str, Any]]) -> list[str]:
     rows = []
     for i, s in enumerate(SCALES, start=1):
         pk, pc = PRINTED_TABLE3[i]
@@ -87,7 +89,7 @@ def table3_rows(t3):
     return rows
 
 
-def other_rows(other):
+def other_rows(other: Iterable[Mapping[Any, Any]]) -> list[str]:
     rows = []
     for row in other:
         p = row["params"]
@@ -100,7 +102,7 @@ def other_rows(other):
     return rows
 
 
-def fixed_l0_rows(fixed):
+def fixed_l0_rows(fixed: Mapping[int, tuple[bool, list[str]]]) -> list[str]:
     rows = []
     for i, (ok, msgs) in fixed.items():
         s = SCALES[i - 1]
@@ -109,7 +111,7 @@ def fixed_l0_rows(fixed):
     return rows
 
 
-def fields(r):
+def fields(r: Mapping[str, Any]) -> dict[str, Any]:
     """The template's fields from the numbers of fourbar.report.cli.generate()."""
     n, t3, t4 = r["nominal"], r["table3"], r["table4"]
     c1, c2 = n[1]["peak"]["verticalLoad"], n[2]["peak"]["verticalLoad"]
@@ -201,11 +203,11 @@ def fields(r):
     return f
 
 
-def template_fields(template):
+def template_fields(template: str) -> set[str]:
     return {name for _, name, _, _ in string.Formatter().parse(template) if name}
 
 
-def fill(template, values):
+def fill(template: str, values: Mapping[str, Any]) -> str:
     """template.format_map(values), refusing a field without a value and a
     value without a field."""
     names = template_fields(template)
@@ -215,5 +217,5 @@ def fill(template, values):
     return template.format_map(values)
 
 
-def render(r, template_path=TEMPLATE):
+def render(r: Mapping[str, Any], template_path: Path = TEMPLATE) -> str:
     return fill(template_path.read_text(), fields(r))

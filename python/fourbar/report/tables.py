@@ -4,10 +4,13 @@ fmu.Session) unless its name says geometric."""
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-from .fmu import Unreachable
+from .fmu import Gear, Outputs, Session, Unreachable
 from .geometry import LAWS, MASS, SCALES, W40, configuration_checks, load_closed_form, model_params, rad, x_m
 
 # The paper's printed tables: model -> (slope N/m, intercept N) and
@@ -35,12 +38,12 @@ FULL_RANGE_BETAS_DEG = tuple(range(120, 151))
 FULL_RANGE_FINE_BETAS_DEG = tuple(np.round(np.arange(120, 150.05, 0.1), 1))
 
 
-def configuration(gear, out):
+def configuration(gear: Gear, out: Outputs) -> tuple[dict[str, NDArray[np.float64]], dict[str, float]]:
     """Joints from the FMU's alpha output, checked against its outputs."""
     return configuration_checks(gear.law, gear.geometry, out)
 
 
-def nominal_states(session):
+def nominal_states(session: Session) -> dict[Any, dict[str, Any]]:
     """Unloaded, 40 kg and snap-through states of the Table 1 gear, both laws."""
     rows = {}
     for law in LAWS:
@@ -53,7 +56,7 @@ def nominal_states(session):
     return rows
 
 
-def table4(session):
+def table4(session: Session) -> dict[Any, dict[str, Any]]:
     """X_m at beta = 120 deg through the FMU (paper's law, height = X_m) and
     X_m at 160 deg from eq. 6 (beyond the snap-through: geometric)."""
     rows = {}
@@ -83,14 +86,16 @@ def table4(session):
     return rows
 
 
-def fit_rows(gear, betas_deg=FIT_BETAS_DEG):
+def fit_rows(
+    gear: Gear, betas_deg: Iterable[float] = FIT_BETAS_DEG
+) -> tuple[NDArray[np.float64], NDArray[np.float64], list[Outputs]]:
     """(x, W, outputs) with x = h(120 deg) - h, W the FMU's load, for each beta."""
     outs = [gear.at_beta(rad(b)) for b in betas_deg]
     h0 = outs[0]["height"]
     return np.array([h0 - o["height"] for o in outs]), np.array([o["verticalLoad"] for o in outs]), outs
 
 
-def table3(session):
+def table3(session: Session) -> dict[Any, dict[str, Any]]:
     """Straight-line fits of W against x over the reachable part of the
     paper's range, for each model and law."""
     rows = {}
@@ -117,7 +122,9 @@ def table3(session):
     return rows
 
 
-def full_range_fit(session, betas_deg=FULL_RANGE_BETAS_DEG, law=2):
+def full_range_fit(
+    session: Session, betas_deg: Iterable[float] = FULL_RANGE_BETAS_DEG, law: int = 2
+) -> tuple[float, ...]:
     """The Table 3 fit (eq. 8, x from 120 deg) over the paper's whole 120-150
     deg range: geometric (closed form with the FMU's parameters), since
     141.66-150 deg is beyond the snap-through. (slope, intercept), s = 1."""
@@ -128,7 +135,7 @@ def full_range_fit(session, betas_deg=FULL_RANGE_BETAS_DEG, law=2):
     return tuple(np.polyfit(x, W, 1))
 
 
-def energy_check(session):
+def energy_check(session: Session) -> dict[Any, dict[str, Any]]:
     """Work of the load, integrated over the FMU's sweep with its own
     stiffness (cubic Hermite rule), against the spring energy k_s (L-L0)^2 / 2:
     the energy-consistent law gives the ratio 1."""
@@ -144,7 +151,9 @@ def energy_check(session):
     return rows
 
 
-def law_ratio(session, betas_deg=(120.0, 130.0, 140.0)):
+def law_ratio(
+    session: Session, betas_deg: Iterable[float] = (120.0, 130.0, 140.0)
+) -> dict[float, tuple[float, float, float]]:
     """W(eq. 8) / W(exact) at the same beta, both through the FMU."""
     out = {}
     for b in betas_deg:
@@ -157,12 +166,12 @@ def law_ratio(session, betas_deg=(120.0, 130.0, 140.0)):
 OTHER_PROPORTIONS = ({"a": 0.2, "b": 0.4, "L0": 0.35, "k_s": 1e5}, {"a": 0.2, "b": 0.2, "L0": 0.2, "k_s": 1e5})
 
 
-def other_proportions(session):
+def other_proportions(session: Session) -> list[dict[Any, Any]]:
     """b != 1.5 a: the two laws share the unloaded state but not the
     snap-through angle. Per gear and law: (capacity, beta0, beta_peak)."""
     rows = []
     for p in OTHER_PROPORTIONS:
-        r = {"params": p}
+        r: dict[Any, Any] = {"params": p}
         for law in LAWS:
             g = session.gear(p, law=law)
             r[law] = (g.capacity, g.unloaded["beta"], g.peak["beta"])
@@ -170,7 +179,7 @@ def other_proportions(session):
     return rows
 
 
-def fixed_l0_models(session):
+def fixed_l0_models(session: Session) -> dict[int, tuple[bool, list[str]]]:
     """Table 2 with L0 kept at 0.24 m: which models the FMU accepts."""
     rows = {}
     for i, s in enumerate(SCALES, start=1):
@@ -178,7 +187,7 @@ def fixed_l0_models(session):
     return rows
 
 
-def models_at_40kg(session):
+def models_at_40kg(session: Session) -> dict[Any, dict[str, Any]]:
     """Models 1-5 under the same 40 kg load, both laws: deflection, tangent
     stiffness and the load's share of the capacity."""
     rows = {}
@@ -197,7 +206,7 @@ def models_at_40kg(session):
     return rows
 
 
-def load_at_stiffness_fraction(gear, fraction, iterations=100):
+def load_at_stiffness_fraction(gear: Gear, fraction: float, iterations: int = 100) -> Outputs:
     """The load at which the FMU's stiffness output falls to `fraction` of its
     no-load value (bisection: the stiffness falls monotonically with the load
     on the stable branch). Returns the FMU's outputs there."""
@@ -214,7 +223,7 @@ def load_at_stiffness_fraction(gear, fraction, iterations=100):
     return gear.solve(0.5 * (lo + hi))
 
 
-def softening(session):
+def softening(session: Session) -> dict[Any, dict[str, Any]]:
     """Where the nominal gear is stiff and where it is soft, both laws: the
     stiffness at the 40 kg working point against no load, the secant W/x there,
     and the load at which the stiffness has halved."""
@@ -238,7 +247,7 @@ def softening(session):
     return rows
 
 
-def kinematics(checks):
+def kinematics(checks: Iterable[Mapping[str, float]]) -> dict[str, float]:
     """Largest absolute difference per check over many configurations."""
     keys = sorted({k for c in checks for k in c})
     return {k: max(abs(c[k]) for c in checks if k in c) for k in keys}
