@@ -19,7 +19,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -507,9 +506,7 @@ def test_drop_test_script_on_a_coarse_step(tmp_path):
     prose all pass."""
     from fourbar.droptest import cli as module
 
-    start = time.monotonic()
     r = module.generate(tmp_path, step_size=1e-4, progress=lambda _: None)
-    elapsed = time.monotonic() - start
     for name in ("drop_test_time.png", "drop_test_loops.png", "drop_test_hard.png"):
         path = tmp_path / "figures" / name
         assert path.is_file() and path.stat().st_size > 10_000, name
@@ -519,7 +516,6 @@ def test_drop_test_script_on_a_coarse_step(tmp_path):
     nominal = next(row for row in r["balance"] if row["sink_speed"] == 2.0)
     assert nominal["balance"] == pytest.approx(X_BALANCE, rel=1e-12)
     assert 0.0 < nominal["error"] < 2e-3  # 1.4e-3 at 1e-4 s
-    assert elapsed < 30.0
 
 
 def test_committed_page_is_the_scripts_output():

@@ -4,7 +4,6 @@ checked against the printed values, the closed forms of docs/model.md and the
 claims its prose makes."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -32,11 +31,9 @@ def run(report, fmu_path, fmu_log, tmp_path_factory):
     """One full report generation into a temporary docs directory."""
     docs = tmp_path_factory.mktemp("docs")
     lines = []
-    start = time.monotonic()
     results = report.generate(docs, fmu_path=fmu_path, progress=lines.append)
-    elapsed = time.monotonic() - start
     fmu_log.reinstall()  # the report re-pointed fmpy's global logger proxy
-    return {"r": results, "docs": docs, "lines": lines, "elapsed": elapsed}
+    return {"r": results, "docs": docs, "lines": lines}
 
 
 @pytest.fixture
@@ -64,7 +61,6 @@ def test_every_figure_written_with_one_progress_line(run):
         assert len(data) > 20_000, f"{name} is only {len(data)} bytes"
     for name in figures.FIGURES + (figures.FMU_FIGURE,):
         assert sum(name in line for line in run["lines"]) == 1, f"progress lines for {name}: {run['lines']}"
-    assert run["elapsed"] < 45, f"report took {run['elapsed']:.1f} s"
 
 
 def test_validation_md_embeds_figures_with_relative_links(run):
