@@ -9,6 +9,7 @@ pub mod master;
 pub mod md;
 pub mod metrics;
 pub mod ssp;
+pub mod units;
 pub mod xml;
 
 pub use master::{Options, Outcome, System};

@@ -11,6 +11,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 
+mod units;
+
 /// The row's figures, in the order of the results file.
 const FIGURES: [&str; 12] = [
     "maxStroke",
@@ -167,6 +169,7 @@ impl System {
 #[pymodule]
 fn _engine(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<System>()?;
+    m.add_class::<units::Units>()?;
     m.add("FIGURES", FIGURES.to_vec())?;
     m.add("FLAGS", FLAGS.to_vec())?;
     Ok(())

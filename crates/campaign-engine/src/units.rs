@@ -1,0 +1,557 @@
+//! Gear units under a flying airframe: N units, each a stroke-driven gear FMU
+//! (FourBarLandingGearStroke) and a wheel FMU (LandingWheel) at a contact point
+//! of the airframe, stepped together in one call per airframe step.
+//!
+//! Frames: body axes x forward, y right, z down, origin at the centre of
+//! gravity; the local frame is north-east-down turned by the heading, so that
+//! the body's attitude in it is pitch θ then roll φ only:
+//! `M = R_y(θ) R_x(φ)` takes body vectors to it.
+//! - Stroke of a unit: the depth of its contact point (at zero stroke) below
+//!   the ground, `(M r)_z - h` with h the centre of gravity's height, measured
+//!   along the strut (body z): divided by `cos θ cos φ`; its rate from the
+//!   point's velocity `v + ω × r`, likewise.
+//! - The gear's force F acts along the strut (body -z); the wheel takes its
+//!   vertical component `F cos θ cos φ` as its load and the contact patch's
+//!   velocity along the heading (local x) and across it (local y); its drag
+//!   (the step's mean, the change of its drag impulse over the step) and side
+//!   force act in the ground plane. The strut is rigid fore and aft and
+//!   sideways: those forces reach the airframe at the contact point.
+//! - Each step holds the inputs over the step (zero-order hold, as the
+//!   campaign master): the forces of the step [t, t + h] are those of the
+//!   airframe's state at t.
+//!
+//! The total force and moment about the centre of gravity (the contact point
+//! lies the stroke below its zero-stroke location along the strut) are what
+//! the airframe model takes: one force and one moment per step.
+
+use crate::fmi::{self, Instance, Library};
+use crate::md::{self, ModelDescription, VarType};
+use std::fs;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
+
+/// One unpacked FMU: its modelDescription and its loaded binary.
+pub struct Fmu {
+    pub md: ModelDescription,
+    lib: Arc<Library>,
+    resource_uri: String,
+}
+
+fn binary(dir: &Path, id: &str) -> PathBuf {
+    let (platform, ext) = if cfg!(target_os = "macos") {
+        ("darwin64", "dylib")
+    } else if cfg!(windows) {
+        ("win64", "dll")
+    } else {
+        ("linux64", "so")
+    };
+    dir.join("binaries")
+        .join(platform)
+        .join(format!("{id}.{ext}"))
+}
+
+fn resource_uri(dir: &Path) -> String {
+    let mut uri = String::from("file://");
+    for b in dir.join("resources").to_string_lossy().bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
+                uri.push(b as char)
+            }
+            _ => uri.push_str(&format!("%{b:02X}")),
+        }
+    }
+    uri
+}
+
+impl Fmu {
+    /// Unpacks the .fmu at `path` into `dir` (a fresh folder per process) and
+    /// loads its binary.
+    pub fn open(path: &Path, dir: &Path) -> Result<Fmu, String> {
+        let bytes = fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let _ = fs::remove_dir_all(dir);
+        fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        zip::ZipArchive::new(Cursor::new(bytes))
+            .map_err(|e| format!("{} is not an FMU (zip) file: {e}", path.display()))?
+            .extract(dir)
+            .map_err(|e| {
+                format!(
+                    "cannot extract {} into {}: {e}",
+                    path.display(),
+                    dir.display()
+                )
+            })?;
+        let text = fs::read_to_string(dir.join("modelDescription.xml"))
+            .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
+        let md = md::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let lib = Arc::new(Library::open(&binary(dir, &md.model_identifier))?);
+        Ok(Fmu {
+            resource_uri: resource_uri(dir),
+            md,
+            lib,
+        })
+    }
+
+    fn vr(&self, name: &str, causality: &[&str]) -> Result<(u32, VarType), String> {
+        let v = self
+            .md
+            .variable(name)
+            .ok_or_else(|| format!("{} has no variable {name}", self.md.model_name))?;
+        if !causality.contains(&v.causality.as_str()) {
+            return Err(format!(
+                "{}.{name} is {}, not {}",
+                self.md.model_name,
+                v.causality,
+                causality.join(" or ")
+            ));
+        }
+        Ok((v.value_reference, v.var_type))
+    }
+
+    /// A Co-Simulation instance with `parameters` set in initialization mode.
+    fn instantiate(&self, name: &str, parameters: &[(String, f64)]) -> Result<Instance, String> {
+        let mut inst = Instance::new(
+            Arc::clone(&self.lib),
+            name,
+            &self.md.guid,
+            &self.resource_uri,
+        )?;
+        let fail = |inst: &mut Instance, what: &str, status: fmi::Status| {
+            let texts: Vec<String> = inst.take_messages().into_iter().map(|m| m.2).collect();
+            format!(
+                "{name}: {what} returned {}: {}",
+                fmi::status_name(status),
+                texts.join("; ")
+            )
+        };
+        inst.set_debug_logging(&LOG_CATEGORIES);
+        let s = inst.setup_experiment();
+        if s > fmi::WARNING {
+            return Err(fail(&mut inst, "fmi2SetupExperiment", s));
+        }
+        let s = inst.enter_initialization_mode();
+        if s > fmi::WARNING {
+            return Err(fail(&mut inst, "fmi2EnterInitializationMode", s));
+        }
+        for (p, value) in parameters {
+            let (vr, ty) = self.vr(p, &["parameter"])?;
+            let s = match ty {
+                VarType::Real => inst.set_real(&[vr], &[*value]),
+                VarType::Integer | VarType::Enumeration => {
+                    inst.set_integer(&[vr], &[*value as i32])
+                }
+                VarType::Boolean => inst.set_boolean(&[vr], &[(*value != 0.0) as i32]),
+                VarType::String => return Err(format!("{name}: {p} is a String parameter")),
+            };
+            if s > fmi::WARNING {
+                return Err(fail(&mut inst, &format!("setting {p} = {value}"), s));
+            }
+        }
+        let s = inst.exit_initialization_mode();
+        if s > fmi::WARNING {
+            return Err(fail(&mut inst, "fmi2ExitInitializationMode", s));
+        }
+        inst.take_messages();
+        Ok(inst)
+    }
+}
+
+/// A unit as the caller describes it.
+#[derive(Clone, Debug)]
+pub struct UnitConfig {
+    pub name: String,
+    /// The contact point at zero stroke relative to the centre of gravity, body
+    /// axes (x forward, y right, z down), m.
+    pub location: [f64; 3],
+    /// Gear and wheel parameters (name, value) over the FMUs' start values.
+    pub gear: Vec<(String, f64)>,
+    pub wheel: Vec<(String, f64)>,
+}
+
+/// The airframe's state at the start of a step (SI, body axes, relative to the ground).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Airframe {
+    /// Height of the centre of gravity above the ground, m.
+    pub height: f64,
+    /// Roll φ and pitch θ, rad.
+    pub roll: f64,
+    pub pitch: f64,
+    /// Velocity of the centre of gravity over the ground, body axes, m/s.
+    pub velocity: [f64; 3],
+    /// Angular velocity (p, q, r), rad/s.
+    pub rates: [f64; 3],
+}
+
+/// One unit's values of the last step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UnitState {
+    pub stroke: f64,
+    pub stroke_rate: f64,
+    /// The gear's force along the strut, N (>= 0 on the massless wheel).
+    pub strut_force: f64,
+    /// Its vertical component, the wheel's load, N.
+    pub vertical_force: f64,
+    /// The wheel's mean drag over the step and its side force, N.
+    pub drag_force: f64,
+    pub side_force: f64,
+    pub spin: f64,
+    pub slip: f64,
+    pub forward_speed: f64,
+    pub contact: bool,
+    pub snap_through: bool,
+    pub bottomed: bool,
+}
+
+struct Unit {
+    config: UnitConfig,
+    gear: Instance,
+    wheel: Instance,
+    impulse: f64,
+    state: UnitState,
+    capacity: f64,
+    travel: f64,
+}
+
+/// Value references of the variables a step uses.
+struct Refs {
+    gear_in: [u32; 2],
+    gear_out: [u32; 1],
+    gear_flags: [u32; 3],
+    gear_range: [u32; 2],
+    wheel_in: [u32; 3],
+    wheel_out: [u32; 4],
+}
+
+/// Every step of a recorded landing, per unit.
+#[derive(Clone, Debug, Default)]
+pub struct UnitTrace {
+    pub stroke: Vec<f64>,
+    pub stroke_rate: Vec<f64>,
+    pub vertical_force: Vec<f64>,
+    pub drag_force: Vec<f64>,
+    pub side_force: Vec<f64>,
+    pub spin: Vec<f64>,
+    pub slip: Vec<f64>,
+    pub forward_speed: Vec<f64>,
+    pub snap_through: Vec<bool>,
+    pub bottomed: Vec<bool>,
+}
+
+pub struct Units {
+    units: Vec<Unit>,
+    refs: Refs,
+    time: f64,
+    record: bool,
+    /// Step end times of the record and each unit's record.
+    pub times: Vec<f64>,
+    pub traces: Vec<UnitTrace>,
+    force: [f64; 3],
+    moment: [f64; 3],
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// `M = R_y(θ) R_x(φ)`, rows, body to the heading-aligned local frame (NED).
+fn attitude(roll: f64, pitch: f64) -> [[f64; 3]; 3] {
+    let (sf, cf) = roll.sin_cos();
+    let (st, ct) = pitch.sin_cos();
+    [
+        [ct, st * sf, st * cf],
+        [0.0, cf, -sf],
+        [-st, ct * sf, ct * cf],
+    ]
+}
+
+fn mul(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [
+        m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
+        m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+        m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+fn mul_transposed(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [
+        m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
+        m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+        m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+/// A unit's stroke, stroke rate and the contact patch's velocity along and
+/// across the heading, for the airframe's state (see the module's frames).
+pub fn contact_kinematics(a: &Airframe, location: [f64; 3]) -> [f64; 4] {
+    let m = attitude(a.roll, a.pitch);
+    let along_strut = m[2][2];
+    let depth = mul(&m, location)[2] - a.height;
+    let w = cross(a.rates, location);
+    let v = [
+        a.velocity[0] + w[0],
+        a.velocity[1] + w[1],
+        a.velocity[2] + w[2],
+    ];
+    let v_local = mul(&m, v);
+    [
+        depth / along_strut,
+        v_local[2] / along_strut,
+        v_local[0],
+        v_local[1],
+    ]
+}
+
+impl Units {
+    /// Instantiates a gear and a wheel for each unit from the two FMUs
+    /// (unpacked under `workdir`).
+    pub fn open(
+        gear_fmu: &Path,
+        wheel_fmu: &Path,
+        workdir: &Path,
+        configs: &[UnitConfig],
+        record: bool,
+    ) -> Result<Units, String> {
+        let gear = Fmu::open(gear_fmu, &workdir.join("gear"))?;
+        let wheel = Fmu::open(wheel_fmu, &workdir.join("wheel"))?;
+        let g = |n: &str, c: &[&str]| gear.vr(n, c).map(|v| v.0);
+        let w = |n: &str, c: &[&str]| wheel.vr(n, c).map(|v| v.0);
+        let refs = Refs {
+            gear_in: [g("stroke", &["input"])?, g("strokeRate", &["input"])?],
+            gear_out: [g("force", &["output"])?],
+            gear_flags: [
+                g("contact", &["output"])?,
+                g("snapThrough", &["output"])?,
+                g("bottomed", &["output"])?,
+            ],
+            gear_range: [
+                g("capacity", &["calculatedParameter"])?,
+                g("travel", &["calculatedParameter"])?,
+            ],
+            wheel_in: [
+                w("verticalLoad", &["input"])?,
+                w("forwardSpeed", &["input"])?,
+                w("sideSpeed", &["input"])?,
+            ],
+            wheel_out: [
+                w("dragImpulse", &["output"])?,
+                w("sideForce", &["output"])?,
+                w("spin", &["output"])?,
+                w("slip", &["output"])?,
+            ],
+        };
+        let mut units = Vec::new();
+        for c in configs {
+            let mut g_inst = gear.instantiate(&format!("{}.gear", c.name), &c.gear)?;
+            let w_inst = wheel.instantiate(&format!("{}.wheel", c.name), &c.wheel)?;
+            let mut range = [0.0; 2];
+            let s = g_inst.get_real(&refs.gear_range, &mut range);
+            if s > fmi::WARNING {
+                return Err(format!("{}: cannot read the gear's capacity", c.name));
+            }
+            units.push(Unit {
+                config: c.clone(),
+                gear: g_inst,
+                wheel: w_inst,
+                impulse: 0.0,
+                state: UnitState::default(),
+                capacity: range[0],
+                travel: range[1],
+            });
+        }
+        let n = units.len();
+        Ok(Units {
+            units,
+            refs,
+            time: 0.0,
+            record,
+            times: Vec::new(),
+            traces: vec![UnitTrace::default(); n],
+            force: [0.0; 3],
+            moment: [0.0; 3],
+        })
+    }
+
+    pub fn names(&self) -> Vec<String> {
+        self.units.iter().map(|u| u.config.name.clone()).collect()
+    }
+
+    /// Each unit's (capacity N, travel m).
+    pub fn ranges(&self) -> Vec<(f64, f64)> {
+        self.units.iter().map(|u| (u.capacity, u.travel)).collect()
+    }
+
+    pub fn states(&self) -> Vec<UnitState> {
+        self.units.iter().map(|u| u.state).collect()
+    }
+
+    /// Total force (body axes, N) and moment about the centre of gravity (N m) of the last step.
+    pub fn total(&self) -> ([f64; 3], [f64; 3]) {
+        (self.force, self.moment)
+    }
+
+    /// One step [t, t + h] of every unit from the airframe's state at t: each
+    /// gear then its wheel; the total force and moment are kept for [`Units::total`].
+    pub fn step(&mut self, airframe: &Airframe, h: f64) -> Result<(), String> {
+        let t = self.time;
+        let m = attitude(airframe.roll, airframe.pitch);
+        let along_strut = m[2][2];
+        let mut force = [0.0; 3];
+        let mut moment = [0.0; 3];
+        for u in &mut self.units {
+            let [stroke, stroke_rate, vx, vy] = contact_kinematics(airframe, u.config.location);
+            let status = u.gear.set_real(&self.refs.gear_in, &[stroke, stroke_rate]);
+            let status = status.max(u.gear.do_step(t, h));
+            let mut f = [0.0];
+            let status = status.max(u.gear.get_real(&self.refs.gear_out, &mut f));
+            let mut flags = [0; 3];
+            let status = status.max(u.gear.get_boolean(&self.refs.gear_flags, &mut flags));
+            if status > fmi::WARNING {
+                return Err(step_failure(&mut u.gear, &u.config.name, "gear", status, t));
+            }
+            let strut_force = f[0];
+            let vertical = strut_force * along_strut;
+            let status = u.wheel.set_real(&self.refs.wheel_in, &[vertical, vx, vy]);
+            let status = status.max(u.wheel.do_step(t, h));
+            let mut out = [0.0; 4];
+            let status = status.max(u.wheel.get_real(&self.refs.wheel_out, &mut out));
+            if status > fmi::WARNING {
+                return Err(step_failure(
+                    &mut u.wheel,
+                    &u.config.name,
+                    "wheel",
+                    status,
+                    t,
+                ));
+            }
+            let drag = (out[0] - u.impulse) / h;
+            u.impulse = out[0];
+            u.state = UnitState {
+                stroke,
+                stroke_rate,
+                strut_force,
+                vertical_force: vertical,
+                drag_force: drag,
+                side_force: out[1],
+                spin: out[2],
+                slip: out[3],
+                forward_speed: vx,
+                contact: flags[0] != 0,
+                snap_through: flags[1] != 0,
+                bottomed: flags[2] != 0,
+            };
+            let tyre = mul_transposed(&m, [drag, out[1], 0.0]);
+            let f_body = [tyre[0], tyre[1], tyre[2] - strut_force];
+            // The contact point: the stroke below its zero-stroke location along the strut.
+            let l = u.config.location;
+            let point = [l[0], l[1], l[2] - stroke.max(0.0)];
+            let r = cross(point, f_body);
+            for k in 0..3 {
+                force[k] += f_body[k];
+                moment[k] += r[k];
+            }
+        }
+        self.force = force;
+        self.moment = moment;
+        self.time = t + h;
+        if self.record {
+            self.times.push(self.time);
+            for (u, tr) in self.units.iter().zip(&mut self.traces) {
+                let s = &u.state;
+                tr.stroke.push(s.stroke);
+                tr.stroke_rate.push(s.stroke_rate);
+                tr.vertical_force.push(s.vertical_force);
+                tr.drag_force.push(s.drag_force);
+                tr.side_force.push(s.side_force);
+                tr.spin.push(s.spin);
+                tr.slip.push(s.slip);
+                tr.forward_speed.push(s.forward_speed);
+                tr.snap_through.push(s.snap_through);
+                tr.bottomed.push(s.bottomed);
+            }
+        }
+        Ok(())
+    }
+
+    /// The FMUs' warnings since the last call: (unit, message).
+    pub fn take_warnings(&mut self) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        for u in &mut self.units {
+            for inst in [&mut u.gear, &mut u.wheel] {
+                for (status, _, m) in inst.take_messages() {
+                    if status >= fmi::WARNING {
+                        out.push((u.config.name.clone(), m));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+fn step_failure(
+    inst: &mut Instance,
+    unit: &str,
+    what: &str,
+    status: fmi::Status,
+    t: f64,
+) -> String {
+    let texts: Vec<String> = inst.take_messages().into_iter().map(|m| m.2).collect();
+    format!(
+        "{unit}.{what}: step at t = {t} s returned {}: {}",
+        fmi::status_name(status),
+        texts.join("; ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinematics_of_a_pitched_rolled_airframe() {
+        // Independent: the point's NED position and velocity from the full
+        // rotation matrix written out as the product of the two rotations.
+        let (roll, pitch) = (0.1_f64, 0.2_f64);
+        let a = Airframe {
+            height: 0.5,
+            roll,
+            pitch,
+            velocity: [20.0, 0.3, 1.5],
+            rates: [0.2, -0.4, 0.1],
+        };
+        let r = [-0.2, 0.7, 0.6];
+        let ry = [
+            [pitch.cos(), 0.0, pitch.sin()],
+            [0.0, 1.0, 0.0],
+            [-pitch.sin(), 0.0, pitch.cos()],
+        ];
+        let rx = [
+            [1.0, 0.0, 0.0],
+            [0.0, roll.cos(), -roll.sin()],
+            [0.0, roll.sin(), roll.cos()],
+        ];
+        let mut m = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] = (0..3).map(|k| ry[i][k] * rx[k][j]).sum();
+            }
+        }
+        let pos: f64 = (0..3).map(|k| m[2][k] * r[k]).sum();
+        let w = cross(a.rates, r);
+        let v: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|k| m[i][k] * (a.velocity[k] + w[k])).sum())
+            .collect();
+        let c = pitch.cos() * roll.cos();
+        let k = contact_kinematics(&a, r);
+        assert!((k[0] - (pos - a.height) / c).abs() < 1e-14);
+        assert!((k[1] - v[2] / c).abs() < 1e-14);
+        assert!((k[2] - v[0]).abs() < 1e-14);
+        assert!((k[3] - v[1]).abs() < 1e-14);
+    }
+}

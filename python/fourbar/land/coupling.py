@@ -1,0 +1,364 @@
+"""The landing: JSBSim steps the airframe, the compiled gear units (fourbar._engine.Units:
+a FourBarLandingGearStroke and a LandingWheel FMU per BOGEY contact) give the total force
+and moment, passed back through the aircraft's external reactions. Per JSBSim step: nine
+property reads, one engine call, six property writes, fdm.run().
+
+Initial conditions (FAR/CS 23.479-23.485): `level` in the ground attitude (tricycle: every
+unit touching together; tail wheel: a level attitude, pitch 0), `tail-down` (tricycle: the
+largest pitch at which only the main units touch, one degree of margin, at most 15 deg;
+tail wheel: the ground attitude, tail and mains together), `one-wheel` (level, rolled 3 deg:
+one main unit first), `rest` (the ground attitude on flat ground, at rest). Sink speed
+4.4 (W/S)^(1/4) ft/s within 7-10 ft/s (23.473(d)) and the airspeed at which the wing's lift
+equals the weight in that attitude (23.473(b))."""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import aircraft as ac
+from .aircraft import METRE_PER_FOOT, NEWTON_PER_POUND, LandingError
+
+try:
+    from fourbar import _engine  # type: ignore[attr-defined]
+except ImportError:  # until the one package: the campaign engine's module
+    from fourbar_campaign import _engine  # type: ignore[no-redef]
+
+CONDITIONS = ("level", "tail-down", "one-wheel", "rest")
+ONE_WHEEL_ROLL_DEG = 3.0
+TAIL_DOWN_MARGIN_DEG = 1.0
+TAIL_DOWN_MAX_DEG = 15.0
+PASCAL_PER_PSF = 47.880259
+READS = (
+    "position/h-agl-ft",
+    "attitude/phi-rad",
+    "attitude/theta-rad",
+    "velocities/u-fps",
+    "velocities/v-fps",
+    "velocities/w-fps",
+    "velocities/p-rad_sec",
+    "velocities/q-rad_sec",
+    "velocities/r-rad_sec",
+)
+WRITES = tuple(f"external_reactions/{ac.FORCE_NAME}/{a}" for a in "xyz") + tuple(
+    f"external_reactions/{ac.MOMENT_NAME}/{a}" for a in "lmn"
+)
+AIRFRAME = {
+    "forceZ": "forces/fbz-total-lbs",
+    "pitch": "attitude/theta-deg",
+    "roll": "attitude/phi-deg",
+    "heading": "attitude/psi-deg",
+    "pitchRate": "velocities/q-rad_sec",
+    "rollRate": "velocities/p-rad_sec",
+    "yawRate": "velocities/r-rad_sec",
+    "height": "position/h-agl-ft",
+    "sinkSpeed": "velocities/v-down-fps",
+    "groundSpeed": "velocities/vg-fps",
+}
+
+
+def repo_fmu(name: str) -> Path:
+    """The packaged FMU NAME: FOURBAR_FMU_DIR, the package's own copy, or the build's target/fmu."""
+    import os
+
+    here = Path(__file__).resolve()
+    candidates = [Path(os.environ["FOURBAR_FMU_DIR"])] if "FOURBAR_FMU_DIR" in os.environ else []
+    candidates += [here.parent.parent / "fmu", here.parents[3] / "target" / "fmu"]
+    for c in candidates:
+        if (c / f"{name}.fmu").is_file():
+            return c / f"{name}.fmu"
+    raise LandingError(f"{name}.fmu not found (build it with cargo build --release)")
+
+
+@dataclass
+class Setup:
+    """What a landing needs besides the aircraft."""
+
+    condition: str | None = "level"
+    sink_speed: float | None = None
+    airspeed: float | None = None
+    pitch_deg: float | None = None
+    roll_deg: float | None = None
+    stop_time: float = 0.5
+    step: float | None = None
+    # unit name -> ("gear"|"wheel", parameter) -> value
+    overrides: dict[str, dict[tuple[str, str], float]] = field(default_factory=dict)
+    record_every: float = 1e-3
+
+
+@dataclass
+class Landing:
+    aircraft: str
+    weight: float
+    mass: float
+    wing_area: float
+    units: list[str]
+    main: list[str]
+    nose: list[str]
+    tail_wheel: bool
+    parameters: dict[str, dict[str, dict[str, float]]]
+    capacities: dict[str, float]
+    static_loads: dict[str, float]
+    condition: str | None
+    sink_speed: float
+    airspeed: float
+    pitch_deg: float
+    roll_deg: float
+    step: float
+    stop_time: float
+    # unit -> per-step trace (time in "time"); airframe rows every record_every.
+    trace: dict[str, Any]
+    airframe: dict[str, list[float]]
+    structure_hits: list[tuple[str, float]]
+    warnings: list[tuple[str, str]]
+    support: float
+
+
+def design_sink_speed(weight_n: float, wing_area_m2: float) -> float:
+    """23.473(d): 4.4 (W/S)^(1/4) ft/s, W/S in lb/ft2, at least 7 and at most 10 ft/s; m/s."""
+    ws = weight_n / wing_area_m2 / PASCAL_PER_PSF
+    return min(max(4.4 * ws**0.25, 7.0), 10.0) * METRE_PER_FOOT
+
+
+def step_rule(static_loads: dict[str, float], params: dict[str, dict[str, dict[str, float]]], sink: float) -> float:
+    """The step each aircraft needs: the bottoming stop resolved (omega h <= 0.05 with omega =
+    sqrt(k_stop/m_i), m_i the unit's static share of the mass) and the spin-up in at least 20
+    steps (I_w v / (r_w^2 mu_max F), at a load of 2 g), whichever is shorter; 1e-3 s at most."""
+    h = 1e-3
+    for name, load in static_loads.items():
+        m_i = load / ac.STANDARD_GRAVITY
+        k_stop = params[name]["gear"].get("k_stop", 1e7)
+        h = min(h, 0.05 / math.sqrt(k_stop / m_i))
+        w = params[name]["wheel"]
+        spin_up = w["inertia"] * 30.0 / (w["rollingRadius"] ** 2 * w.get("frictionMax", 0.8) * 2.0 * load)
+        h = min(h, spin_up / 20.0)
+    # a whole number of steps per millisecond, for the record
+    return 1e-3 / math.ceil(1e-3 / h - 1e-9)
+
+
+def _attitude(condition: str | None, lay: ac.Layout, setup: Setup) -> tuple[float, float]:
+    """(pitch, roll) in rad."""
+    if condition in ("level", "one-wheel", "rest"):
+        pitch = 0.0 if (lay.tail_wheel and condition != "rest") else lay.ground_pitch
+        roll = math.radians(ONE_WHEEL_ROLL_DEG) if condition == "one-wheel" else 0.0
+    elif condition == "tail-down":
+        if lay.tail_wheel:
+            pitch = lay.ground_pitch
+        else:
+            pitch = math.radians(TAIL_DOWN_MAX_DEG)
+        roll = 0.0
+    else:
+        pitch, roll = 0.0, 0.0
+    if setup.pitch_deg is not None:
+        pitch = math.radians(setup.pitch_deg)
+    if setup.roll_deg is not None:
+        roll = math.radians(setup.roll_deg)
+    return pitch, roll
+
+
+def _tail_clearance(lay: ac.Layout, structures: list[tuple[float, float, float]]) -> float:
+    """The largest pitch (rad) at which no structure behind the mains touches while they do:
+    equal depth -x sin(theta) + z cos(theta) of the point and the main unit."""
+    best = math.radians(TAIL_DOWN_MAX_DEG)
+    for m in (lay.locations[lay.names.index(n)] for n in lay.main):
+        for p in structures:
+            if p[0] < m[0]:
+                best = min(best, math.atan((p[2] - m[2]) / (p[0] - m[0])))
+    return best
+
+
+def _depth(p: tuple[float, float, float], pitch: float, roll: float) -> float:
+    st, ct = math.sin(pitch), math.cos(pitch)
+    sf, cf = math.sin(roll), math.cos(roll)
+    return -st * p[0] + ct * sf * p[1] + ct * cf * p[2]
+
+
+def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landing:
+    plane = ac.find(aircraft_name)
+    with tempfile.TemporaryDirectory(prefix="fourbar-land-") as tmp:
+        folder = Path(workdir) if workdir else Path(tmp)
+        path = ac.write_copy(plane, folder / "aircraft")
+        fdm = ac.load(path, plane.name, 1e-3)
+        cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
+        lay = ac.layout(plane, cg)
+        for n in setup.overrides:
+            if n not in lay.names:
+                raise LandingError(
+                    f"--set {n}...: aircraft {plane.name} has no BOGEY contact {n!r} (its contacts: "
+                    f"{', '.join(lay.names)})"
+                )
+        mass = fdm["inertia/mass-slugs"] * NEWTON_PER_POUND / METRE_PER_FOOT
+        weight = mass * ac.STANDARD_GRAVITY
+        wing_area = fdm["metrics/Sw-sqft"] * METRE_PER_FOOT**2
+        sizing_loads = ac.static_loads(lay, weight, lay.ground_pitch)
+        params: dict[str, dict[str, dict[str, float]]] = {}
+        for n in lay.names:
+            gear, wheel = ac.sized_parameters(sizing_loads[n])
+            for (kind, p), v in setup.overrides.get(n, {}).items():
+                (gear if kind == "gear" else wheel)[p] = v
+            params[n] = {"gear": gear, "wheel": wheel}
+        configs = [
+            (n, list(loc), sorted(params[n]["gear"].items()), sorted(params[n]["wheel"].items()))
+            for n, loc in zip(lay.names, lay.locations)
+        ]
+        try:
+            units = _engine.Units(
+                str(repo_fmu("FourBarLandingGearStroke")),
+                str(repo_fmu("LandingWheel")),
+                str(folder / "fmus"),
+                configs,
+                record=True,
+            )
+        except RuntimeError as e:
+            raise LandingError(f"the gear units cannot be set up: {e}") from None
+        capacities = {n: r[0] for n, r in zip(units.names(), units.ranges())}
+        for n in lay.names:
+            if capacities[n] <= sizing_loads[n]:
+                raise LandingError(
+                    f"unit {n} cannot carry its static load: {sizing_loads[n]:.1f} N is at or above "
+                    f"its capacity {capacities[n]:.1f} N"
+                )
+        condition = setup.condition
+        pitch, roll = _attitude(condition, lay, setup)
+        structures = [ac.body_location(c, cg) for c in plane.structures]
+        if condition == "tail-down" and not lay.tail_wheel and setup.pitch_deg is None:
+            pitch = min(pitch, _tail_clearance(lay, structures) - math.radians(TAIL_DOWN_MARGIN_DEG))
+        at_rest = condition == "rest"
+        sink = (
+            0.0
+            if at_rest
+            else (setup.sink_speed if setup.sink_speed is not None else design_sink_speed(weight, wing_area))
+        )
+        h = setup.step or step_rule(sizing_loads, params, max(sink, 1.0))
+        fdm.set_dt(h)
+        height = max(_depth(p, pitch, roll) for p in lay.locations)
+        airspeed = 0.0 if at_rest else _airspeed(fdm, setup.airspeed, sink, pitch, roll, height, weight)
+        _initial(fdm, airspeed, sink, pitch, roll, height)
+        for a, v in zip("xyz", cg):
+            fdm[f"external_reactions/{ac.FORCE_NAME}/location-{a}-in"] = v
+        fdm[f"external_reactions/{ac.FORCE_NAME}/magnitude"] = 1.0
+        fdm[f"external_reactions/{ac.MOMENT_NAME}/magnitude-lbsft"] = 1.0
+        support = _support(fdm)
+        airframe, hits = _run(fdm, units, h, setup.stop_time, setup.record_every, plane)
+        return Landing(
+            aircraft=plane.name,
+            weight=weight,
+            mass=mass,
+            wing_area=wing_area,
+            units=lay.names,
+            main=lay.main,
+            nose=lay.nose,
+            tail_wheel=lay.tail_wheel,
+            parameters=params,
+            capacities=capacities,
+            static_loads=sizing_loads,
+            condition=condition,
+            sink_speed=sink,
+            airspeed=airspeed,
+            pitch_deg=math.degrees(pitch),
+            roll_deg=math.degrees(roll),
+            step=h,
+            stop_time=setup.stop_time,
+            trace=units.trace(),
+            airframe=airframe,
+            structure_hits=hits,
+            warnings=units.warnings(),
+            support=support,
+        )
+
+
+def _initial(fdm: Any, airspeed: float, sink: float, pitch: float, roll: float, height: float) -> None:
+    fdm["ic/lat-geod-deg"] = 0.0
+    fdm["ic/long-gc-deg"] = 0.0
+    fdm["ic/terrain-elevation-ft"] = 0.0
+    fdm["ic/h-agl-ft"] = height / METRE_PER_FOOT
+    fdm["ic/psi-true-deg"] = 0.0
+    fdm["ic/theta-rad"] = pitch
+    fdm["ic/phi-rad"] = roll
+    fdm["ic/vn-fps"] = math.sqrt(max(airspeed**2 - sink**2, 0.0)) / METRE_PER_FOOT
+    fdm["ic/ve-fps"] = 0.0
+    fdm["ic/vd-fps"] = sink / METRE_PER_FOOT
+    fdm["ic/p-rad_sec"] = 0.0
+    fdm["ic/q-rad_sec"] = 0.0
+    fdm["ic/r-rad_sec"] = 0.0
+    if not fdm.run_ic():
+        raise LandingError("JSBSim refused the initial condition")
+
+
+def _airspeed(
+    fdm: Any, given: float | None, sink: float, pitch: float, roll: float, height: float, weight: float
+) -> float:
+    """The given airspeed, or the one at which the lift equals the weight in this attitude."""
+    if given is not None:
+        return given
+    v = 30.0
+    for _ in range(30):
+        _initial(fdm, v, sink, pitch, roll, height + 10.0)
+        # JSBSim keeps the lift positive in the wind axes' z
+        lift = fdm["forces/fwz-aero-lbs"] * NEWTON_PER_POUND
+        if lift <= 0.0:
+            raise LandingError("the wing gives no lift in this attitude: give --airspeed")
+        new = v * math.sqrt(weight / lift)
+        if abs(new - v) < 1e-6 * v:
+            return new
+        v = min(new, 150.0)
+    return v
+
+
+def _support(fdm: Any) -> float:
+    """m (g - omega_E^2 r cos^2 lat), N: the ground's support of the airframe at rest."""
+    omega_e = 7.292115e-5
+    m = fdm["inertia/mass-slugs"]
+    g = fdm["accelerations/gravity-ft_sec2"]
+    r = fdm["position/radius-to-vehicle-ft"]
+    lat = fdm["position/lat-geod-rad"]
+    return m * (g - omega_e**2 * r * math.cos(lat) ** 2) * NEWTON_PER_POUND
+
+
+def _run(
+    fdm: Any, units: Any, h: float, stop: float, every: float, plane: ac.Aircraft
+) -> tuple[dict[str, list[float]], list[tuple[str, float]]]:
+    pm = fdm.get_property_manager()
+    gets = [pm.get_node(p).get_double_value for p in READS]
+    sets = [pm.get_node(p).set_double_value for p in WRITES]
+    rows = {k: pm.get_node(p).get_double_value for k, p in AIRFRAME.items()}
+    # JSBSim's own ground reactions are now the STRUCTURE contacts': a force means one touched,
+    # the deepest of them by the attitude.
+    struct_force = pm.get_node("forces/fbz-gear-lbs").get_double_value
+    cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
+    struct_points = [(c.name, ac.body_location(c, cg)) for c in plane.structures]
+    airframe: dict[str, list[float]] = {"time": []}
+    for k in rows:
+        airframe[k] = []
+    hits: list[tuple[str, float]] = []
+    steps = int(round(stop / h))
+    per_record = max(1, int(round(every / h)))
+    step = units.step_jsbsim
+    run = fdm.run
+    for n in range(steps):
+        f = step(*[g() for g in gets], h)
+        for s, v in zip(sets, f):
+            s(v)
+        run()
+        if (n + 1) % per_record == 0 or n + 1 == steps:
+            airframe["time"].append((n + 1) * h)
+            for k, g in rows.items():
+                airframe[k].append(g())
+            if struct_points and struct_force() != 0.0:
+                pitch, roll = math.radians(airframe["pitch"][-1]), math.radians(airframe["roll"][-1])
+                name = max(struct_points, key=lambda c: _depth(c[1], pitch, roll))[0]
+                if name not in (c for c, _ in hits):
+                    hits.append((name, (n + 1) * h))
+    # JSBSim's feet and radians to SI and degrees in the record; the load factor at the centre
+    # of gravity from the total force without gravity.
+    weight_lbs = fdm["inertia/weight-lbs"]
+    airframe["loadFactor"] = [-f / weight_lbs for f in airframe.pop("forceZ")]
+    airframe["height"] = [x * METRE_PER_FOOT for x in airframe["height"]]
+    airframe["sinkSpeed"] = [x * METRE_PER_FOOT for x in airframe["sinkSpeed"]]
+    airframe["groundSpeed"] = [x * METRE_PER_FOOT for x in airframe["groundSpeed"]]
+    for k in ("pitchRate", "rollRate", "yawRate"):
+        airframe[k] = [math.degrees(x) for x in airframe[k]]
+    return airframe, hits
