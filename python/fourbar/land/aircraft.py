@@ -7,6 +7,7 @@ z down, origin at the centre of gravity (JSBSim's own, read after loading)."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -154,6 +155,8 @@ def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False) -> Pa
 
 def load(aircraft_path: Path, name: str, dt: float) -> jsbsim.FGFDMExec:
     """An FGFDMExec with the aircraft NAME of `aircraft_path` loaded, quiet."""
+    # JSBSim's banner goes to stdout unless its debug level is 0 before the first instance
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
     fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
     fdm.set_debug_level(0)
     fdm.set_aircraft_path(str(aircraft_path))
