@@ -127,9 +127,11 @@ def external_reactions_xml() -> ET.Element:
     return ext
 
 
-def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False) -> Path:
+def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False, earth_rotation: bool = True) -> Path:
     """A copy of the aircraft's folder under `where` (JSBSim's aircraft path) whose file has
-    its BOGEY contacts removed (unless keep_bogeys) and the units' external reactions added."""
+    its BOGEY contacts removed (unless keep_bogeys) and the units' external reactions added;
+    without earth_rotation a planet element stops the Earth (its Coriolis force on the sink
+    speed is the one force of a symmetric landing that is not symmetric)."""
     target = where / aircraft.name
     shutil.copytree(aircraft.folder, target, dirs_exist_ok=True)
     tree = ET.parse(aircraft.file)
@@ -149,6 +151,10 @@ def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False) -> Pa
             # JSBSim reads the sections in any order; before the FCS like its own files.
             index = list(root).index(ground) + 1 if ground is not None else len(root)
             root.insert(index, ext)
+    if not earth_rotation:
+        planet = ET.Element("planet", name="Earth without rotation")
+        ET.SubElement(planet, "rotation_rate", unit="RAD/SEC").text = "0"
+        root.insert(list(root).index(root.find("metrics")) + 1 if root.find("metrics") is not None else 0, planet)
     tree.write(target / f"{aircraft.name}.xml", encoding="utf-8", xml_declaration=True)
     return where
 

@@ -87,6 +87,8 @@ class Setup:
     # unit name -> ("gear"|"wheel", parameter) -> value
     overrides: dict[str, dict[tuple[str, str], float]] = field(default_factory=dict)
     record_every: float = 1e-3
+    # False: a planet that does not rotate (the symmetric landing's check)
+    earth_rotation: bool = True
 
 
 @dataclass
@@ -180,7 +182,7 @@ def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landi
     plane = ac.find(aircraft_name)
     with tempfile.TemporaryDirectory(prefix="fourbar-land-") as tmp:
         folder = Path(workdir) if workdir else Path(tmp)
-        path = ac.write_copy(plane, folder / "aircraft")
+        path = ac.write_copy(plane, folder / "aircraft", earth_rotation=setup.earth_rotation)
         fdm = ac.load(path, plane.name, 1e-3)
         cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
         lay = ac.layout(plane, cg)

@@ -1,0 +1,85 @@
+"""The landing's report page: DIR/report.md with DIR/landing_units.png (each unit's stroke,
+vertical, drag and side force) and DIR/landing_airframe.png (load factor, pitch, roll)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from .coupling import Landing
+from .summary import events
+
+
+def _plots(landing: Landing, out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = landing.trace["time"]
+    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    for n in landing.units:
+        tr = landing.trace[n]
+        axes[0].plot(t, [1000 * x for x in tr["stroke"]], label=n)
+        axes[1].plot(t, tr["verticalForce"], label=n)
+        axes[2].plot(t, tr["dragForce"], label=n)
+        axes[3].plot(t, tr["sideForce"], label=n)
+    for ax, label in zip(axes, ("stroke (mm)", "vertical force (N)", "drag (N)", "side force (N)")):
+        ax.set_ylabel(label)
+        ax.grid(True)
+    axes[0].legend()
+    axes[-1].set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out / "landing_units.png", dpi=90)
+    plt.close(fig)
+    a = landing.airframe
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for ax, key, label in zip(
+        axes, ("loadFactor", "pitch", "roll"), ("load factor at the c.g.", "pitch (deg)", "roll (deg)")
+    ):
+        ax.plot(a["time"], a[key])
+        ax.set_ylabel(label)
+        ax.grid(True)
+    axes[-1].set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out / "landing_airframe.png", dpi=90)
+    plt.close(fig)
+
+
+def write(landing: Landing, s: dict[str, Any], out: Path) -> Path:
+    _plots(landing, out)
+    lines = [
+        f"# Landing of {landing.aircraft} on the four-bar gear units",
+        "",
+        f"Condition {landing.condition or 'as given'}: sink speed {landing.sink_speed:.3f} m/s, airspeed "
+        f"{landing.airspeed:.2f} m/s, pitch {landing.pitch_deg:.2f} deg, roll {landing.roll_deg:.2f} deg; "
+        f"weight {landing.weight:.1f} N; JSBSim step {landing.step:.3g} s to {landing.stop_time} s.",
+        "",
+        "The strut is taken as rigid fore and aft and sideways: the drag and side forces pass to the "
+        "airframe at the contact point.",
+        "",
+    ]
+    for e in events(s):
+        lines += [f"**{e}**", ""]
+    lines += [
+        "| unit | static load (N) | capacity (N) | peak vertical (N) | peak drag (N) | peak side (N) | max stroke (mm) | spin-up (s) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for u in s["units"]:
+        spin = "-" if u["spinUpTime"] is None else f"{u['spinUpTime']:.4f}"
+        lines.append(
+            f"| {u['name']} | {u['staticLoad']:.1f} | {u['capacity']:.1f} | {u['peakVerticalForce']:.1f} | "
+            f"{u['peakDragForce']:.1f} | {u['peakSideForce']:.1f} | {1000 * u['maxStroke']:.1f} | {spin} |"
+        )
+    lines += [
+        "",
+        f"Peak load factor at the centre of gravity {s['peakLoadFactor']:.2f}; final pitch {s['finalPitch']:.2f} deg.",
+        "",
+        "![units](landing_units.png)",
+        "",
+        "![airframe](landing_airframe.png)",
+        "",
+    ]
+    page = out / "report.md"
+    page.write_text("\n".join(lines))
+    return page

@@ -1,0 +1,126 @@
+"""fourbar land (issue 22): a JSBSim aircraft on the four-bar gear units. The oracles are
+JSBSim's own mass properties and gravity, the contact points of the aircraft file read here,
+and the wheel's momentum balance on the airframe's own ground speed."""
+
+import json
+import math
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import jsbsim
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+from fourbar.land import coupling, summary  # noqa: E402
+
+UAV = REPO / "python" / "fourbar" / "land" / "aircraft" / "fourbar_uav" / "fourbar_uav.xml"
+
+
+def contacts_x(path):
+    root = ET.parse(path).getroot()
+    cg = float(root.find("mass_balance/location/x").text)
+    xs = {c.get("name"): float(c.find("location/x").text) for c in root.iter("contact") if c.get("type") == "BOGEY"}
+    return cg, xs
+
+
+def test_the_uav_file_loads_trims_and_runs_in_jsbsim():
+    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+    fdm.set_debug_level(0)
+    fdm.set_aircraft_path(str(UAV.parent.parent))
+    assert fdm.load_model("fourbar_uav")
+    fdm["ic/h-agl-ft"] = 2.5
+    assert fdm.run_ic()
+    fdm["simulation/do_simple_trim"] = 2  # on the ground
+    for _ in range(2000):
+        assert fdm.run()
+    assert fdm["inertia/weight-lbs"] * 0.45359237 == pytest.approx(90.0, rel=1e-6)
+    assert all(fdm[f"gear/unit[{i}]/WOW"] == 1.0 for i in range(3))
+
+
+@pytest.fixture(scope="module")
+def rest():
+    return coupling.land("fourbar_uav", coupling.Setup(condition="rest", stop_time=4.0))
+
+
+def test_at_rest_the_units_carry_the_support_and_the_nose_its_moment_share(rest):
+    final = {n: rest.trace[n]["verticalForce"][-1] for n in rest.units}
+    # m (g - omega_E^2 r cos^2 lat) from JSBSim's own mass, gravity and position
+    assert sum(final.values()) == pytest.approx(rest.support, rel=1e-3)
+    cg, xs = contacts_x(UAV)
+    x_main = xs["LEFT_MAIN"]
+    share = rest.support * (x_main - cg) / (x_main - xs["NOSE"])
+    assert final["NOSE"] == pytest.approx(share, rel=1e-3)
+
+
+def test_a_symmetric_level_landing_loads_both_mains_alike():
+    landing = coupling.land("fourbar_uav", coupling.Setup(condition="level", stop_time=0.3, earth_rotation=False))
+    left, right = landing.trace["LEFT_MAIN"], landing.trace["RIGHT_MAIN"]
+    peak = max(left["verticalForce"])
+    assert peak > 1000.0
+    for key in ("verticalForce", "dragForce", "stroke"):
+        scale = max(abs(x) for x in left[key])
+        assert max(abs(a - b) for a, b in zip(left[key], right[key])) <= 1e-9 * scale
+
+
+def test_each_units_drag_impulse_over_its_spin_up_is_the_wheels_momentum():
+    landing = coupling.land("fourbar_uav", coupling.Setup(condition="level", stop_time=0.3))
+    for n in landing.units:
+        got = summary.drag_impulse(landing, n)
+        assert got is not None, n
+        impulse, expected = got
+        # I_w v_x / r_w^2 with v_x the contact patch's ground speed at the spin-up's end
+        assert impulse == pytest.approx(expected, rel=2e-3), n
+
+
+@pytest.mark.parametrize("name", ["c172p", "J3Cub"])
+def test_jsbsims_aircraft_land_on_units_sized_from_their_static_loads(name, tmp_path):
+    out = tmp_path / name
+    r = subprocess.run(
+        [sys.executable, "-m", "fourbar.land", "--aircraft", name, "--out", str(out), "--stop-time", "0.3"],
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
+    )
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["weight"] > 4000.0
+    for u in s["units"]:
+        for key in (
+            "name",
+            "peakVerticalForce",
+            "peakDragForce",
+            "peakSideForce",
+            "maxStroke",
+            "finalVerticalForce",
+            "spinUpTime",
+        ):
+            assert key in u
+        # sized so that the static load is the paper's 40 kg fraction of the capacity
+        assert u["staticLoad"] / u["capacity"] == pytest.approx(392.26650 / 3580.8985723, rel=1e-5)
+    assert (out / "history.parquet").is_file() and (out / "report.md").is_file()
+    assert "finalPitch" in s
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--aircraft", "no-such-plane"], "unknown aircraft"),
+        (["--set", "TAIL.gear.k_s=1e5"], "no BOGEY contact 'TAIL'"),
+        (["--set", "LEFT_MAIN.gear.k_s=1e4"], "cannot carry its static load"),
+        (["--condition", "sideways"], "invalid choice"),
+    ],
+)
+def test_bad_input_gets_one_line_and_status_2(args, message, tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "fourbar.land", "--out", str(tmp_path), *args],
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
+    )
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr
