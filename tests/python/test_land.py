@@ -3,7 +3,6 @@ JSBSim's own mass properties and gravity, the contact points of the aircraft fil
 and the wheel's momentum balance on the airframe's own ground speed."""
 
 import json
-import math
 import subprocess
 import sys
 import xml.etree.ElementTree as ET

@@ -62,7 +62,8 @@ def write(landing: Landing, s: dict[str, Any], out: Path) -> Path:
     for e in events(s):
         lines += [f"**{e}**", ""]
     lines += [
-        "| unit | static load (N) | capacity (N) | peak vertical (N) | peak drag (N) | peak side (N) | max stroke (mm) | spin-up (s) |",
+        "| unit | static load (N) | capacity (N) | peak vertical (N) | peak drag (N) | peak side (N) "
+        "| max stroke (mm) | spin-up (s) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for u in s["units"]:
