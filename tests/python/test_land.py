@@ -123,3 +123,20 @@ def test_bad_input_gets_one_line_and_status_2(args, message, tmp_path):
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr
+
+
+def test_units_in_the_air_skip_steps_without_changing_the_landing():
+    """A unit in the air is stepped in one step when it next touches: the landing matches the one
+    whose wheels have a (negligible) bearing damping, which steps every unit every step."""
+    coast = coupling.land("fourbar_uav", coupling.Setup(condition="tail-down", stop_time=0.3))
+    every = coupling.Setup(condition="tail-down", stop_time=0.3)
+    every.overrides = {n: {("wheel", "bearingDamping"): 1e-300} for n in coast.units}
+    stepped = coupling.land("fourbar_uav", every)
+    nose = coast.trace["NOSE"]["verticalForce"]
+    first = next(i for i, f in enumerate(nose) if f > 0.0)
+    assert first > 100  # the nose was in the air for a while, then touched
+    for n in coast.units:
+        for key in ("verticalForce", "dragForce", "spin"):
+            a, b = coast.trace[n][key], stepped.trace[n][key]
+            scale = max(abs(x) for x in b)
+            assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-9 * scale, (n, key)

@@ -212,6 +212,12 @@ struct Unit {
     state: UnitState,
     capacity: f64,
     travel: f64,
+    /// The wheel keeps its spin in the air (no bearing damping): a unit in the air
+    /// need not be stepped until it touches (see [`Units::step`]).
+    can_coast: bool,
+    /// Time in the air not yet stepped, s, and the inputs it held.
+    coasting: f64,
+    coast_inputs: [f64; 4],
 }
 
 /// Value references of the variables a step uses.
@@ -362,6 +368,12 @@ impl Units {
                 state: UnitState::default(),
                 capacity: range[0],
                 travel: range[1],
+                can_coast: c
+                    .wheel
+                    .iter()
+                    .all(|(n, v)| n != "bearingDamping" || *v == 0.0),
+                coasting: 0.0,
+                coast_inputs: [0.0; 4],
             });
         }
         let n = units.len();
@@ -397,6 +409,12 @@ impl Units {
 
     /// One step [t, t + h] of every unit from the airframe's state at t: each
     /// gear then its wheel; the total force and moment are kept for [`Units::total`].
+    ///
+    /// A unit whose contact point stays above the ground (stroke <= 0 now and no
+    /// force in its last step) gives no force and its wheel no torque (no bearing
+    /// damping): its FMUs are not called; the time in the air is stepped in one
+    /// step (both FMUs take any step size) just before it next touches, so their
+    /// times and states are what stepping every step would give.
     pub fn step(&mut self, airframe: &Airframe, h: f64) -> Result<(), String> {
         let t = self.time;
         let m = attitude(airframe.roll, airframe.pitch);
@@ -405,6 +423,52 @@ impl Units {
         let mut moment = [0.0; 3];
         for u in &mut self.units {
             let [stroke, stroke_rate, vx, vy] = contact_kinematics(airframe, u.config.location);
+            if u.can_coast && stroke <= 0.0 && u.state.strut_force == 0.0 {
+                if u.coasting == 0.0 {
+                    u.coast_inputs = [stroke, stroke_rate, vx, vy];
+                }
+                u.coasting += h;
+                u.state = UnitState {
+                    stroke,
+                    stroke_rate,
+                    drag_force: 0.0,
+                    side_force: 0.0,
+                    forward_speed: vx,
+                    contact: false,
+                    ..u.state
+                };
+                continue;
+            }
+            if u.coasting > 0.0 {
+                let start = t - u.coasting;
+                let [x, xd, cvx, cvy] = u.coast_inputs;
+                let status = u.gear.set_real(&self.refs.gear_in, &[x, xd]);
+                let status = status.max(u.gear.do_step(start, u.coasting));
+                if status > fmi::WARNING {
+                    return Err(step_failure(
+                        &mut u.gear,
+                        &u.config.name,
+                        "gear",
+                        status,
+                        start,
+                    ));
+                }
+                let status = u.wheel.set_real(&self.refs.wheel_in, &[0.0, cvx, cvy]);
+                let status = status.max(u.wheel.do_step(start, u.coasting));
+                let mut j = [0.0];
+                let status = status.max(u.wheel.get_real(&self.refs.wheel_out[..1], &mut j));
+                if status > fmi::WARNING {
+                    return Err(step_failure(
+                        &mut u.wheel,
+                        &u.config.name,
+                        "wheel",
+                        status,
+                        start,
+                    ));
+                }
+                u.impulse = j[0];
+                u.coasting = 0.0;
+            }
             let status = u.gear.set_real(&self.refs.gear_in, &[stroke, stroke_rate]);
             let status = status.max(u.gear.do_step(t, h));
             let mut f = [0.0];

@@ -178,97 +178,139 @@ def _depth(p: tuple[float, float, float], pitch: float, roll: float) -> float:
     return -st * p[0] + ct * sf * p[1] + ct * cf * p[2]
 
 
-def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landing:
+@dataclass
+class Prepared:
+    """A landing set up and not yet run: the JSBSim instance at its initial condition, the
+    units, the step and what the summary reports of the set-up."""
+
+    plane: ac.Aircraft
+    lay: ac.Layout
+    fdm: Any
+    units: Any
+    step: float
+    mass: float
+    weight: float
+    wing_area: float
+    params: dict[str, dict[str, dict[str, float]]]
+    capacities: dict[str, float]
+    static_loads: dict[str, float]
+    sink: float
+    airspeed: float
+    pitch: float
+    roll: float
+    height: float
+    support: float
+
+
+def prepare(aircraft_name: str, setup: Setup, folder: Path) -> Prepared:
     plane = ac.find(aircraft_name)
-    with tempfile.TemporaryDirectory(prefix="fourbar-land-") as tmp:
-        folder = Path(workdir) if workdir else Path(tmp)
-        path = ac.write_copy(plane, folder / "aircraft", earth_rotation=setup.earth_rotation)
-        fdm = ac.load(path, plane.name, 1e-3)
-        cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
-        lay = ac.layout(plane, cg)
-        for n in setup.overrides:
-            if n not in lay.names:
-                raise LandingError(
-                    f"--set {n}...: aircraft {plane.name} has no BOGEY contact {n!r} (its contacts: "
-                    f"{', '.join(lay.names)})"
-                )
-        mass = fdm["inertia/mass-slugs"] * NEWTON_PER_POUND / METRE_PER_FOOT
-        weight = mass * ac.STANDARD_GRAVITY
-        wing_area = fdm["metrics/Sw-sqft"] * METRE_PER_FOOT**2
-        sizing_loads = ac.static_loads(lay, weight, lay.ground_pitch)
-        params: dict[str, dict[str, dict[str, float]]] = {}
-        for n in lay.names:
-            gear, wheel = ac.sized_parameters(sizing_loads[n])
-            for (kind, p), v in setup.overrides.get(n, {}).items():
-                (gear if kind == "gear" else wheel)[p] = v
-            params[n] = {"gear": gear, "wheel": wheel}
-        configs = [
-            (n, list(loc), sorted(params[n]["gear"].items()), sorted(params[n]["wheel"].items()))
-            for n, loc in zip(lay.names, lay.locations)
-        ]
-        try:
-            units = _engine.Units(
-                str(repo_fmu("FourBarLandingGearStroke")),
-                str(repo_fmu("LandingWheel")),
-                str(folder / "fmus"),
-                configs,
-                record=True,
+    path = ac.write_copy(plane, folder / "aircraft", earth_rotation=setup.earth_rotation)
+    fdm = ac.load(path, plane.name, 1e-3)
+    cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
+    lay = ac.layout(plane, cg)
+    for n in setup.overrides:
+        if n not in lay.names:
+            raise LandingError(
+                f"--set {n}...: aircraft {plane.name} has no BOGEY contact {n!r} (its contacts: {', '.join(lay.names)})"
             )
-        except RuntimeError as e:
-            raise LandingError(f"the gear units cannot be set up: {e}") from None
-        capacities = {n: r[0] for n, r in zip(units.names(), units.ranges())}
-        for n in lay.names:
-            if capacities[n] <= sizing_loads[n]:
-                raise LandingError(
-                    f"unit {n} cannot carry its static load: {sizing_loads[n]:.1f} N is at or above "
-                    f"its capacity {capacities[n]:.1f} N"
-                )
-        condition = setup.condition
-        pitch, roll = _attitude(condition, lay, setup)
-        structures = [ac.body_location(c, cg) for c in plane.structures]
-        if condition == "tail-down" and not lay.tail_wheel and setup.pitch_deg is None:
-            pitch = min(pitch, _tail_clearance(lay, structures) - math.radians(TAIL_DOWN_MARGIN_DEG))
-        at_rest = condition == "rest"
-        sink = (
-            0.0
-            if at_rest
-            else (setup.sink_speed if setup.sink_speed is not None else design_sink_speed(weight, wing_area))
+    mass = fdm["inertia/mass-slugs"] * NEWTON_PER_POUND / METRE_PER_FOOT
+    weight = mass * ac.STANDARD_GRAVITY
+    wing_area = fdm["metrics/Sw-sqft"] * METRE_PER_FOOT**2
+    sizing_loads = ac.static_loads(lay, weight, lay.ground_pitch)
+    params: dict[str, dict[str, dict[str, float]]] = {}
+    for n in lay.names:
+        gear, wheel = ac.sized_parameters(sizing_loads[n])
+        for (kind, p), v in setup.overrides.get(n, {}).items():
+            (gear if kind == "gear" else wheel)[p] = v
+        params[n] = {"gear": gear, "wheel": wheel}
+    configs = [
+        (n, list(loc), sorted(params[n]["gear"].items()), sorted(params[n]["wheel"].items()))
+        for n, loc in zip(lay.names, lay.locations)
+    ]
+    try:
+        units = _engine.Units(
+            str(repo_fmu("FourBarLandingGearStroke")),
+            str(repo_fmu("LandingWheel")),
+            str(folder / "fmus"),
+            configs,
+            record=True,
         )
-        h = setup.step or step_rule(sizing_loads, params, max(sink, 1.0))
-        fdm.set_dt(h)
-        height = max(_depth(p, pitch, roll) for p in lay.locations)
-        airspeed = 0.0 if at_rest else _airspeed(fdm, setup.airspeed, sink, pitch, roll, height, weight)
-        _initial(fdm, airspeed, sink, pitch, roll, height)
-        for a, v in zip("xyz", cg):
-            fdm[f"external_reactions/{ac.FORCE_NAME}/location-{a}-in"] = v
-        fdm[f"external_reactions/{ac.FORCE_NAME}/magnitude"] = 1.0
-        fdm[f"external_reactions/{ac.MOMENT_NAME}/magnitude-lbsft"] = 1.0
-        support = _support(fdm)
-        airframe, hits = _run(fdm, units, h, setup.stop_time, setup.record_every, plane)
+    except RuntimeError as e:
+        raise LandingError(f"the gear units cannot be set up: {e}") from None
+    capacities = {n: r[0] for n, r in zip(units.names(), units.ranges())}
+    for n in lay.names:
+        if capacities[n] <= sizing_loads[n]:
+            raise LandingError(
+                f"unit {n} cannot carry its static load: {sizing_loads[n]:.1f} N is at or above "
+                f"its capacity {capacities[n]:.1f} N"
+            )
+    condition = setup.condition
+    pitch, roll = _attitude(condition, lay, setup)
+    structures = [ac.body_location(c, cg) for c in plane.structures]
+    if condition == "tail-down" and not lay.tail_wheel and setup.pitch_deg is None:
+        pitch = min(pitch, _tail_clearance(lay, structures) - math.radians(TAIL_DOWN_MARGIN_DEG))
+    at_rest = condition == "rest"
+    sink = (
+        0.0 if at_rest else (setup.sink_speed if setup.sink_speed is not None else design_sink_speed(weight, wing_area))
+    )
+    h = setup.step or step_rule(sizing_loads, params, max(sink, 1.0))
+    fdm.set_dt(h)
+    height = max(_depth(p, pitch, roll) for p in lay.locations)
+    airspeed = 0.0 if at_rest else _airspeed(fdm, setup.airspeed, sink, pitch, roll, height, weight)
+    _initial(fdm, airspeed, sink, pitch, roll, height)
+    for a, v in zip("xyz", cg):
+        fdm[f"external_reactions/{ac.FORCE_NAME}/location-{a}-in"] = v
+    fdm[f"external_reactions/{ac.FORCE_NAME}/magnitude"] = 1.0
+    fdm[f"external_reactions/{ac.MOMENT_NAME}/magnitude-lbsft"] = 1.0
+    return Prepared(
+        plane=plane,
+        lay=lay,
+        fdm=fdm,
+        units=units,
+        step=h,
+        mass=mass,
+        weight=weight,
+        wing_area=wing_area,
+        params=params,
+        capacities=capacities,
+        static_loads=sizing_loads,
+        sink=sink,
+        airspeed=airspeed,
+        pitch=pitch,
+        roll=roll,
+        height=height,
+        support=_support(fdm),
+    )
+
+
+def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landing:
+    with tempfile.TemporaryDirectory(prefix="fourbar-land-") as tmp:
+        p = prepare(aircraft_name, setup, Path(workdir) if workdir else Path(tmp))
+        airframe, hits = _run(p.fdm, p.units, p.step, setup.stop_time, setup.record_every, p.plane)
         return Landing(
-            aircraft=plane.name,
-            weight=weight,
-            mass=mass,
-            wing_area=wing_area,
-            units=lay.names,
-            main=lay.main,
-            nose=lay.nose,
-            tail_wheel=lay.tail_wheel,
-            parameters=params,
-            capacities=capacities,
-            static_loads=sizing_loads,
-            condition=condition,
-            sink_speed=sink,
-            airspeed=airspeed,
-            pitch_deg=math.degrees(pitch),
-            roll_deg=math.degrees(roll),
-            step=h,
+            aircraft=p.plane.name,
+            weight=p.weight,
+            mass=p.mass,
+            wing_area=p.wing_area,
+            units=p.lay.names,
+            main=p.lay.main,
+            nose=p.lay.nose,
+            tail_wheel=p.lay.tail_wheel,
+            parameters=p.params,
+            capacities=p.capacities,
+            static_loads=p.static_loads,
+            condition=setup.condition,
+            sink_speed=p.sink,
+            airspeed=p.airspeed,
+            pitch_deg=math.degrees(p.pitch),
+            roll_deg=math.degrees(p.roll),
+            step=p.step,
             stop_time=setup.stop_time,
-            trace=units.trace(),
+            trace=p.units.trace(),
             airframe=airframe,
             structure_hits=hits,
-            warnings=units.warnings(),
-            support=support,
+            warnings=p.units.warnings(),
+            support=p.support,
         )
 
 
@@ -340,10 +382,17 @@ def _run(
     per_record = max(1, int(round(every / h)))
     step = units.step_jsbsim
     run = fdm.run
+    # unrolled: the loop's own Python cost is a large part of the per-step overhead
+    g0, g1, g2, g3, g4, g5, g6, g7, g8 = gets
+    s0, s1, s2, s3, s4, s5 = sets
     for n in range(steps):
-        f = step(*[g() for g in gets], h)
-        for s, v in zip(sets, f):
-            s(v)
+        fx, fy, fz, mx, my, mz = step(g0(), g1(), g2(), g3(), g4(), g5(), g6(), g7(), g8(), h)
+        s0(fx)
+        s1(fy)
+        s2(fz)
+        s3(mx)
+        s4(my)
+        s5(mz)
         run()
         if (n + 1) % per_record == 0 or n + 1 == steps:
             airframe["time"].append((n + 1) * h)
