@@ -140,3 +140,63 @@ def test_units_in_the_air_skip_steps_without_changing_the_landing():
             a, b = coast.trace[n][key], stepped.trace[n][key]
             scale = max(abs(x) for x in b)
             assert max(abs(x - y) for x, y in zip(a, b)) <= 1e-9 * scale, (n, key)
+
+
+@pytest.fixture(scope="module")
+def level_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("level")
+    r = subprocess.run(
+        [sys.executable, "-m", "fourbar.land", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
+    )
+    assert r.returncode == 0, r.stderr
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_the_report_states_the_difference_to_certifys_limit_drop(level_run):
+    out, s = level_run
+    drop = s["limitDrop"]
+    main = next(u for u in s["units"] if u["name"] == drop["unit"])
+    assert drop["landingPeakVerticalForce"] == main["peakVerticalForce"]
+    assert drop["sinkSpeed"] == s["sinkSpeed"]
+    diff = main["peakVerticalForce"] / drop["limitDrop"]["peakForce"] - 1.0
+    page = (out / "report.md").read_text()
+    assert f"{100 * diff:+.1f} %" in page
+    assert f"{drop['limitDrop']['peakForce']:.1f} N" in page and "What the drop leaves out" in page
+    assert (out / "landing_units.png").stat().st_size > 1000
+
+
+def test_the_fitted_bogeys_hold_the_gears_static_stiffness_and_damping(level_run):
+    """The fit against the stroke-driven FMU through fmpy: its force at the static stroke is the
+    unit's static load, its stiffness and damping outputs are the BOGEY's coefficients."""
+    import fmpy
+    from fmpy.fmi2 import FMU2Slave
+
+    _, s = level_run
+    path = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
+    md = fmpy.read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = fmpy.extract(path)
+    for u in s["bogeyComparison"]["units"]:
+        unit = next(x for x in s["units"] if x["name"] == u["name"])
+        fmu = FMU2Slave(
+            guid=md.guid, unzipDirectory=unzipped, modelIdentifier="FourBarLandingGearStroke", instanceName="fit"
+        )
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        for name, value in unit["gear"].items():
+            fmu.setReal([vr[name]], [value])
+        fmu.exitInitializationMode()
+        fmu.setReal([vr["stroke"], vr["strokeRate"]], [u["staticStroke"], 0.0])
+        fmu.doStep(0.0, 1e-3)
+        force, stiffness, damping = fmu.getReal([vr["force"], vr["stiffness"], vr["damping"]])
+        fmu.terminate()
+        fmu.freeInstance()
+        assert force == pytest.approx(unit["staticLoad"], rel=1e-9)
+        assert u["springCoeff"] == pytest.approx(stiffness, rel=1e-5)
+        assert u["dampingCoeff"] == pytest.approx(damping, rel=1e-5)
+        # side by side: both gears landed and carried load
+        assert u["bogeyPeakVerticalForce"] > 0.0 and u["gearPeakVerticalForce"] > 0.0

@@ -40,7 +40,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--stop-time", type=float, default=None, help="s (default 0.5; rest 5)")
     p.add_argument("--step", type=float, help="s (default: the step rule, docs/landing.md)")
     p.add_argument("--out", type=Path, default=Path("landing"), help="output folder (default ./landing)")
-    p.add_argument("--no-report", action="store_true", help="only history.parquet and summary.json")
+    p.add_argument(
+        "--no-report",
+        action="store_true",
+        help="only history.parquet and summary.json (no page, no limit-drop or BOGEY comparison)",
+    )
     return p
 
 
@@ -84,7 +88,14 @@ def main(argv: list[str] | None = None) -> int:
             overrides=_overrides(args.set),
         )
         landing = coupling.land(args.aircraft, setup)
-        s = summary.write(landing, args.out)
+        extra: dict[str, object] = {}
+        if not args.no_report:
+            from . import bogey, limit_drop
+
+            if condition == "level":
+                extra["limitDrop"] = limit_drop.compare(landing)
+            extra["bogeyComparison"] = bogey.compare(landing)
+        s = summary.write(landing, args.out, extra)
         if not args.no_report:
             from . import report
 

@@ -117,6 +117,8 @@ class Landing:
     structure_hits: list[tuple[str, float]]
     warnings: list[tuple[str, str]]
     support: float
+    # the centre of gravity's height at touchdown, m
+    height: float
 
 
 def design_sink_speed(weight_n: float, wing_area_m2: float) -> float:
@@ -311,6 +313,7 @@ def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landi
             structure_hits=hits,
             warnings=p.units.warnings(),
             support=p.support,
+            height=p.height,
         )
 
 

@@ -76,6 +76,38 @@ def write(landing: Landing, s: dict[str, Any], out: Path) -> Path:
         "",
         f"Peak load factor at the centre of gravity {s['peakLoadFactor']:.2f}; final pitch {s['finalPitch']:.2f} deg.",
         "",
+    ]
+    drop = s.get("limitDrop")
+    if drop:
+        from .limit_drop import explanation
+
+        lines += [explanation(drop, landing), ""]
+    bogey = s.get("bogeyComparison")
+    if bogey:
+        lines += [
+            "**Against JSBSim's own gear.** The same aircraft and landing on JSBSim's BOGEY contacts fitted "
+            "to each unit's static stiffness dF/dx and damping dF/dx' at its static stroke (a linear "
+            "spring-damper, JSBSim's friction model, no spin-up), in the same run:",
+            "",
+            "| unit | static stroke (mm) | spring (N/m) | damping (N s/m) | peak vertical, gear (N) "
+            "| peak vertical, BOGEY (N) | max stroke, gear (mm) | max compression, BOGEY (mm) |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for u in bogey["units"]:
+            lines.append(
+                f"| {u['name']} | {1000 * u['staticStroke']:.2f} | {u['springCoeff']:.0f} | {u['dampingCoeff']:.0f} "
+                f"| {u['gearPeakVerticalForce']:.1f} | {u['bogeyPeakVerticalForce']:.1f} "
+                f"| {1000 * u['gearMaxStroke']:.1f} | {1000 * u['bogeyMaxCompression']:.1f} |"
+            )
+        lines += [
+            "",
+            f"Peak total drag: {bogey['gearPeakTotalDrag']:.1f} N on the units (the wheels' spin-up at mu_max) "
+            f"against {bogey['bogeyPeakTotalDrag']:.1f} N on JSBSim's gear (rolling friction: its wheels need no "
+            "spin-up). The four-bar unit softens with the stroke (its stiffness falls to zero at the snap-through "
+            "peak) and its damper acts through G = dL/dx: the linear fit holds both at their static values.",
+            "",
+        ]
+    lines += [
         "![units](landing_units.png)",
         "",
         "![airframe](landing_airframe.png)",

@@ -113,9 +113,11 @@ def _clean(x: Any) -> Any:
     return x
 
 
-def write(landing: Landing, out: Path) -> dict[str, Any]:
+def write(landing: Landing, out: Path, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Writes both files; `extra` (the comparisons) joins the summary."""
     out.mkdir(parents=True, exist_ok=True)
     s = summary(landing)
+    s.update(extra or {})
     (out / "summary.json").write_text(json.dumps(_clean(s), indent=2) + "\n")
     # one row per JSBSim step for the units; the airframe's record joined where it was taken
     t = landing.trace["time"]
