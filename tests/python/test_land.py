@@ -3,6 +3,7 @@ JSBSim's own mass properties and gravity, the contact points of the aircraft fil
 and the wheel's momentum balance on the airframe's own ground speed."""
 
 import json
+import math
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -71,7 +72,13 @@ def test_each_units_drag_impulse_over_its_spin_up_is_the_wheels_momentum():
         got = summary.drag_impulse(landing, n)
         assert got is not None, n
         impulse, expected = got
-        # I_w v_x / r_w^2 with v_x the contact patch's ground speed at the spin-up's end
+        # I_w v_x / r_w^2 with v_x the contact patch's ground speed (the airframe's) at the
+        # spin-up's end, where the rim speed is within the slip kappa of it: the impulse is
+        # I_w omega / r_w = I_w v_x (1 + kappa) / r_w^2, to the change of v_x over a step
+        _, _, end = summary.spin_up(landing, n)
+        kappa = landing.trace[n]["slip"][end]
+        assert abs(kappa) < summary.SPIN_UP_SLIP
+        assert impulse / expected - 1.0 == pytest.approx(kappa, abs=1e-4), n
         assert impulse == pytest.approx(expected, rel=2e-3), n
 
 
@@ -200,3 +207,42 @@ def test_the_fitted_bogeys_hold_the_gears_static_stiffness_and_damping(level_run
         assert u["dampingCoeff"] == pytest.approx(damping, rel=1e-5)
         # side by side: both gears landed and carried load
         assert u["bogeyPeakVerticalForce"] > 0.0 and u["gearPeakVerticalForce"] > 0.0
+
+
+@pytest.mark.parametrize("condition", ["one-wheel", "tail-down"])
+def test_units_touch_when_jsbsims_own_contacts_do(condition, tmp_path):
+    """The units' contact geometry against JSBSim's: the original file's BOGEY contacts from the
+    same initial state report weight on wheels (WOW) at the steps where our units first push."""
+    from fourbar.land import aircraft
+
+    landing = coupling.land("fourbar_uav", coupling.Setup(condition=condition, stop_time=0.1))
+    ours = {
+        n: next((i for i, f in enumerate(landing.trace[n]["verticalForce"]) if f > 0.0), None) for n in landing.units
+    }
+    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+    fdm.set_debug_level(0)
+    fdm.set_aircraft_path(str(UAV.parent.parent))
+    assert fdm.load_model("fourbar_uav")
+    fdm.set_dt(landing.step)
+    coupling._initial(
+        fdm,
+        landing.airspeed,
+        landing.sink_speed,
+        math.radians(landing.pitch_deg),
+        math.radians(landing.roll_deg),
+        landing.height,
+    )
+    names = [c.name for c in aircraft.find("fourbar_uav").bogeys]
+    theirs = {n: None for n in names}
+    for k in range(len(landing.trace["time"])):
+        for i, n in enumerate(names):
+            if theirs[n] is None and fdm[f"gear/unit[{i}]/WOW"] > 0.5:
+                theirs[n] = k
+        fdm.run()
+    # JSBSim's own gear pushes the airframe differently once it touches: compare the first touch
+    # of each unit that touches before any other's force has had 50 steps to act
+    order = sorted((i, n) for n, i in ours.items() if i is not None)
+    assert order[0][1] == min((i, n) for n, i in theirs.items() if i is not None)[1]
+    assert abs(theirs[order[0][1]] - order[0][0]) <= 1
+    if len(order) > 1 and order[1][0] < 50:
+        assert abs(theirs[order[1][1]] - order[1][0]) <= 2

@@ -18,22 +18,23 @@ from .coupling import Landing
 SPIN_UP_SLIP = 1e-3
 
 
-def spin_up(landing: Landing, unit: str) -> tuple[float | None, int | None, int | None]:
-    """(spin-up time s, index of the first contact step, index of its end) or Nones."""
+def spin_up(landing: Landing, unit: str, slip: float = SPIN_UP_SLIP) -> tuple[float | None, int | None, int | None]:
+    """(spin-up time s, index of the first contact step, index of its end: the first step whose
+    |slip| is below `slip`) or Nones."""
     tr = landing.trace[unit]
     first = next((i for i, f in enumerate(tr["verticalForce"]) if f > 0.0), None)
     if first is None:
         return None, None, None
-    end = next((i for i in range(first, len(tr["slip"])) if abs(tr["slip"][i]) < SPIN_UP_SLIP), None)
+    end = next((i for i in range(first, len(tr["slip"])) if abs(tr["slip"][i]) < slip), None)
     if end is None:
         return None, first, None
     t = landing.trace["time"]
     return t[end] - (t[first] - landing.step), first, end
 
 
-def drag_impulse(landing: Landing, unit: str) -> tuple[float, float] | None:
-    """(the drag impulse over the spin-up N s, I_w v_x / r_w^2 at its end) or None."""
-    _, first, end = spin_up(landing, unit)
+def drag_impulse(landing: Landing, unit: str, slip: float = SPIN_UP_SLIP) -> tuple[float, float] | None:
+    """(the drag impulse over the spin-up N s, -I_w v_x / r_w^2 at its end) or None."""
+    _, first, end = spin_up(landing, unit, slip)
     if first is None or end is None:
         return None
     tr = landing.trace[unit]
