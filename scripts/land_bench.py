@@ -27,13 +27,18 @@ STOP = 0.5
 REPEAT = 5
 
 
+# CPU time of this process: on a machine whose cores other jobs share, the wall time of a
+# run measures the others too.
+clock = time.process_time
+
+
 def best(f, repeat=REPEAT):
-    """(wall, CPU) seconds of f(), the fastest of `repeat` runs."""
+    """(CPU seconds of f(),), the fastest of `repeat` runs."""
     out = []
     for _ in range(repeat):
-        w, c = time.perf_counter(), time.process_time()
+        c = clock()
         f()
-        out.append((time.perf_counter() - w, time.process_time() - c))
+        out.append((clock() - c,))
     return min(out)
 
 
@@ -48,31 +53,33 @@ def measure(name: str) -> dict:
             nonlocal steps
             p = coupling.prepare(name, setup, tmp_path / "units")
             steps = int(round(STOP / p.step))
-            t = time.perf_counter()
+            t = clock()
             coupling._run(p.fdm, p.units, p.step, STOP, setup.record_every, p.plane)
-            figures.setdefault("units", []).append(time.perf_counter() - t)
+            figures.setdefault("units", []).append(clock() - t)
             figures["step"] = p.step
             return p
 
-        for _ in range(REPEAT):
-            p = with_units()
-        figures["units"] = min(figures["units"])
+        p = with_units()
         figures["steps"] = steps
         h = p.step
         # the same landing on JSBSim's own gear: the original BOGEY contacts, same state and step
         own_path = ac.write_copy(p.plane, tmp_path / "own", keep_bogeys=True)
         own = ac.load(own_path, p.plane.name, h)
-        coupling._initial(own, p.airspeed, p.sink, p.pitch, p.roll, p.height)
         run = own.run
 
         def own_loop():
+            coupling._initial(own, p.airspeed, p.sink, p.pitch, p.roll, p.height)
+            c = clock()
             for _ in range(steps):
                 run()
+            return clock() - c
 
-        figures["own"] = best(own_loop, 1)[0]
-        for _ in range(REPEAT - 1):
-            coupling._initial(own, p.airspeed, p.sink, p.pitch, p.roll, p.height)
-            figures["own"] = min(figures["own"], best(own_loop, 1)[0])
+        own_times = [own_loop()]
+        for _ in range(REPEAT - 1):  # interleaved, so that both see the same machine
+            p = with_units()
+            own_times.append(own_loop())
+        figures["units"] = min(figures["units"])
+        figures["own"] = min(own_times)
         # the parts, each alone over as many steps: JSBSim stepping the copy (no gear force),
         # the reads, the writes, and the engine calls replayed with the landing's own states
         q = coupling.prepare(name, setup, tmp_path / "parts")
@@ -95,10 +102,10 @@ def measure(name: str) -> dict:
         def engine():
             fresh = coupling.prepare(name, setup, tmp_path / "replay")
             step = fresh.units.step_jsbsim
-            t = time.perf_counter()
+            t = clock()
             for state in states:
                 step(*state, h)
-            return time.perf_counter() - t
+            return clock() - t
 
         def writes():
             zero = (0.0,) * 6
@@ -126,8 +133,8 @@ def table(results: list[dict]) -> str:
         "",
         "Written by `scripts/bench` (`scripts/land_bench.py`): a 0.5 s level landing (`fourbar land`'s "
         "default condition) of each aircraft on the gear units against the same landing (same initial "
-        "state, same step) on JSBSim's own BOGEY gear, in the same run; the fastest of "
-        f"{REPEAT} runs each. The parts are each timed alone over as many steps.",
+        "state, same step) on JSBSim's own BOGEY gear, in the same run: CPU time of the process, the "
+        f"fastest of {REPEAT} interleaved runs each. The parts are each timed alone over as many steps.",
         "",
         "| aircraft | units | step, s | steps | on the gear units, ms | on JSBSim's gear, ms | ratio "
         "| JSBSim step, us | reads, us | engine call, us | writes, us |",

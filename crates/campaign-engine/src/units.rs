@@ -295,16 +295,20 @@ fn mul_transposed(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
 /// A unit's stroke, stroke rate and the contact patch's velocity along and
 /// across the heading, for the airframe's state (see the module's frames).
 pub fn contact_kinematics(a: &Airframe, location: [f64; 3]) -> [f64; 4] {
-    let m = attitude(a.roll, a.pitch);
+    kinematics(a, &attitude(a.roll, a.pitch), location)
+}
+
+/// [`contact_kinematics`] with the attitude's matrix computed once per step.
+fn kinematics(a: &Airframe, m: &[[f64; 3]; 3], location: [f64; 3]) -> [f64; 4] {
     let along_strut = m[2][2];
-    let depth = mul(&m, location)[2] - a.height;
+    let depth = mul(m, location)[2] - a.height;
     let w = cross(a.rates, location);
     let v = [
         a.velocity[0] + w[0],
         a.velocity[1] + w[1],
         a.velocity[2] + w[2],
     ];
-    let v_local = mul(&m, v);
+    let v_local = mul(m, v);
     [
         depth / along_strut,
         v_local[2] / along_strut,
@@ -422,7 +426,7 @@ impl Units {
         let mut force = [0.0; 3];
         let mut moment = [0.0; 3];
         for u in &mut self.units {
-            let [stroke, stroke_rate, vx, vy] = contact_kinematics(airframe, u.config.location);
+            let [stroke, stroke_rate, vx, vy] = kinematics(airframe, &m, u.config.location);
             if u.can_coast && stroke <= 0.0 && u.state.strut_force == 0.0 {
                 if u.coasting == 0.0 {
                     u.coast_inputs = [stroke, stroke_rate, vx, vy];
