@@ -15,6 +15,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any, Callable
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))
@@ -32,7 +33,7 @@ REPEAT = 5
 clock = time.process_time
 
 
-def best(f, repeat=REPEAT):
+def best(f: Callable[[], object], repeat: int = REPEAT) -> tuple[float]:
     """(CPU seconds of f(),), the fastest of `repeat` runs."""
     out = []
     for _ in range(repeat):
@@ -42,17 +43,14 @@ def best(f, repeat=REPEAT):
     return min(out)
 
 
-def measure(name: str) -> dict:
+def measure(name: str) -> dict[str, Any]:
     setup = coupling.Setup(condition="level", stop_time=STOP)
     with tempfile.TemporaryDirectory() as tmp:
         tmp_path = Path(tmp)
-        steps = None
-        figures: dict = {"aircraft": name}
+        figures: dict[str, Any] = {"aircraft": name}
 
-        def with_units():
-            nonlocal steps
+        def with_units() -> coupling.Prepared:
             p = coupling.prepare(name, setup, tmp_path / "units")
-            steps = int(round(STOP / p.step))
             t = clock()
             coupling._run(p.fdm, p.units, p.step, STOP, setup.record_every, p.plane)
             figures.setdefault("units", []).append(clock() - t)
@@ -60,6 +58,7 @@ def measure(name: str) -> dict:
             return p
 
         p = with_units()
+        steps = int(round(STOP / p.step))
         figures["steps"] = steps
         h = p.step
         # the same landing on JSBSim's own gear: the original BOGEY contacts, same state and step
@@ -67,7 +66,7 @@ def measure(name: str) -> dict:
         own = ac.load(own_path, p.plane.name, h)
         run = own.run
 
-        def own_loop():
+        def own_loop() -> float:
             coupling._initial(own, p.airspeed, p.sink, p.pitch, p.roll, p.height)
             c = clock()
             for _ in range(steps):
@@ -95,11 +94,11 @@ def measure(name: str) -> dict:
             q.fdm.run()
         run = q.fdm.run
 
-        def reads():
+        def reads() -> None:
             for _ in range(steps):
                 [g() for g in gets]
 
-        def engine():
+        def engine() -> float:
             fresh = coupling.prepare(name, setup, tmp_path / "replay")
             step = fresh.units.step_jsbsim
             t = clock()
@@ -107,13 +106,13 @@ def measure(name: str) -> dict:
                 step(*state, h)
             return clock() - t
 
-        def writes():
+        def writes() -> None:
             zero = (0.0,) * 6
             for _ in range(steps):
                 for s, v in zip(sets, zero):
                     s(v)
 
-        def jsbsim_alone():
+        def jsbsim_alone() -> None:
             for _ in range(steps):
                 run()
 
@@ -125,7 +124,7 @@ def measure(name: str) -> dict:
     return figures
 
 
-def table(results: list[dict]) -> str:
+def table(results: list[dict[str, Any]]) -> str:
     us = lambda x, n: 1e6 * x / n  # noqa: E731
     lines = [
         BEGIN,

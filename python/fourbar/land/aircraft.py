@@ -87,9 +87,9 @@ def find(name: str) -> Aircraft:
         folder, stem = path.resolve(), path.name
     else:
         folder, stem = Path(), name
-        for root in (OWN_AIRCRAFT, Path(jsbsim.get_default_root_dir()) / "aircraft"):
-            if (root / name / f"{name}.xml").is_file():
-                folder = root / name
+        for base in (OWN_AIRCRAFT, Path(jsbsim.get_default_root_dir()) / "aircraft"):
+            if (base / name / f"{name}.xml").is_file():
+                folder = base / name
                 break
         else:
             raise LandingError(
@@ -154,7 +154,8 @@ def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False, earth
     if not earth_rotation:
         planet = ET.Element("planet", name="Earth without rotation")
         ET.SubElement(planet, "rotation_rate", unit="RAD/SEC").text = "0"
-        root.insert(list(root).index(root.find("metrics")) + 1 if root.find("metrics") is not None else 0, planet)
+        metrics = root.find("metrics")
+        root.insert(list(root).index(metrics) + 1 if metrics is not None else 0, planet)
     tree.write(target / f"{aircraft.name}.xml", encoding="utf-8", xml_declaration=True)
     return where
 
@@ -174,6 +175,14 @@ def load(aircraft_path: Path, name: str, dt: float) -> jsbsim.FGFDMExec:
     if not fdm.run_ic():
         raise LandingError(f"JSBSim cannot initialize aircraft {name}")
     return fdm
+
+
+def node(fdm: jsbsim.FGFDMExec, name: str) -> jsbsim.FGPropertyNode:
+    """JSBSim's property node `name` (for fast reads and writes in the loop)."""
+    n = fdm.get_property_manager().get_node(name)
+    if n is None:
+        raise LandingError(f"JSBSim has no property {name}")
+    return n
 
 
 def body_location(contact: Contact, cg_in: tuple[float, float, float]) -> tuple[float, float, float]:

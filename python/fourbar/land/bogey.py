@@ -60,8 +60,9 @@ def compare(landing: coupling.Landing) -> dict[str, Any]:
         file = path / plane.name / f"{plane.name}.xml"
         tree = ET.parse(file)
         for c in tree.getroot().iter("contact"):
-            if c.get("name") in fitted:
-                _, k, cd = fitted[c.get("name")]
+            name = c.get("name")
+            if name is not None and name in fitted:
+                _, k, cd = fitted[name]
                 for tag, value, unit in (("spring_coeff", k, "N/M"), ("damping_coeff", cd, "N/M/SEC")):
                     e = c.find(tag)
                     if e is None:
@@ -84,10 +85,9 @@ def compare(landing: coupling.Landing) -> dict[str, Any]:
         )
         names = [c.name for c in plane.bogeys]
         index = {n: i for i, n in enumerate(names)}
-        pm = fdm.get_property_manager()
-        comp = {n: pm.get_node(f"gear/unit[{index[n]}]/compression-ft").get_double_value for n in names}
-        rate = {n: pm.get_node(f"gear/unit[{index[n]}]/compression-velocity-fps").get_double_value for n in names}
-        drag = pm.get_node("forces/fbx-gear-lbs").get_double_value
+        comp = {n: ac.node(fdm, f"gear/unit[{index[n]}]/compression-ft").get_double_value for n in names}
+        rate = {n: ac.node(fdm, f"gear/unit[{index[n]}]/compression-velocity-fps").get_double_value for n in names}
+        drag = ac.node(fdm, "forces/fbx-gear-lbs").get_double_value
         peak = {n: 0.0 for n in names}
         stroke = {n: 0.0 for n in names}
         peak_drag = 0.0

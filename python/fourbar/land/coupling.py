@@ -368,13 +368,12 @@ def _support(fdm: Any) -> float:
 def _run(
     fdm: Any, units: Any, h: float, stop: float, every: float, plane: ac.Aircraft
 ) -> tuple[dict[str, list[float]], list[tuple[str, float]]]:
-    pm = fdm.get_property_manager()
-    gets = [pm.get_node(p).get_double_value for p in READS]
-    sets = [pm.get_node(p).set_double_value for p in WRITES]
-    rows = {k: pm.get_node(p).get_double_value for k, p in AIRFRAME.items()}
+    gets = [ac.node(fdm, p).get_double_value for p in READS]
+    sets = [ac.node(fdm, p).set_double_value for p in WRITES]
+    rows = {k: ac.node(fdm, p).get_double_value for k, p in AIRFRAME.items()}
     # JSBSim's own ground reactions are now the STRUCTURE contacts': a force means one touched,
     # the deepest of them by the attitude.
-    struct_force = pm.get_node("forces/fbz-gear-lbs").get_double_value
+    struct_force = ac.node(fdm, "forces/fbz-gear-lbs").get_double_value
     cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
     struct_points = [(c.name, ac.body_location(c, cg)) for c in plane.structures]
     airframe: dict[str, list[float]] = {"time": []}
