@@ -246,3 +246,25 @@ def test_units_touch_when_jsbsims_own_contacts_do(condition, tmp_path):
     assert abs(theirs[order[0][1]] - order[0][0]) <= 1
     if len(order) > 1 and order[1][0] < 50:
         assert abs(theirs[order[1][1]] - order[1][0]) <= 2
+
+
+@pytest.mark.parametrize(
+    "args, said",
+    [
+        (["--sink-speed", "9"], "unit LEFT_MAIN snapped through"),
+        (["--pitch", "30"], "crash: structure contact TAIL_SKID touched the ground"),
+        (["--sink-speed", "9", "--step", "0.02", "--condition", "one-wheel"], "past the travel plus the stop's reach"),
+    ],
+)
+def test_a_hard_landing_says_what_happened_and_still_writes(args, said, tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "fourbar.land", "--out", str(tmp_path), "--stop-time", "0.3", *args],
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
+    )
+    assert r.returncode == 0, r.stderr
+    assert said in r.stdout
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert said.split(": ")[-1] in (tmp_path / "report.md").read_text() or said in json.dumps(s)
+    assert (tmp_path / "history.parquet").is_file()

@@ -25,6 +25,7 @@
 //! the airframe model takes: one force and one moment per step.
 
 use crate::fmi::{self, Instance, Library};
+use crate::master::STOP_REACH_CAPACITIES;
 use crate::md::{self, ModelDescription, VarType};
 use std::fs;
 use std::io::Cursor;
@@ -212,6 +213,9 @@ struct Unit {
     state: UnitState,
     capacity: f64,
     travel: f64,
+    /// The largest physical stroke: the travel plus the stop's reach (see
+    /// [`STOP_REACH_CAPACITIES`]); beyond it the step is too coarse for the stop.
+    reach: f64,
     /// The wheel keeps its spin in the air (no bearing damping): a unit in the air
     /// need not be stepped until it touches (see [`Units::step`]).
     can_coast: bool,
@@ -225,7 +229,7 @@ struct Refs {
     gear_in: [u32; 2],
     gear_out: [u32; 1],
     gear_flags: [u32; 3],
-    gear_range: [u32; 2],
+    gear_range: [u32; 3],
     wheel_in: [u32; 3],
     wheel_out: [u32; 4],
 }
@@ -342,6 +346,7 @@ impl Units {
             gear_range: [
                 g("capacity", &["calculatedParameter"])?,
                 g("travel", &["calculatedParameter"])?,
+                g("k_stop", &["parameter"])?,
             ],
             wheel_in: [
                 w("verticalLoad", &["input"])?,
@@ -359,7 +364,7 @@ impl Units {
         for c in configs {
             let mut g_inst = gear.instantiate(&format!("{}.gear", c.name), &c.gear)?;
             let w_inst = wheel.instantiate(&format!("{}.wheel", c.name), &c.wheel)?;
-            let mut range = [0.0; 2];
+            let mut range = [0.0; 3];
             let s = g_inst.get_real(&refs.gear_range, &mut range);
             if s > fmi::WARNING {
                 return Err(format!("{}: cannot read the gear's capacity", c.name));
@@ -372,6 +377,7 @@ impl Units {
                 state: UnitState::default(),
                 capacity: range[0],
                 travel: range[1],
+                reach: range[1] + STOP_REACH_CAPACITIES * range[0] / range[2],
                 can_coast: c
                     .wheel
                     .iter()
@@ -427,6 +433,13 @@ impl Units {
         let mut moment = [0.0; 3];
         for u in &mut self.units {
             let [stroke, stroke_rate, vx, vy] = kinematics(airframe, &m, u.config.location);
+            if stroke.is_nan() || stroke > u.reach {
+                return Err(format!(
+                    "{}: the stroke {stroke:.6} m at t = {t} s is past the travel plus the stop's reach, \
+                     {:.6} m: the step is too coarse for the stop (or the airframe's state is not finite)",
+                    u.config.name, u.reach
+                ));
+            }
             if u.can_coast && stroke <= 0.0 && u.state.strut_force == 0.0 {
                 if u.coasting == 0.0 {
                     u.coast_inputs = [stroke, stroke_rate, vx, vy];

@@ -101,7 +101,8 @@ def compare(landing: coupling.Landing) -> dict[str, Any]:
                     stroke[n] = max(stroke[n], x)
             peak_drag = max(peak_drag, abs(drag() * NEWTON_PER_POUND))
     units_drag = max(
-        abs(sum(landing.trace[n]["dragForce"][i] for n in landing.units)) for i in range(len(landing.trace["time"]))
+        (abs(sum(landing.trace[n]["dragForce"][i] for n in landing.units)) for i in range(len(landing.trace["time"]))),
+        default=0.0,
     )
     return {
         "units": [
@@ -110,9 +111,9 @@ def compare(landing: coupling.Landing) -> dict[str, Any]:
                 "staticStroke": fitted[n][0],
                 "springCoeff": fitted[n][1],
                 "dampingCoeff": fitted[n][2],
-                "gearPeakVerticalForce": max(landing.trace[n]["verticalForce"]),
+                "gearPeakVerticalForce": max(landing.trace[n]["verticalForce"], default=0.0),
                 "bogeyPeakVerticalForce": peak[n],
-                "gearMaxStroke": max(landing.trace[n]["stroke"]),
+                "gearMaxStroke": max(landing.trace[n]["stroke"], default=0.0),
                 "bogeyMaxCompression": stroke[n],
             }
             for n in names

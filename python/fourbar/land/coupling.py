@@ -119,6 +119,8 @@ class Landing:
     support: float
     # the centre of gravity's height at touchdown, m
     height: float
+    # why the landing ended before the stop time (None: it ran to it)
+    stopped: str | None = None
 
 
 def design_sink_speed(weight_n: float, wing_area_m2: float) -> float:
@@ -252,13 +254,18 @@ def prepare(aircraft_name: str, setup: Setup, folder: Path) -> Prepared:
     if condition == "tail-down" and not lay.tail_wheel and setup.pitch_deg is None:
         pitch = min(pitch, _tail_clearance(lay, structures) - math.radians(TAIL_DOWN_MARGIN_DEG))
     at_rest = condition == "rest"
-    sink = (
-        0.0 if at_rest else (setup.sink_speed if setup.sink_speed is not None else design_sink_speed(weight, wing_area))
-    )
+    if setup.sink_speed is not None:
+        sink = setup.sink_speed
+    else:
+        sink = 0.0 if at_rest else design_sink_speed(weight, wing_area)
     h = setup.step or step_rule(sizing_loads, params, max(sink, 1.0))
     fdm.set_dt(h)
-    height = max(_depth(p, pitch, roll) for p in lay.locations)
-    airspeed = 0.0 if at_rest else _airspeed(fdm, setup.airspeed, sink, pitch, roll, height, weight)
+    # the lowest point, a unit or a structure, just touches: nothing starts below the ground
+    height = max(_depth(p, pitch, roll) for p in lay.locations + structures)
+    if at_rest and setup.airspeed is None:
+        airspeed = 0.0
+    else:
+        airspeed = _airspeed(fdm, setup.airspeed, sink, pitch, roll, height, weight)
     _initial(fdm, airspeed, sink, pitch, roll, height)
     for a, v in zip("xyz", cg):
         fdm[f"external_reactions/{ac.FORCE_NAME}/location-{a}-in"] = v
@@ -288,7 +295,7 @@ def prepare(aircraft_name: str, setup: Setup, folder: Path) -> Prepared:
 def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landing:
     with tempfile.TemporaryDirectory(prefix="fourbar-land-") as tmp:
         p = prepare(aircraft_name, setup, Path(workdir) if workdir else Path(tmp))
-        airframe, hits = _run(p.fdm, p.units, p.step, setup.stop_time, setup.record_every, p.plane)
+        airframe, hits, stopped = _run(p.fdm, p.units, p.step, setup.stop_time, setup.record_every, p.plane)
         return Landing(
             aircraft=p.plane.name,
             weight=p.weight,
@@ -314,6 +321,7 @@ def land(aircraft_name: str, setup: Setup, workdir: Path | None = None) -> Landi
             warnings=p.units.warnings(),
             support=p.support,
             height=p.height,
+            stopped=stopped,
         )
 
 
@@ -367,7 +375,7 @@ def _support(fdm: Any) -> float:
 
 def _run(
     fdm: Any, units: Any, h: float, stop: float, every: float, plane: ac.Aircraft
-) -> tuple[dict[str, list[float]], list[tuple[str, float]]]:
+) -> tuple[dict[str, list[float]], list[tuple[str, float]], str | None]:
     gets = [ac.node(fdm, p).get_double_value for p in READS]
     sets = [ac.node(fdm, p).set_double_value for p in WRITES]
     rows = {k: ac.node(fdm, p).get_double_value for k, p in AIRFRAME.items()}
@@ -387,8 +395,13 @@ def _run(
     # unrolled: the loop's own Python cost is a large part of the per-step overhead
     g0, g1, g2, g3, g4, g5, g6, g7, g8 = gets
     s0, s1, s2, s3, s4, s5 = sets
+    stopped: str | None = None
     for n in range(steps):
-        fx, fy, fz, mx, my, mz = step(g0(), g1(), g2(), g3(), g4(), g5(), g6(), g7(), g8(), h)
+        try:
+            fx, fy, fz, mx, my, mz = step(g0(), g1(), g2(), g3(), g4(), g5(), g6(), g7(), g8(), h)
+        except RuntimeError as e:  # an FMU refused the step (e.g. a state that is not finite)
+            stopped = f"the landing stopped at t = {n * h:.6g} s: {e}"
+            break
         s0(fx)
         s1(fy)
         s2(fz)
@@ -414,4 +427,4 @@ def _run(
     airframe["groundSpeed"] = [x * METRE_PER_FOOT for x in airframe["groundSpeed"]]
     for k in ("pitchRate", "rollRate", "yawRate"):
         airframe[k] = [math.degrees(x) for x in airframe[k]]
-    return airframe, hits
+    return airframe, hits, stopped

@@ -31,7 +31,7 @@ def compare(landing: Landing) -> dict[str, Any] | None:
         return None
     unit = landing.main[0]
     tr = landing.trace[unit]
-    if max(tr["verticalForce"]) <= 0.0:
+    if max(tr["verticalForce"], default=0.0) <= 0.0:
         return None
     gear = landing.parameters[unit]["gear"]
     mass = landing.static_loads[unit] / STANDARD_GRAVITY

@@ -10,6 +10,10 @@ from .coupling import Landing
 from .summary import events
 
 
+def _num(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
 def _plots(landing: Landing, out: Path) -> None:
     import matplotlib
 
@@ -74,7 +78,8 @@ def write(landing: Landing, s: dict[str, Any], out: Path) -> Path:
         )
     lines += [
         "",
-        f"Peak load factor at the centre of gravity {s['peakLoadFactor']:.2f}; final pitch {s['finalPitch']:.2f} deg.",
+        f"Peak load factor at the centre of gravity {_num(s['peakLoadFactor'])}; final pitch "
+        f"{_num(s['finalPitch'])} deg.",
         "",
     ]
     drop = s.get("limitDrop")

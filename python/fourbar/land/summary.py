@@ -51,11 +51,11 @@ def summary(landing: Landing) -> dict[str, Any]:
         units.append(
             {
                 "name": n,
-                "peakVerticalForce": max(tr["verticalForce"]),
+                "peakVerticalForce": max(tr["verticalForce"], default=0.0),
                 "peakDragForce": max((abs(x) for x in tr["dragForce"]), default=0.0),
                 "peakSideForce": max((abs(x) for x in tr["sideForce"]), default=0.0),
-                "maxStroke": max(tr["stroke"]),
-                "finalVerticalForce": tr["verticalForce"][-1],
+                "maxStroke": max(tr["stroke"], default=0.0),
+                "finalVerticalForce": tr["verticalForce"][-1] if tr["verticalForce"] else None,
                 "spinUpTime": t_spin,
                 "snapThrough": any(tr["snapThrough"]),
                 "bottomed": any(tr["bottomed"]),
@@ -79,11 +79,12 @@ def summary(landing: Landing) -> dict[str, Any]:
         "initialRoll": landing.roll_deg,
         "step": landing.step,
         "stopTime": landing.stop_time,
-        "finalPitch": landing.airframe["pitch"][-1],
-        "peakLoadFactor": max(landing.airframe["loadFactor"]),
+        "finalPitch": landing.airframe["pitch"][-1] if landing.airframe["pitch"] else None,
+        "peakLoadFactor": max(landing.airframe["loadFactor"], default=None),
         "support": landing.support,
         "units": units,
         "structureContacts": crashed,
+        "stopped": landing.stopped,
         "warnings": [f"{u}: {m}" for u, m in landing.warnings],
         "rigidStrut": "the strut is taken as rigid fore and aft and sideways: the drag and side "
         "forces pass to the airframe at the contact point",
@@ -96,6 +97,8 @@ def events(s: dict[str, Any]) -> list[str]:
         f"crash: structure contact {c['contact']} touched the ground at t = {c['time']:.4f} s"
         for c in s["structureContacts"]
     ]
+    if s.get("stopped"):
+        out.append(s["stopped"])
     for u in s["units"]:
         if u["snapThrough"]:
             out.append(f"unit {u['name']} snapped through (the force fell while the stroke grew)")
