@@ -60,17 +60,41 @@ AIRFRAME = {
 }
 
 
-def repo_fmu(name: str) -> Path:
-    """The packaged FMU NAME: FOURBAR_FMU_DIR, the package's own copy, or the build's target/fmu."""
-    import os
+def _package_data(kind: str, name: str) -> Path | None:
+    """The one package's FMU or SSP (`fourbar.fmus`: its data folder or the checkout's target/),
+    None where that module is not there (a checkout before the one package)."""
+    import importlib
 
-    here = Path(__file__).resolve()
-    candidates = [Path(os.environ["FOURBAR_FMU_DIR"])] if "FOURBAR_FMU_DIR" in os.environ else []
-    candidates += [here.parent.parent / "fmu", here.parents[3] / "target" / "fmu"]
-    for c in candidates:
-        if (c / f"{name}.fmu").is_file():
-            return c / f"{name}.fmu"
-    raise LandingError(f"{name}.fmu not found (build it with cargo build --release)")
+    try:
+        fmus = importlib.import_module("fourbar.fmus")
+    except ImportError:
+        return None
+    try:
+        return Path(getattr(fmus, kind)(name))
+    except FileNotFoundError as e:
+        raise LandingError(str(e)) from None
+
+
+def repo_fmu(name: str) -> Path:
+    """The packaged FMU NAME.fmu: the one package's, else the checkout's target/fmu."""
+    found = _package_data("fmu", name)
+    if found is not None:
+        return found
+    path = Path(__file__).resolve().parents[3] / "target" / "fmu" / f"{name}.fmu"
+    if not path.is_file():
+        raise LandingError(f"{name}.fmu not found: run `cargo build --release` at the repository root first")
+    return path
+
+
+def repo_ssp(name: str) -> Path:
+    """The packaged SSP NAME.ssp, found like [repo_fmu]."""
+    found = _package_data("ssp", name)
+    if found is not None:
+        return found
+    path = Path(__file__).resolve().parents[3] / "target" / "ssp" / f"{name}.ssp"
+    if not path.is_file():
+        raise LandingError(f"{name}.ssp not found: run `cargo build --release` at the repository root first")
+    return path
 
 
 @dataclass

@@ -12,17 +12,11 @@ from pathlib import Path
 from typing import Any
 
 from .aircraft import STANDARD_GRAVITY
-from .coupling import Landing, _engine
+from .coupling import Landing, _engine, repo_ssp
 
 LIMIT_LIFT = 0.667
 DROP_STEP = 1e-5
 DROP_STOP = 0.3
-
-
-def _ssp() -> Path:
-    from .coupling import repo_fmu
-
-    return repo_fmu("FourBarLandingGearStroke").parents[1] / "ssp" / "DropTest.ssp"
 
 
 def compare(landing: Landing) -> dict[str, Any] | None:
@@ -36,7 +30,7 @@ def compare(landing: Landing) -> dict[str, Any] | None:
     gear = landing.parameters[unit]["gear"]
     mass = landing.static_loads[unit] / STANDARD_GRAVITY
     with tempfile.TemporaryDirectory(prefix="fourbar-drop-") as tmp:
-        system = _engine.System(str(_ssp()), str(Path(tmp) / "ssp"))
+        system = _engine.System(str(repo_ssp("DropTest")), str(Path(tmp) / "ssp"))
         rows = {}
         for name, lift in (("limitDrop", LIMIT_LIFT), ("dropWithFullLift", 1.0)):
             params = [
