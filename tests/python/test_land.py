@@ -11,11 +11,9 @@ from pathlib import Path
 
 import jsbsim
 import pytest
+from fourbar.land import coupling, summary
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
-
-from fourbar.land import coupling, summary  # noqa: E402
 
 UAV = REPO / "python" / "fourbar" / "land" / "aircraft" / "fourbar_uav" / "fourbar_uav.xml"
 
@@ -89,7 +87,6 @@ def test_jsbsims_aircraft_land_on_units_sized_from_their_static_loads(name, tmp_
         [sys.executable, "-m", "fourbar.land", "--aircraft", name, "--out", str(out), "--stop-time", "0.3"],
         capture_output=True,
         text=True,
-        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
     )
     assert r.returncode == 0, r.stderr
     s = json.loads((out / "summary.json").read_text())
@@ -125,7 +122,6 @@ def test_bad_input_gets_one_line_and_status_2(args, message, tmp_path):
         [sys.executable, "-m", "fourbar.land", "--out", str(tmp_path), *args],
         capture_output=True,
         text=True,
-        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
     )
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
@@ -156,7 +152,6 @@ def level_run(tmp_path_factory):
         [sys.executable, "-m", "fourbar.land", "--out", str(out)],
         capture_output=True,
         text=True,
-        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
     )
     assert r.returncode == 0, r.stderr
     return out, json.loads((out / "summary.json").read_text())
@@ -261,7 +256,6 @@ def test_a_hard_landing_says_what_happened_and_still_writes(args, said, tmp_path
         [sys.executable, "-m", "fourbar.land", "--out", str(tmp_path), "--stop-time", "0.3", *args],
         capture_output=True,
         text=True,
-        env={"PYTHONPATH": str(REPO / "python"), "PATH": "/usr/bin:/bin"},
     )
     assert r.returncode == 0, r.stderr
     assert said in r.stdout

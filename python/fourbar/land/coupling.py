@@ -19,13 +19,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .. import _engine
 from . import aircraft as ac
 from .aircraft import METRE_PER_FOOT, NEWTON_PER_POUND, LandingError
-
-try:
-    from fourbar import _engine  # type: ignore[attr-defined]
-except ImportError:  # until the one package: the campaign engine's module
-    from fourbar_campaign import _engine  # type: ignore[no-redef]
 
 CONDITIONS = ("level", "tail-down", "one-wheel", "rest")
 ONE_WHEEL_ROLL_DEG = 3.0
