@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .. import _engine
+from .. import _engine, fmus
 from . import aircraft as ac
 from .aircraft import METRE_PER_FOOT, NEWTON_PER_POUND, LandingError
 
@@ -56,41 +56,20 @@ AIRFRAME = {
 }
 
 
-def _package_data(kind: str, name: str) -> Path | None:
-    """The one package's FMU or SSP (`fourbar.fmus`: its data folder or the checkout's target/),
-    None where that module is not there (a checkout before the one package)."""
-    import importlib
-
+def repo_fmu(name: str) -> Path:
+    """The packaged FMU NAME.fmu (fourbar.fmus: the wheel's data folder or the checkout's target/)."""
     try:
-        fmus = importlib.import_module("fourbar.fmus")
-    except ImportError:
-        return None
-    try:
-        return Path(getattr(fmus, kind)(name))
+        return fmus.fmu(name)
     except FileNotFoundError as e:
         raise LandingError(str(e)) from None
 
 
-def repo_fmu(name: str) -> Path:
-    """The packaged FMU NAME.fmu: the one package's, else the checkout's target/fmu."""
-    found = _package_data("fmu", name)
-    if found is not None:
-        return found
-    path = Path(__file__).resolve().parents[3] / "target" / "fmu" / f"{name}.fmu"
-    if not path.is_file():
-        raise LandingError(f"{name}.fmu not found: run `cargo build --release` at the repository root first")
-    return path
-
-
 def repo_ssp(name: str) -> Path:
     """The packaged SSP NAME.ssp, found like [repo_fmu]."""
-    found = _package_data("ssp", name)
-    if found is not None:
-        return found
-    path = Path(__file__).resolve().parents[3] / "target" / "ssp" / f"{name}.ssp"
-    if not path.is_file():
-        raise LandingError(f"{name}.ssp not found: run `cargo build --release` at the repository root first")
-    return path
+    try:
+        return fmus.ssp(name)
+    except FileNotFoundError as e:
+        raise LandingError(str(e)) from None
 
 
 @dataclass
