@@ -28,3 +28,36 @@ class System:
         record: bool = False,
     ) -> dict[str, Any]:
         """One landing: status, message, steps, the figures and flags (and with record the points)."""
+
+class Units:
+    """The gear units of an airframe landing (fourbar land): per unit a FourBarLandingGearStroke
+    and a LandingWheel FMU, stepped together in one call per airframe step."""
+
+    def __init__(
+        self,
+        gear_fmu: str | PathLike[str],
+        wheel_fmu: str | PathLike[str],
+        workdir: str | PathLike[str],
+        units: list[tuple[str, list[float], list[tuple[str, float]], list[tuple[str, float]]]],
+        record: bool = False,
+    ) -> None: ...
+    def names(self) -> list[str]: ...
+    def ranges(self) -> list[tuple[float, float]]:
+        """Each unit's (capacity N, travel m)."""
+    def step_jsbsim(
+        self,
+        h_agl_ft: float,
+        phi: float,
+        theta: float,
+        u_fps: float,
+        v_fps: float,
+        w_fps: float,
+        p: float,
+        q: float,
+        r: float,
+        dt: float,
+    ) -> tuple[float, float, float, float, float, float]:
+        """One step: the total force in body axes (lbs) and moment about the c.g. (lbs ft)."""
+    def states(self) -> list[dict[str, Any]]: ...
+    def trace(self) -> dict[str, Any]: ...
+    def warnings(self) -> list[tuple[str, str]]: ...
