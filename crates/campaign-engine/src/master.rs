@@ -10,9 +10,18 @@
 //!   this step give their new values, the others hold theirs from t_n),
 //!   fmi2DoStep(t_n, h), its outputs read.
 //!
+//! - after the sweep (and at t = 0), each component whose connected inputs come
+//!   from components after it (the rig's gearForce) gets them, and its outputs
+//!   are read again: the rig's outputs of the force it holds over the next step
+//!   (tyreForce, the load factors) belong to the point, as in cosim.py.
+//!
 //! The execution order puts first the components none of whose connected
 //! outputs depend directly on their connected inputs (the rig, whose stroke
 //! and rate are its states), in the SSD's order otherwise.
+//!
+//! This is the only landing master: the campaigns (`System::run`), the
+//! certification drops, the drop tests and the reports (`System::run_one`)
+//! run on it, and its figures are metrics.rs's.
 
 use crate::fmi::{self, Instance, Library, Status};
 use crate::md::{ModelDescription, VarType};
@@ -37,6 +46,14 @@ pub const PIN_FORCES: [&str; 4] = [
     "gear.pinForceD",
 ];
 pub const SNAP_THROUGH: &str = "gear.snapThrough";
+/// The carriage (the rig's mass): its height and velocity (locals of the rig),
+/// the ground reaction and the rig's own load factors.
+pub const Z: &str = "rig.z";
+pub const V: &str = "rig.v";
+pub const TYRE_FORCE: &str = "rig.tyreForce";
+pub const LOAD_FACTOR: &str = "rig.loadFactor";
+pub const INERTIA_LOAD_FACTOR: &str = "rig.inertiaLoadFactor";
+pub const GROUND_LOAD_FACTOR: &str = "rig.groundLoadFactor";
 pub const BOTTOMED: &str = "gear.bottomed";
 pub const MASS: &str = "rig.mass";
 pub const GRAVITY: &str = "rig.g";
@@ -61,6 +78,12 @@ pub const K_STOP: &str = "gear.k_stop";
 pub const STOP_REACH_CAPACITIES: f64 = 100.0;
 
 const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
+const EVENT_CATEGORIES: [&str; 4] = [
+    "logEvents",
+    "logStatusWarning",
+    "logStatusError",
+    "logStatusFatal",
+];
 
 struct Node {
     name: String,
@@ -73,6 +96,11 @@ struct Node {
     in_vr: Vec<u32>,
     in_src: Vec<(usize, usize)>,
     in_buf: Vec<f64>,
+    /// The inputs whose sources come later in the order (set after the sweep).
+    back_vr: Vec<u32>,
+    back_src: Vec<(usize, usize)>,
+    back_buf: Vec<f64>,
+    logs_events: bool,
     out_vr: Vec<u32>,
     out_buf: Vec<f64>,
     bool_vr: Vec<u32>,
@@ -93,14 +121,27 @@ pub struct VariableInfo {
     pub unit: Option<String>,
 }
 
+/// Where a landing ends before its stop time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// At the stop time.
+    Never,
+    /// Once the single mass has left the ground for good (changes no
+    /// campaign figure).
+    LiftedOffForGood,
+    /// At the end of the first rebound (metrics.rs): the drop's figures.
+    FirstRebound,
+}
+
 #[derive(Clone, Copy, Debug)]
 pub struct Options {
     pub stop_time: f64,
     pub step: f64,
-    /// Stop once the mass has left the ground for good (changes no figure).
-    pub early_stop: bool,
-    /// Keep every communication point (for tests and plots).
+    pub stop: Stop,
+    /// Keep every communication point of the figures' variables (for tests).
     pub record: bool,
+    /// Log the FMUs' logEvents too (Outcome::messages).
+    pub log_events: bool,
 }
 
 /// Every communication point of a recorded landing.
@@ -139,6 +180,11 @@ pub struct Outcome {
     /// The FMUs' warnings of an ok run.
     pub warnings: String,
     pub trace: Option<Trace>,
+    /// Every communication point of the variables asked for (`run_one`), one
+    /// column each, in their order (Booleans as 0 and 1).
+    pub recorded: Vec<Vec<f64>>,
+    /// Every message the FMUs logged: (component, status, category, text).
+    pub messages: Vec<(String, i32, String, String)>,
 }
 
 #[derive(Clone, Debug)]
@@ -151,25 +197,17 @@ pub struct Landing {
     pub wheel_mass: f64,
     /// Communication steps taken (fewer than stop_time / step after a stop).
     pub steps: usize,
+    /// The stroke rate at t = 0, m/s (the sink speed at a touchdown there).
+    pub initial_stroke_rate: f64,
 }
 
 impl Landing {
-    /// The peak gear force over the carriage's weight, `peakForce / (m1 g)`.
-    pub fn peak_load_factor(&self) -> f64 {
-        self.figures.peak_force / (self.mass * self.g)
-    }
-
-    /// The limit inertia load factor with the lift applied mechanically, as DropTestRig's
-    /// `inertiaLoadFactor`: `peakLoadFactor + L` on the single-mass rig; with a wheel the
-    /// lift device carries L (m1 + m2) g on the carriage, so `(F_s + L (m1 + m2) g)/(m1 g)`.
-    pub fn inertia_load_factor(&self) -> f64 {
-        if self.wheel_mass == 0.0 {
-            self.peak_load_factor() + self.lift_factor
-        } else {
-            let weight = self.mass * self.g;
-            (self.figures.peak_force + self.lift_factor * (self.mass + self.wheel_mass) * self.g)
-                / weight
-        }
+    /// What the gear must absorb by the balance of the mass, J: its kinetic
+    /// energy at t = 0 plus the fall over the largest stroke under the lift,
+    /// `m v0² / 2 + m g (1 - λ) x_max` (the single-mass rig's).
+    pub fn required_energy(&self) -> f64 {
+        let (m, v0) = (self.mass, self.initial_stroke_rate);
+        0.5 * m * v0 * v0 + m * self.g * (1.0 - self.lift_factor) * self.figures.max_stroke
     }
 }
 
@@ -185,6 +223,19 @@ pub struct System {
     pin_forces: [Slot; 4],
     snap_through: Slot,
     bottomed: Slot,
+    z: Slot,
+    v: Slot,
+    tyre_force: Slot,
+    load_factor: Slot,
+    inertia_load_factor: Slot,
+    ground_load_factor: Slot,
+}
+
+/// Where a variable a run records is read: a Real or a Boolean slot.
+#[derive(Clone, Copy, Debug)]
+enum Column {
+    Real(Slot),
+    Boolean(Slot),
 }
 
 fn resource_uri(dir: &Path) -> String {
@@ -211,6 +262,48 @@ fn binary(dir: &Path, id: &str) -> std::path::PathBuf {
     dir.join("binaries")
         .join(platform)
         .join(format!("{id}.{ext}"))
+}
+
+/// The slot of a Real variable's value in its node's outputs read at every
+/// point (added there the first time).
+fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
+    let v = &nodes[n].md.variables[i];
+    if v.var_type != VarType::Real {
+        return Err(format!(
+            "{}.{} is a {}, not a Real",
+            nodes[n].name,
+            v.name,
+            v.var_type.name()
+        ));
+    }
+    let vr = v.value_reference;
+    let node = &mut nodes[n];
+    Ok(match node.out_vr.iter().position(|&r| r == vr) {
+        Some(s) => s,
+        None => {
+            node.out_vr.push(vr);
+            node.out_buf.push(0.0);
+            node.out_vr.len() - 1
+        }
+    })
+}
+
+/// A variable the master can read at every point: an output or a local.
+fn readable(nodes: &[Node], name: &str) -> Result<(usize, usize), String> {
+    let (comp, var) = split(name)?;
+    let n = nodes
+        .iter()
+        .position(|n| n.name == comp)
+        .ok_or_else(|| format!("no component {comp} in the SSP"))?;
+    let i = nodes[n]
+        .md
+        .index(var)
+        .ok_or_else(|| format!("{comp} has no variable {var}"))?;
+    let causality = &nodes[n].md.variables[i].causality;
+    if causality != "output" && causality != "local" {
+        return Err(format!("{name} is a {causality}, not an output or a local"));
+    }
+    Ok((n, i))
 }
 
 fn split(name: &str) -> Result<(&str, &str), String> {
@@ -281,6 +374,10 @@ impl System {
                 in_vr: Vec::new(),
                 in_src: Vec::new(),
                 in_buf: Vec::new(),
+                back_vr: Vec::new(),
+                back_src: Vec::new(),
+                back_buf: Vec::new(),
+                logs_events: false,
                 out_vr: Vec::new(),
                 out_buf: Vec::new(),
                 bool_vr: Vec::new(),
@@ -339,27 +436,6 @@ impl System {
                 .collect()
         };
         // Output slots: connected outputs and the figures' outputs.
-        fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
-            let v = &nodes[n].md.variables[i];
-            if v.var_type != VarType::Real {
-                return Err(format!(
-                    "{}.{} is a {}, not a Real",
-                    nodes[n].name,
-                    v.name,
-                    v.var_type.name()
-                ));
-            }
-            let vr = v.value_reference;
-            let node = &mut nodes[n];
-            Ok(match node.out_vr.iter().position(|&r| r == vr) {
-                Some(s) => s,
-                None => {
-                    node.out_vr.push(vr);
-                    node.out_buf.push(0.0);
-                    node.out_vr.len() - 1
-                }
-            })
-        }
         for c in &structure.connections {
             let (sn, si) = find(&nodes, &c.from.0, &c.from.1, "output")?;
             let (tn, ti) = find(&nodes, &c.to.0, &c.to.1, "input")?;
@@ -372,9 +448,15 @@ impl System {
                 ));
             }
             let vr = tv.value_reference;
-            nodes[tn].in_vr.push(vr);
-            nodes[tn].in_src.push((sn, slot));
-            nodes[tn].in_buf.push(0.0);
+            if sn < tn {
+                nodes[tn].in_vr.push(vr);
+                nodes[tn].in_src.push((sn, slot));
+                nodes[tn].in_buf.push(0.0);
+            } else {
+                nodes[tn].back_vr.push(vr);
+                nodes[tn].back_src.push((sn, slot));
+                nodes[tn].back_buf.push(0.0);
+            }
         }
         let mut real = |name: &str| -> Result<Slot, String> {
             let (comp, var) = split(name)?;
@@ -408,6 +490,17 @@ impl System {
         };
         let snap_through = boolean(SNAP_THROUGH)?;
         let bottomed = boolean(BOTTOMED)?;
+        let mut carriage = |name: &str| -> Result<Slot, String> {
+            let (n, i) = readable(&nodes, name)
+                .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
+            Ok((n, real_slot(&mut nodes, n, i)?))
+        };
+        let z = carriage(Z)?;
+        let v = carriage(V)?;
+        let tyre_force = carriage(TYRE_FORCE)?;
+        let load_factor = carriage(LOAD_FACTOR)?;
+        let inertia_load_factor = carriage(INERTIA_LOAD_FACTOR)?;
+        let ground_load_factor = carriage(GROUND_LOAD_FACTOR)?;
         let mut system = System {
             nodes,
             stroke,
@@ -418,6 +511,12 @@ impl System {
             pin_forces,
             snap_through,
             bottomed,
+            z,
+            v,
+            tyre_force,
+            load_factor,
+            inertia_load_factor,
+            ground_load_factor,
         };
         for k in 0..system.nodes.len() {
             system.instantiate(k)?;
@@ -436,6 +535,7 @@ impl System {
         let st = i.set_debug_logging(&LOG_CATEGORIES);
         node.instance = Some(i);
         node.needs_reset = false;
+        node.logs_events = false;
         check!(node, st, "fmi2SetDebugLogging", None);
         Ok(())
     }
@@ -485,16 +585,48 @@ impl System {
     /// One landing from t = 0 to opts.stop_time with the parameters set over
     /// the SSP's bindings.
     pub fn run(&mut self, params: &[(&str, f64)], opts: &Options) -> Outcome {
+        self.run_one(params, opts, &[], &[])
+    }
+
+    /// One landing as [`System::run`], recording every point of the variables
+    /// `record` (outputs or locals, Real or Boolean) and the signed peaks of
+    /// the Real variables `members` (Figures::member_peaks, in their order).
+    pub fn run_one(
+        &mut self,
+        params: &[(&str, f64)],
+        opts: &Options,
+        record: &[&str],
+        members: &[&str],
+    ) -> Outcome {
         let mut trace = opts.record.then(Trace::default);
-        let result = self.simulate(params, opts, trace.as_mut());
+        let mut recorded = Vec::new();
+        let result = self.columns(record).and_then(|columns| {
+            let members = self.columns(members)?;
+            if members.iter().any(|c| matches!(c, Column::Boolean(_))) {
+                return Err("a member load is a Real".to_string());
+            }
+            recorded = vec![Vec::new(); columns.len()];
+            self.simulate(
+                params,
+                opts,
+                trace.as_mut(),
+                &columns,
+                &members,
+                &mut recorded,
+            )
+        });
         let mut warnings = Vec::new();
+        let mut messages = Vec::new();
         for node in &mut self.nodes {
             if let Some(i) = node.instance.as_mut() {
                 if result.is_ok() {
                     let _ = i.terminate();
                 }
-                for (_, _, m) in i.take_messages() {
-                    warnings.push(format!("{}: {m}", node.name));
+                for (status, category, m) in i.take_messages() {
+                    if category != "logEvents" {
+                        warnings.push(format!("{}: {m}", node.name));
+                    }
+                    messages.push((node.name.clone(), status as i32, category, m));
                 }
                 node.needs_reset = true;
             }
@@ -503,10 +635,43 @@ impl System {
             result,
             warnings: warnings.join("; "),
             trace,
+            recorded,
+            messages,
         }
     }
 
-    fn prepare(&mut self, params: &[(&str, f64)]) -> Result<(), String> {
+    /// Where each named variable is read at every point.
+    fn columns(&mut self, names: &[&str]) -> Result<Vec<Column>, String> {
+        names
+            .iter()
+            .map(|name| {
+                let (n, i) = readable(&self.nodes, name)?;
+                let v = &self.nodes[n].md.variables[i];
+                match v.var_type {
+                    VarType::Real => Ok(Column::Real((n, real_slot(&mut self.nodes, n, i)?))),
+                    VarType::Boolean => {
+                        let vr = v.value_reference;
+                        let node = &mut self.nodes[n];
+                        let slot = match node.bool_vr.iter().position(|&r| r == vr) {
+                            Some(s) => s,
+                            None => {
+                                node.bool_vr.push(vr);
+                                node.bool_buf.push(0);
+                                node.bool_vr.len() - 1
+                            }
+                        };
+                        Ok(Column::Boolean((n, slot)))
+                    }
+                    t => Err(format!(
+                        "{name} is a {}: only Reals and Booleans are recorded",
+                        t.name()
+                    )),
+                }
+            })
+            .collect()
+    }
+
+    fn prepare(&mut self, params: &[(&str, f64)], log_events: bool) -> Result<(), String> {
         // Resolve every name before any call.
         let mut per_node: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.nodes.len()];
         for &(name, value) in params {
@@ -539,6 +704,21 @@ impl System {
                 }
             }
             let node = &mut self.nodes[k];
+            // A reset may or may not restore the instantiation's categories.
+            if log_events || node.logs_events {
+                let categories: &[&str] = if log_events {
+                    &EVENT_CATEGORIES
+                } else {
+                    &LOG_CATEGORIES
+                };
+                let st = node
+                    .instance
+                    .as_mut()
+                    .expect("instance")
+                    .set_debug_logging(categories);
+                check!(node, st, "fmi2SetDebugLogging", None);
+                node.logs_events = log_events;
+            }
             let st = node.instance.as_mut().expect("instance").setup_experiment();
             check!(node, st, "fmi2SetupExperiment", None);
             let bound: Vec<(usize, f64)> = node
@@ -658,7 +838,63 @@ impl System {
             pin_force: self.pin_forces.iter().fold(0.0, |m, &s| r(s).max(m)),
             snap_through: b(self.snap_through),
             bottomed: b(self.bottomed),
+            z: r(self.z),
+            v: r(self.v),
+            tyre_force: r(self.tyre_force),
+            load_factor: r(self.load_factor),
+            inertia_load_factor: r(self.inertia_load_factor),
+            ground_load_factor: r(self.ground_load_factor),
         }
+    }
+
+    #[inline]
+    fn value(&self, c: Column) -> f64 {
+        match c {
+            Column::Real(s) => self.nodes[s.0].out_buf[s.1],
+            Column::Boolean(s) => f64::from(u8::from(self.nodes[s.0].bool_buf[s.1] != 0)),
+        }
+    }
+
+    /// Reads node k's outputs (Real, then Boolean).
+    fn read(&mut self, k: usize) -> Status {
+        let node = &mut self.nodes[k];
+        let inst = node.instance.as_mut().expect("instance");
+        let mut st = inst.get_real(&node.out_vr, &mut node.out_buf);
+        if st <= fmi::WARNING && !node.bool_vr.is_empty() {
+            st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
+        }
+        st
+    }
+
+    /// After a sweep: each node with inputs from later nodes gets them, and
+    /// its outputs are read again.
+    fn feed_back(&mut self, t: f64) -> Result<(), String> {
+        for k in 0..self.nodes.len() {
+            if self.nodes[k].back_src.is_empty() {
+                continue;
+            }
+            for j in 0..self.nodes[k].back_src.len() {
+                let (s, slot) = self.nodes[k].back_src[j];
+                let v = self.nodes[s].out_buf[slot];
+                self.nodes[k].back_buf[j] = v;
+            }
+            let node = &mut self.nodes[k];
+            let mut st = node
+                .instance
+                .as_mut()
+                .expect("instance")
+                .set_real(&node.back_vr, &node.back_buf);
+            if st <= fmi::WARNING {
+                st = self.read(k);
+            }
+            check!(
+                &mut self.nodes[k],
+                st,
+                "fmi2SetReal/fmi2GetReal/fmi2GetBoolean",
+                Some(t)
+            );
+        }
+        Ok(())
     }
 
     fn simulate(
@@ -666,6 +902,9 @@ impl System {
         params: &[(&str, f64)],
         opts: &Options,
         mut trace: Option<&mut Trace>,
+        columns: &[Column],
+        members: &[Column],
+        recorded: &mut [Vec<f64>],
     ) -> Result<Landing, String> {
         let h = opts.step;
         if !(h > 0.0 && h.is_finite() && opts.stop_time.is_finite()) {
@@ -679,7 +918,7 @@ impl System {
             ));
         }
         let steps = steps as usize;
-        self.prepare(params)?;
+        self.prepare(params, opts.log_events)?;
         let mass = self.parameter(MASS)?.ok_or("the figures need rig.mass")?;
         let g = self.parameter(GRAVITY)?.ok_or("the figures need rig.g")?;
         let lift_factor = self
@@ -695,6 +934,7 @@ impl System {
             self.parameter(K_STOP)?,
             !single_mass,
         );
+        let mut member_values = vec![0.0; members.len()];
 
         // t = 0
         for k in 0..self.nodes.len() {
@@ -702,36 +942,40 @@ impl System {
             let mut values = Vec::new();
             for j in 0..self.nodes[k].in_src.len() {
                 let (s, slot) = self.nodes[k].in_src[j];
-                if s < k {
-                    vr.push(self.nodes[k].in_vr[j]);
-                    values.push(self.nodes[s].out_buf[slot]);
-                }
+                vr.push(self.nodes[k].in_vr[j]);
+                values.push(self.nodes[s].out_buf[slot]);
             }
-            let node = &mut self.nodes[k];
-            let inst = node.instance.as_mut().expect("instance");
             let mut st = fmi::OK;
             if !vr.is_empty() {
-                st = inst.set_real(&vr, &values);
+                st = self.nodes[k]
+                    .instance
+                    .as_mut()
+                    .expect("instance")
+                    .set_real(&vr, &values);
             }
             if st <= fmi::WARNING {
-                st = inst.get_real(&node.out_vr, &mut node.out_buf);
-                if st <= fmi::WARNING && !node.bool_vr.is_empty() {
-                    st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
-                }
+                st = self.read(k);
             }
             check!(
-                node,
+                &mut self.nodes[k],
                 st,
                 "fmi2SetReal/fmi2GetReal/fmi2GetBoolean",
                 Some(0.0)
             );
         }
+        self.feed_back(0.0)?;
         let p0 = self.point();
         range.check(&p0, 0.0)?;
         let mut acc = Accumulator::with_damper_degree(h, p0, damper_degree);
-        if let Some(t) = trace.as_deref_mut() {
-            t.push(&p0);
-        }
+        self.observe(
+            &p0,
+            &mut acc,
+            trace.as_deref_mut(),
+            columns,
+            members,
+            &mut member_values,
+            recorded,
+        );
         let mut taken = steps;
         for n in 0..steps {
             let t = n as f64 * h;
@@ -741,53 +985,65 @@ impl System {
                     let v = self.nodes[s].out_buf[slot];
                     self.nodes[k].in_buf[j] = v;
                 }
-                let node = &mut self.nodes[k];
-                let inst = node.instance.as_mut().expect("instance");
-                let mut st = fmi::OK;
-                if !node.in_vr.is_empty() {
-                    st = inst.set_real(&node.in_vr, &node.in_buf);
-                }
-                if st <= fmi::WARNING {
-                    st = inst.do_step(t, h);
-                    if st <= fmi::WARNING {
-                        st = inst.get_real(&node.out_vr, &mut node.out_buf);
-                        if st <= fmi::WARNING && !node.bool_vr.is_empty() {
-                            st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
-                        }
+                let mut st = {
+                    let node = &mut self.nodes[k];
+                    let inst = node.instance.as_mut().expect("instance");
+                    let mut st = fmi::OK;
+                    if !node.in_vr.is_empty() {
+                        st = inst.set_real(&node.in_vr, &node.in_buf);
                     }
+                    if st <= fmi::WARNING {
+                        st = inst.do_step(t, h);
+                    }
+                    st
+                };
+                if st <= fmi::WARNING {
+                    st = self.read(k);
                 }
                 check!(
-                    node,
+                    &mut self.nodes[k],
                     st,
                     "fmi2SetReal/fmi2DoStep/fmi2GetReal/fmi2GetBoolean",
                     Some(t)
                 );
             }
+            self.feed_back(t + h)?;
             let p = self.point();
-            if let Some(tr) = trace.as_deref_mut() {
-                tr.push(&p);
-            }
             range.check(&p, (n + 1) as f64 * h)?;
             acc.push(p);
-            if opts.early_stop
-                && single_mass
-                && p.force == 0.0
-                && p.damping == 0.0
-                && p.stroke < 0.0
-                && acc.lifted_off()
-                && !returns_before(
-                    -p.stroke,
-                    -p.stroke_rate,
-                    descent,
-                    opts.stop_time - (n + 1) as f64 * h,
-                    h,
-                )
-            {
+            self.observe(
+                &p,
+                &mut acc,
+                trace.as_deref_mut(),
+                columns,
+                members,
+                &mut member_values,
+                recorded,
+            );
+            let stop = match opts.stop {
+                Stop::Never => false,
+                Stop::LiftedOffForGood => {
+                    single_mass
+                        && p.force == 0.0
+                        && p.damping == 0.0
+                        && p.stroke < 0.0
+                        && acc.lifted_off()
+                        && !returns_before(
+                            -p.stroke,
+                            -p.stroke_rate,
+                            descent,
+                            opts.stop_time - (n + 1) as f64 * h,
+                            h,
+                        )
+                }
+                Stop::FirstRebound => acc.rebound_end().is_some(),
+            };
+            if stop {
                 taken = n + 1;
                 break;
             }
         }
-        let figures = acc.figures(single_mass.then_some(descent));
+        let figures = acc.figures_of_carriage(single_mass.then_some(descent), descent);
         let finite = [
             figures.max_stroke,
             figures.peak_force,
@@ -808,7 +1064,35 @@ impl System {
             lift_factor,
             wheel_mass,
             steps: taken,
+            initial_stroke_rate: p0.stroke_rate,
         })
+    }
+
+    /// One point's records: the trace, the recorded columns, the member loads.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn observe(
+        &self,
+        p: &Point,
+        acc: &mut Accumulator,
+        trace: Option<&mut Trace>,
+        columns: &[Column],
+        members: &[Column],
+        member_values: &mut [f64],
+        recorded: &mut [Vec<f64>],
+    ) {
+        if let Some(t) = trace {
+            t.push(p);
+        }
+        for (c, out) in columns.iter().zip(recorded.iter_mut()) {
+            out.push(self.value(*c));
+        }
+        if !members.is_empty() {
+            for (c, x) in members.iter().zip(member_values.iter_mut()) {
+                *x = self.value(*c);
+            }
+            acc.members(member_values);
+        }
     }
 }
 
@@ -925,10 +1209,7 @@ mod tests {
             stroke_rate: 0.0,
             force: 0.0,
             damping: 0.0,
-            spring_force: 0.0,
-            pin_force: 0.0,
-            snap_through: false,
-            bottomed: false,
+            ..Point::default()
         }
     }
 
