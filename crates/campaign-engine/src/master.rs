@@ -640,6 +640,94 @@ impl System {
         }
     }
 
+    /// The values of the Real variables `names` right after initialization with
+    /// `params` (e.g. the gear's capacity, strokeAtCapacity and travel).
+    pub fn values(&mut self, params: &[(&str, f64)], names: &[&str]) -> Result<Vec<f64>, String> {
+        let result = self.prepare(params, false).and_then(|()| {
+            names
+                .iter()
+                .map(|&name| self.parameter(name)?.ok_or(format!("no variable {name}")))
+                .collect()
+        });
+        self.finish(result.is_ok());
+        result
+    }
+
+    /// One component driven alone after initialization with `params`: for each
+    /// row of `rows` its Real `inputs` are set to the row, fmi2DoStep(i dt, dt)
+    /// and its Real `outputs` read (e.g. the gear's static curve: stroke and
+    /// strokeRate 0 in, force out). One row of outputs per row.
+    pub fn drive(
+        &mut self,
+        params: &[(&str, f64)],
+        component: &str,
+        inputs: &[&str],
+        rows: &[Vec<f64>],
+        outputs: &[&str],
+        dt: f64,
+    ) -> Result<Vec<Vec<f64>>, String> {
+        let result = self.prepare(params, false).and_then(|()| {
+            let n = self
+                .nodes
+                .iter()
+                .position(|n| n.name == component)
+                .ok_or_else(|| format!("no component {component} in the SSP"))?;
+            let vr = |names: &[&str], node: &Node| -> Result<Vec<u32>, String> {
+                names
+                    .iter()
+                    .map(|name| {
+                        node.md
+                            .variable(name)
+                            .filter(|v| v.var_type == VarType::Real)
+                            .map(|v| v.value_reference)
+                            .ok_or_else(|| format!("{component} has no Real variable {name}"))
+                    })
+                    .collect()
+            };
+            let (in_vr, out_vr) = (vr(inputs, &self.nodes[n])?, vr(outputs, &self.nodes[n])?);
+            let mut out = Vec::with_capacity(rows.len());
+            for (i, row) in rows.iter().enumerate() {
+                if row.len() != in_vr.len() {
+                    return Err(format!(
+                        "row {i} has {} values for {} inputs",
+                        row.len(),
+                        in_vr.len()
+                    ));
+                }
+                let node = &mut self.nodes[n];
+                let inst = node.instance.as_mut().expect("instance");
+                let mut values = vec![0.0; out_vr.len()];
+                let t = i as f64 * dt;
+                let mut st = inst.set_real(&in_vr, row);
+                if st <= fmi::WARNING {
+                    st = inst.do_step(t, dt);
+                }
+                if st <= fmi::WARNING {
+                    st = inst.get_real(&out_vr, &mut values);
+                }
+                check!(node, st, "fmi2SetReal/fmi2DoStep/fmi2GetReal", Some(t));
+                out.push(values);
+            }
+            Ok(out)
+        });
+        self.finish(result.is_ok());
+        result
+    }
+
+    /// After a run: terminated where it went well, reset before the next.
+    fn finish(&mut self, ok: bool) {
+        for node in &mut self.nodes {
+            if let Some(i) = node.instance.as_mut() {
+                if ok {
+                    let _ = i.terminate();
+                }
+                // Said in the result already where it failed.
+                drop(i.take_messages());
+                node.needs_reset = true;
+            }
+        }
+    }
+
     /// Where each named variable is read at every point.
     fn columns(&mut self, names: &[&str]) -> Result<Vec<Column>, String> {
         names

@@ -284,7 +284,7 @@ impl Accumulator {
         self.peak_inertia_load_factor = self.peak_inertia_load_factor.max_of(p.inertia_load_factor);
         self.peak_ground_load_factor = self.peak_ground_load_factor.max_of(p.ground_load_factor);
         self.peak_tyre_force = self.peak_tyre_force.max_of(p.tyre_force);
-        if p.bottomed && !(p.force <= self.peak_bottomed_force) {
+        if p.bottomed && (self.peak_bottomed_force.is_nan() || p.force > self.peak_bottomed_force) {
             self.peak_bottomed_force = p.force;
         }
         if -p.z > -self.min_z {
