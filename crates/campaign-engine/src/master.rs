@@ -215,6 +215,8 @@ type Slot = (usize, usize);
 
 pub struct System {
     nodes: Vec<Node>,
+    /// The components in the roles of the rig and the gear (see [`roles`]).
+    roles: (String, String),
     stroke: Slot,
     stroke_rate: Slot,
     force: Slot,
@@ -288,6 +290,53 @@ fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
     })
 }
 
+/// The components in the roles of the rig and the gear: those named `rig` and
+/// `gear`, or else the one pair connected as a drop test connects them (the
+/// rig's stroke and strokeRate into the gear's, the gear's force into the
+/// rig's gearForce), whatever their names.
+pub fn roles(structure: &ssp::SystemStructure) -> Result<(String, String), String> {
+    let named = |n: &str| structure.components.iter().any(|c| c.name == n);
+    if named("rig") && named("gear") {
+        return Ok(("rig".into(), "gear".into()));
+    }
+    let linked = |from: (&str, &str), to: (&str, &str)| {
+        structure.connections.iter().any(|c| {
+            (c.from.0.as_str(), c.from.1.as_str()) == from
+                && (c.to.0.as_str(), c.to.1.as_str()) == to
+        })
+    };
+    let mut pairs = Vec::new();
+    for r in &structure.components {
+        for g in &structure.components {
+            let (r, g) = (r.name.as_str(), g.name.as_str());
+            if r != g
+                && linked((r, "stroke"), (g, "stroke"))
+                && linked((r, "strokeRate"), (g, "strokeRate"))
+                && linked((g, "force"), (r, "gearForce"))
+            {
+                pairs.push((r.to_string(), g.to_string()));
+            }
+        }
+    }
+    match pairs.len() {
+        1 => Ok(pairs.remove(0)),
+        n => Err(format!(
+            "{} rig/gear pair: expected components named rig and gear, or one component whose stroke and \
+             strokeRate feed another's stroke and strokeRate and whose gearForce takes its force",
+            if n == 0 { "no" } else { "more than one" }
+        )),
+    }
+}
+
+/// A figure's variable ("rig.x", "gear.x") in the system's components.
+fn in_roles(roles: &(String, String), name: &str) -> String {
+    match name.split_once('.') {
+        Some(("rig", var)) => format!("{}.{var}", roles.0),
+        Some(("gear", var)) => format!("{}.{var}", roles.1),
+        _ => name.to_string(),
+    }
+}
+
 /// A variable the master can read at every point: an output or a local.
 fn readable(nodes: &[Node], name: &str) -> Result<(usize, usize), String> {
     let (comp, var) = split(name)?;
@@ -349,6 +398,8 @@ impl System {
     /// ssp::open), loads them and instantiates each component.
     pub fn open(path: &Path, dir: &Path) -> Result<System, String> {
         let (structure, unpacked) = ssp::open(path, dir)?;
+        let roles = roles(&structure)?;
+        let role = |name: &str| in_roles(&roles, name);
         let mut nodes = Vec::new();
         for (c, u) in structure.components.iter().zip(unpacked) {
             let lib = Arc::new(Library::open(&binary(&u.dir, &u.md.model_identifier))?);
@@ -464,16 +515,16 @@ impl System {
                 .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
             Ok((n, real_slot(&mut nodes, n, i)?))
         };
-        let stroke = real(STROKE)?;
-        let stroke_rate = real(STROKE_RATE)?;
-        let force = real(FORCE)?;
-        let damping = real(DAMPING)?;
-        let spring_force = real(SPRING_FORCE)?;
+        let stroke = real(&role(STROKE))?;
+        let stroke_rate = real(&role(STROKE_RATE))?;
+        let force = real(&role(FORCE))?;
+        let damping = real(&role(DAMPING))?;
+        let spring_force = real(&role(SPRING_FORCE))?;
         let pin_forces = [
-            real(PIN_FORCES[0])?,
-            real(PIN_FORCES[1])?,
-            real(PIN_FORCES[2])?,
-            real(PIN_FORCES[3])?,
+            real(&role(PIN_FORCES[0]))?,
+            real(&role(PIN_FORCES[1]))?,
+            real(&role(PIN_FORCES[2]))?,
+            real(&role(PIN_FORCES[3]))?,
         ];
         let mut boolean = |name: &str| -> Result<Slot, String> {
             let (comp, var) = split(name)?;
@@ -488,21 +539,22 @@ impl System {
             nodes[n].bool_buf.push(0);
             Ok((n, nodes[n].bool_vr.len() - 1))
         };
-        let snap_through = boolean(SNAP_THROUGH)?;
-        let bottomed = boolean(BOTTOMED)?;
+        let snap_through = boolean(&role(SNAP_THROUGH))?;
+        let bottomed = boolean(&role(BOTTOMED))?;
         let mut carriage = |name: &str| -> Result<Slot, String> {
             let (n, i) = readable(&nodes, name)
                 .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
             Ok((n, real_slot(&mut nodes, n, i)?))
         };
-        let z = carriage(Z)?;
-        let v = carriage(V)?;
-        let tyre_force = carriage(TYRE_FORCE)?;
-        let load_factor = carriage(LOAD_FACTOR)?;
-        let inertia_load_factor = carriage(INERTIA_LOAD_FACTOR)?;
-        let ground_load_factor = carriage(GROUND_LOAD_FACTOR)?;
+        let z = carriage(&role(Z))?;
+        let v = carriage(&role(V))?;
+        let tyre_force = carriage(&role(TYRE_FORCE))?;
+        let load_factor = carriage(&role(LOAD_FACTOR))?;
+        let inertia_load_factor = carriage(&role(INERTIA_LOAD_FACTOR))?;
+        let ground_load_factor = carriage(&role(GROUND_LOAD_FACTOR))?;
         let mut system = System {
             nodes,
+            roles,
             stroke,
             stroke_rate,
             force,
@@ -572,6 +624,11 @@ impl System {
                     .map(|(name, b)| (n.name.clone(), name.clone(), *b))
             })
             .collect()
+    }
+
+    /// The components in the roles of the rig and the gear.
+    pub fn roles(&self) -> (String, String) {
+        self.roles.clone()
     }
 
     /// (component, model name, GUID) in execution order.
@@ -868,7 +925,8 @@ impl System {
     /// The degree of the gear's damper force in the stroke rate, from
     /// [`DAMPER_LAW`]: 1 (linear, or no such parameter) or 2 (orifice).
     fn damper_degree(&mut self) -> Result<f64, String> {
-        let (comp, var) = split(DAMPER_LAW)?;
+        let name = in_roles(&self.roles, DAMPER_LAW);
+        let (comp, var) = split(&name)?;
         let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
             return Ok(1.0);
         };
@@ -894,7 +952,8 @@ impl System {
     }
 
     fn parameter(&mut self, name: &str) -> Result<Option<f64>, String> {
-        let (comp, var) = split(name)?;
+        let name = in_roles(&self.roles, name);
+        let (comp, var) = split(&name)?;
         let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
             return Ok(None);
         };
@@ -1053,7 +1112,6 @@ impl System {
         }
         self.feed_back(0.0)?;
         let p0 = self.point();
-        range.check(&p0, 0.0)?;
         let mut acc = Accumulator::with_damper_degree(h, p0, damper_degree);
         self.observe(
             &p0,
@@ -1064,6 +1122,8 @@ impl System {
             &mut member_values,
             recorded,
         );
+        // The point that leaves the range is recorded, then refused.
+        range.check(&p0, 0.0)?;
         let mut taken = steps;
         for n in 0..steps {
             let t = n as f64 * h;
@@ -1097,7 +1157,6 @@ impl System {
             }
             self.feed_back(t + h)?;
             let p = self.point();
-            range.check(&p, (n + 1) as f64 * h)?;
             acc.push(p);
             self.observe(
                 &p,
@@ -1108,6 +1167,7 @@ impl System {
                 &mut member_values,
                 recorded,
             );
+            range.check(&p, (n + 1) as f64 * h)?;
             let stop = match opts.stop {
                 Stop::Never => false,
                 Stop::LiftedOffForGood => {

@@ -117,6 +117,11 @@ impl System {
             .collect()
     }
 
+    /// The components in the roles of the rig and the gear: (rig, gear).
+    fn roles(&self) -> (String, String) {
+        self.inner.roles()
+    }
+
     /// (component, model name, GUID) in execution order.
     fn components(&self) -> Vec<(String, String, String)> {
         self.inner.components()
