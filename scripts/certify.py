@@ -1,6 +1,7 @@
 """The certification drop tests of FAR/CS 23.723-23.727 for the gear as
-configured, through the packaged FMUs (DropTestRig on FourBarLandingGearStroke)
-and the reference master of drop_test_report/cosim.py, at --step (1e-5 s).
+configured, through the packaged FMUs (DropTestRig on FourBarLandingGearStroke,
+target/ssp/DropTest.ssp) on the compiled master (crates/campaign-engine), at
+--step (1e-5 s).
 
 Usage: scripts/certify --aircraft-mass KG --wing-area M2 --limit-load-factor N
                        [--takeoff-mass KG] [--lift L] [--lift-method mechanical|effective-weight]
@@ -20,13 +21,12 @@ import json
 import math
 import shlex
 import sys
-import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from drop_test_report import certification, ssp, weights  # noqa: E402
-from drop_test_report.cosim import GEAR_FMU, REPO, RIG_FMU, FmiStatusError, Session  # noqa: E402
+from drop_test_report import certification, weights  # noqa: E402
+from drop_test_report.landing import REPO, SSP, SSP_REL, Session  # noqa: E402
 
 DEFAULT_JSON = REPO / "target" / "certification" / "certification.json"
 POSITIONS = ("x_nose", "x_main", "x_cg")
@@ -154,12 +154,6 @@ def design_weights(args):
     ]
 
 
-def fmu_message(session, error):
-    """The FMU's own words for a refused call (its last error-level log message)."""
-    errors = [m for (_, status, _, m) in session.log.records if status >= 3]
-    return f"{error}: {errors[-1]}" if errors else str(error)
-
-
 def bindings(system, session):
     """The SSP's parameter bindings as --set would give them, less those the drops set
     themselves: (base, ignored)."""
@@ -177,37 +171,32 @@ def bindings(system, session):
     return base, ignored
 
 
-def certify(args, argv, folder):
-    """The run: the JSON's dict, or an InputError / FmiStatusError / ValueError."""
+def certify(args, argv):
+    """The run: the JSON's dict, or an InputError / SetupError / ValueError."""
     trace = {"commandLine": shlex.join(["scripts/certify", *argv]), "ssp": None}
-    if args.ssp is not None:
-        system = ssp.read(args.ssp, folder)
-        rig_fmu, gear_fmu = system.rig_fmu, system.gear_fmu
-    else:
-        system, rig_fmu, gear_fmu = None, RIG_FMU, GEAR_FMU
-    with Session(rig_fmu, gear_fmu) as session:
-        try:
-            base, ignored = bindings(system, session) if system else ({}, [])
-            if system:
-                trace["ssp"] = {"file": str(args.ssp), "rig": system.rig, "gear": system.gear, "ignored": ignored}
-            sets = dict(certification.parse_set(s, session) for s in args.set)
-            result = certification.run(
-                session,
-                args.weights,
-                args.wing_area,
-                args.limit_load_factor,
-                args.lift,
-                sets,
-                args.lift_method,
-                args.step,
-                base=base,
-                trace=trace,
-            )
-        except FmiStatusError as e:
-            raise certification.InputError(fmu_message(session, e)) from None
-    if system:  # the FMUs as the SSP names them, not where they were extracted
-        result["fmus"]["rig"]["file"] = f"{args.ssp}:{system.rig_source}"
-        result["fmus"]["gear"]["file"] = f"{args.ssp}:{system.gear_source}"
+    with Session(SSP if args.ssp is None else args.ssp) as session:
+        system = session.ssp
+        # the SSP's bindings are --set's base where the user gave the SSP (DropTest.ssp's are the FMUs' defaults)
+        base, ignored = bindings(system, session) if args.ssp is not None else ({}, [])
+        if args.ssp is not None:
+            trace["ssp"] = {"file": str(args.ssp), "rig": system.rig, "gear": system.gear, "ignored": ignored}
+        sets = dict(certification.parse_set(s, session) for s in args.set)
+        result = certification.run(
+            session,
+            args.weights,
+            args.wing_area,
+            args.limit_load_factor,
+            args.lift,
+            sets,
+            args.lift_method,
+            args.step,
+            base=base,
+            trace=trace,
+        )
+    # the FMUs as the SSP names them, not where they were extracted
+    shown = SSP_REL if args.ssp is None else str(args.ssp)
+    result["fmus"]["rig"]["file"] = f"{shown}:{system.rig_source}"
+    result["fmus"]["gear"]["file"] = f"{shown}:{system.gear_source}"
     return result
 
 
@@ -218,9 +207,8 @@ def main(argv):
         print(f"certify: {e}", file=sys.stderr)
         return 2
     try:
-        with tempfile.TemporaryDirectory(prefix="certify-ssp-") as folder:
-            result = certify(args, argv[1:], folder)
-    except (FileNotFoundError, ValueError) as e:  # InputError and SspError are ValueErrors
+        result = certify(args, argv[1:])
+    except (FileNotFoundError, ValueError) as e:  # InputError, SspError and SetupError are ValueErrors
         print(f"certify: {e}", file=sys.stderr)
         return 2
     for w in result["weights"]:

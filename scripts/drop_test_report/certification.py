@@ -1,6 +1,7 @@
 """The certification drop tests of 14 CFR 23.723-23.727 before amendment 23-64
 and CS-23 up to amendment 4 (which later CS-23 amendments accept as a means of
-compliance), run through the FMUs with the reference master (cosim.Session);
+compliance), run through the FMUs on the compiled master (landing.Session), which gives
+each drop's figures (crates/campaign-engine/src/metrics.rs);
 docs/certification.md and docs/model.md, "Certification drop tests".
 
 Weights (23.723(a), 23.725(b)): the drops run at the design landing weight and
@@ -35,8 +36,7 @@ from pathlib import Path
 import numpy as np
 from fourbar_campaign import step_rule
 
-from . import metrics
-from .cosim import FmiStepError
+from .landing import REPO, LandingFailed, nan_none, outputs
 
 PA_PER_PSF = 47.880  # 1 lb/ft^2 in Pa
 M_PER_IN = 0.0254
@@ -70,6 +70,18 @@ OWN = {
 }
 
 
+# The gear's member loads the drops report where the gear FMU has them (by name).
+MEMBER_LOADS = (
+    "springForce",
+    "axialForceBC",
+    "axialForceAD",
+    "pinForceA",
+    "pinForceB",
+    "pinForceC",
+    "pinForceD",
+    "bendingMomentDE",
+    "bendingMomentBF",
+)
 # The figures of a drop that has none (a failed landing, a height not reached): null.
 NO_FIGURES = dict.fromkeys(("maxStroke", "peakForce", "inertiaLoadFactor", "snapThrough", "bottomed"))
 
@@ -122,7 +134,7 @@ class Drops:
         self.m2 = float(rig.get("wheelMass", start(session.rig_md, "wheelMass", 0.0)))
         self.k_tyre = float(rig.get("tyreStiffness", start(session.rig_md, "tyreStiffness", 0.0)))
         self.k_stop = float(gear.get("k_stop", start(session.gear_md, "k_stop", component="gear")))
-        self.members = [n for n in metrics.MEMBER_LOADS if n in _gear_outputs(session)]
+        self.members = [n for n in MEMBER_LOADS if n in outputs(session.gear_md)]
         self.landings = 0
         x_cap, travel = self._gear_limits()
         # the static work to the capacity (the spring's energy there under the exact law)
@@ -160,18 +172,13 @@ class Drops:
         return self.limits["travel"] + 2.0 * delta
 
     def _gear_limits(self):
-        from .cosim import LIMITS, _Slave
-
-        slave = _Slave(self.session.gear_dir, self.session.gear_md, "limits", self.session.log, self.gear)
-        try:
-            self.limits = dict(zip(LIMITS, slave.get_real(list(LIMITS))))
-        finally:
-            slave.free()
+        self.limits = self.session.limits(self.gear)
         return self.limits["strokeAtCapacity"], self.limits["travel"]
 
     def land(self, drop_mass, height, rig_lift):
         """One drop of drop_mass kg (carriage and wheel) from height h, touching down at
-        sqrt(2 g h) with the rig's lift factor from touchdown: (landing, end of its first rebound)."""
+        sqrt(2 g h) with the rig's lift factor from touchdown, to the end of its first
+        rebound (or LONGEST_RUN): the landing, its figures the drop's."""
         m1 = drop_mass - self.m2
         if not m1 > 0.0:
             raise InputError(
@@ -196,34 +203,50 @@ class Drops:
                 )
             return None
 
-        def over(landing):
-            return out_of_range(landing) is not None or metrics.first_rebound_end(landing) is not None
-
         try:
             landing = self.session.land(
-                self.step, LONGEST_RUN, until=over, gear_outputs=self.members, rig=rig, gear=self.gear
+                self.step, LONGEST_RUN, stop="rebound", gear_outputs=self.members, rig=rig, gear=self.gear
             )
-        except FmiStepError as e:
+        except LandingFailed as e:
             self.landings += 1
-            raise DropFailed(f"the landing left the physical range at t = {e.t:.6g} s: {self.fmu_words(e)}") from None
+            reason = out_of_range(e.landing)
+            if reason is None:
+                # the engine's own words: a state past the stop's reach, or the FMU's refusal
+                said = str(e).replace(": the landing left the physical range", "")
+                reason = said if said.startswith("t = ") else f"at t = {e.t:.6g} s: {said}"
+            raise DropFailed(f"the landing left the physical range: {reason}") from None
         self.landings += 1
         reason = out_of_range(landing)
         if reason is not None:
             raise DropFailed(f"the landing left the physical range: {reason}")
-        end = metrics.first_rebound_end(landing)
-        return landing, len(landing.t) - 1 if end is None else end
+        return landing
 
-    def fmu_words(self, error):
-        """The FMU's own words for a refused call (its last error-level log message)."""
-        errors = [m for (_, status, _, m) in self.session.log.records if status >= 3]
-        return f"{error}: {errors[-1]}" if errors else str(error)
+    def figures(self, landing):
+        """A drop's figures as the JSON gives them, from the engine's: the peaks, the
+        gear's work to the largest stroke and its efficiency, the bottoming stop's force
+        (the gear force while bottomed less the linkage's frozen force there, 0 where it
+        never bottoms) and the member loads' signed peaks."""
+        f = landing.figures
+        return {
+            "maxStroke": f["maxStroke"],
+            "peakForce": f["peakForce"],
+            "peakTyreForce": f["peakTyreForce"],
+            "maxDescent": f["maxDescent"],
+            "peakInertiaLoadFactor": f["inertiaLoadFactor"],
+            "absorbedEnergy": f["dropAbsorbedEnergy"],
+            "efficiency": nan_none(f["dropEfficiency"]),
+            "snapThrough": f["snapThrough"],
+            "bottomed": f["bottomed"],
+            "peakStopForce": f["peakBottomedForce"] - self.limits["frozenForce"] if f["bottomed"] else 0.0,
+            "memberLoads": dict(f["memberLoads"]),
+        }
 
     def mechanical(self, unit_weight, height, lift):
         """The drop with the lift device carrying lift * W_g on the carriage."""
-        landing, end = self.land(unit_weight / self.g, height, lift)
-        figures = metrics.drop_figures(landing, end, self.limits["frozenForce"])
+        landing = self.land(unit_weight / self.g, height, lift)
+        figures = self.figures(landing)
         figures["inertiaLoadFactor"] = figures.pop("peakInertiaLoadFactor")
-        return landing, end, figures, {"droppedMass": unit_weight / self.g}
+        return landing, figures, {"droppedMass": unit_weight / self.g}
 
     def effective_weight(self, unit_weight, height, lift, d=None):
         """The free drop of the effective weight We = W_g [h + (1 - L) d]/(h + d), d
@@ -234,9 +257,9 @@ class Drops:
             if iterations == MAX_ITERATIONS:
                 raise RuntimeError(f"the effective weight's d did not converge in {MAX_ITERATIONS} drops ({d:.6g} m)")
             we = unit_weight * (height + (1.0 - lift) * d) / (height + d)
-            landing, end = self.land(we / self.g, height, 0.0)
+            landing = self.land(we / self.g, height, 0.0)
             iterations += 1
-            figures = metrics.drop_figures(landing, end, self.limits["frozenForce"])
+            figures = self.figures(landing)
             measured = figures["maxDescent"]
             converged = abs(measured - d) <= CONVERGENCE * measured
             d = measured
@@ -250,7 +273,7 @@ class Drops:
             "iterations": iterations,
             "dropLoadFactor": n_j,
         }
-        return landing, end, figures, extra
+        return landing, figures, extra
 
     def drop(self, method, weight, name, height, lift, d=None):
         """One drop's JSON entry (without its verdict); a landing that leaves the physical
@@ -259,9 +282,9 @@ class Drops:
         rig_lift = lift if method == "mechanical" else 0.0
         try:
             if method == "mechanical":
-                landing, end, figures, extra = self.mechanical(unit_weight, height, lift)
+                landing, figures, extra = self.mechanical(unit_weight, height, lift)
             else:
-                landing, end, figures, extra = self.effective_weight(unit_weight, height, lift, d)
+                landing, figures, extra = self.effective_weight(unit_weight, height, lift, d)
         except DropFailed as e:
             return {
                 "name": name,
@@ -276,7 +299,9 @@ class Drops:
                 "failed": True,
                 "reason": str(e),
             }
-        speed, bounce = metrics.rebound(landing, end, self.g * (1.0 - rig_lift))
+        # the carriage's rise after the lift-off, under g (1 - rig lift): the engine's
+        speed = nan_none(landing.figures["carriageLiftOffSpeed"])
+        bounce = nan_none(landing.figures["carriageBounceHeight"])
         x_max = figures["maxStroke"]
         entry = {
             "name": name,
@@ -295,7 +320,7 @@ class Drops:
             "energyMargin": self.limits["energyAtCapacity"] - figures["absorbedEnergy"],
             "liftOffSpeed": speed,
             "bounceHeight": bounce,
-            "duration": float(landing.t[end]),
+            "duration": landing.figures["duration"],
             "failed": False,
             **extra,
         }
@@ -425,12 +450,6 @@ def start(md, name, default=None, component="rig"):
     return default
 
 
-def _gear_outputs(session):
-    from .cosim import outputs
-
-    return outputs(session.gear_md)
-
-
 def verdict_of(drop, limit_load_factor):
     """(pass, reason) of one drop: None for the reported-only ground-load drops; a failed
     landing fails the limit and reserve drops."""
@@ -514,7 +533,7 @@ def units(session):
     """key -> unit of the JSON's numbers, with the gear FMU's member loads."""
     out = dict(UNITS)
     for v in session.gear_md.modelVariables:
-        if v.name in metrics.MEMBER_LOADS:
+        if v.name in MEMBER_LOADS:
             out[f"memberLoads.{v.name}"] = v.unit or "1"
     return out
 
@@ -522,8 +541,6 @@ def units(session):
 def fmu_identity(path, md):
     """What identifies an FMU a run used: its file's SHA-256, its GUID, version and tool."""
     import hashlib
-
-    from .cosim import REPO
 
     path = Path(path).resolve()
     return {
@@ -600,8 +617,6 @@ def run(
     verdict = "pass" if all(d["pass"] is not False for d in entries) else "fail"
     landing = weights[0]
     h, wing_loading, h_in = limit_drop_height(landing.aircraft_mass, wing_area, g)
-    from .cosim import REPO
-
     return {
         "verdict": verdict,
         "ruleBasis": RULE_BASIS,
@@ -677,7 +692,7 @@ def member_table(result):
     drops = [d for d in result["drops"] if d.get("memberLoads")]
     if not drops:
         return None
-    names = [n for n in metrics.MEMBER_LOADS if n in drops[0]["memberLoads"]]
+    names = [n for n in MEMBER_LOADS if n in drops[0]["memberLoads"]]
     heads = [f"{n} ({result['units'][f'memberLoads.{n}']})" for n in names]
     lines = [f"member loads: {PEAK_SIGN}", f"{'weight':<8} {'drop':<16} " + " ".join(f"{h:>{len(h)}}" for h in heads)]
     for d in drops:
