@@ -1,6 +1,6 @@
 """Drop tests of the four-bar landing gear, co-simulated through the packaged
-FMUs: DropTestRig (a 40 kg mass) on FourBarLandingGearStroke, coupled by the
-fixed-step master of drop_test_report/cosim.py. Writes the figures
+FMUs: DropTestRig (a 40 kg mass) on FourBarLandingGearStroke
+(target/ssp/DropTest.ssp), coupled by the compiled master (crates/campaign-engine). Writes the figures
 docs/figures/drop_test_*.png and docs/drop-test.md (its prose is the template
 drop_test_report/templates/drop-test.md).
 
@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from drop_test_report import figures, markdown, runs  # noqa: E402
-from drop_test_report.cosim import REPO, Session  # noqa: E402
+from drop_test_report.landing import REPO, Session  # noqa: E402
 
 
 def generate(docs_dir=REPO / "docs", step_size=runs.STEP, progress=print, command="scripts/drop-test"):
@@ -50,7 +50,7 @@ def generate(docs_dir=REPO / "docs", step_size=runs.STEP, progress=print, comman
         strokes = np.concatenate([np.linspace(0.0, 0.2, 401)[:-1], np.linspace(0.2, travel, 401)])
         r["static"] = strokes, session.static_force(strokes)
         r["steps"] = session.steps
-        unexpected = [m for m in session.log.records if m[2] != "logEvents" and m[1] >= 1]
+        unexpected = [m for m in session.messages if m[2] != "logEvents" and m[1] >= 1]
         if unexpected:
             raise RuntimeError(f"the FMUs logged warnings or errors: {unexpected[:5]}")
     r["spike_force"] = markdown.spike_force(max(runs.DAMPERS), max(runs.SINK_SPEEDS))

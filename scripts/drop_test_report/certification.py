@@ -208,12 +208,10 @@ class Drops:
                 self.step, LONGEST_RUN, stop="rebound", gear_outputs=self.members, rig=rig, gear=self.gear
             )
         except LandingFailed as e:
+            # the master's own words: a state past the stop's reach, or an FMU's refusal
             self.landings += 1
-            reason = out_of_range(e.landing)
-            if reason is None:
-                # the engine's own words: a state past the stop's reach, or the FMU's refusal
-                said = str(e).replace(": the landing left the physical range", "")
-                reason = said if said.startswith("t = ") else f"at t = {e.t:.6g} s: {said}"
+            said = str(e).replace(": the landing left the physical range", "")
+            reason = said if said.startswith("t = ") else f"at t = {e.t:.6g} s: {said}"
             raise DropFailed(f"the landing left the physical range: {reason}") from None
         self.landings += 1
         reason = out_of_range(landing)

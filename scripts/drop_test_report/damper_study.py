@@ -12,7 +12,7 @@ rebound; a landing that stays on the ground meets it), the lowest n; where
 several have the same n to 0.001 (the rebound factor does not change the
 compression), the lowest bounce. The campaign's rows give n and the flags; the
 bounce is the row's on the single-mass rig and, on the two-mass rig (whose rows
-have none: their stroke is the strut's), the reference master's drop, taken in
+have none: their stroke is the strut's), certify's drop (certification.Drops), taken in
 the order of n until one meets the cap. Every number the page prints is a drop
 of certification.Drops (certify's semantics: the unit's weight dropped, the lift
 on it), the campaign's only rank."""
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import certification
-from .cosim import REPO
+from .landing import REPO
 
 SPECS = REPO / "docs" / "campaigns"
 OUT = REPO / "target" / "campaigns"
@@ -50,8 +50,8 @@ class Best:
     gear: dict  # gear parameters (without strutOnly)
     landings: int  # the campaign's
     admissible: int  # neither flag set
-    checked: int  # reference-master drops run for the bounce (two-mass)
-    limit: dict  # the reference master's limit drop of this gear
+    checked: int  # certify's drops run for the bounce (two-mass)
+    limit: dict  # certify's limit drop of this gear
     lowest: dict  # the campaign's lowest n without the bounce cap: {"gear", "limit"}
     rebound: list  # orifice: (reboundFactor, n, bounce) of the rows at the best c_q
     grid: dict  # gear parameter -> the sorted values its campaign lands
@@ -144,7 +144,7 @@ class Study:
         return drops.drop("mechanical", self.weight, "limit", height, certification.MAX_LIFT)
 
     def best(self, damper, campaign, names, spec, rows, rig):
-        """The campaign's best (select) with the reference master's limit drop of it."""
+        """The campaign's best (select) with certify's limit drop of it."""
         check_spec(spec, self.weight, self.h, self.g, rig)
         before = self.drops
         cache = {}
@@ -155,7 +155,7 @@ class Study:
             return cache[i]
 
         def bounce_of(i):
-            if rig:  # the two-mass rows have no bounce: the reference master's
+            if rig:  # the two-mass rows have no bounce: certify's
                 return limit_of(i)["bounceHeight"]
             return None if rows[i]["bounceHeight"] is None else float(rows[i]["bounceHeight"])
 
@@ -166,7 +166,7 @@ class Study:
         checked = self.drops - before
         limit = limit_of(i)
         if limit["failed"] or limit["snapThrough"] or limit["bottomed"] or (limit["bounceHeight"] or 0.0) > cap:
-            raise RuntimeError(f"campaign {campaign}: the reference master's drop of its best misses the criterion")
+            raise RuntimeError(f"campaign {campaign}: certify's drop of its best misses the criterion")
         lowest = select(rows, lambda i: None, cap)  # no bounce cap
         rebound = []
         if damper == "orifice":

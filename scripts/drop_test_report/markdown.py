@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from . import balance
-from .cosim import FMU_REL
+from .landing import SSP_REL
 from .figures import HARD, LOOPS, TIME
 from .runs import MASS
 
@@ -177,7 +177,7 @@ def fields(r):
     return {
         "command": r["command"],
         "versions": versions(),
-        "fmu_dir": FMU_REL,
+        "fmu_dir": SSP_REL,
         "step_s": r["step_size"],
         "stop_time": r["stop_time"],
         "steps": r["steps"],

@@ -1,9 +1,11 @@
 """The landings behind docs/drop-test.md, each co-simulated through the FMUs
-(cosim.Session) and summarised (metrics.summary), with the energy balance of
-the undamped landing (balance) beside them."""
+on the compiled master (landing.Session) with its figures (summary), and the
+energy balance of the undamped landing (balance) beside them."""
+
+import math
 
 from . import balance
-from .metrics import summary
+from .landing import nan_none
 
 MASS, G = 40.0, 9.81  # the rig's defaults: the SSP's 40 kg, no lift
 SINK_SPEEDS = (1.0, 2.0, 3.0)  # m/s
@@ -15,13 +17,38 @@ CONVERGENCE_STEPS = (4e-4, 2e-4, 1e-4, 5e-5)
 STOP_STEPS = (1e-3, 3e-4, 1e-4, 3e-5, 1e-5)
 
 
+def summary(landing):
+    """The page's figures of one landing, by its names: the engine's
+    (crates/campaign-engine/src/metrics.rs), read, not computed here."""
+    f = landing.figures
+    if math.isnan(f["endOfCycleTime"]):
+        raise ValueError("the first rebound does not end before stop_time: run the landing longer")
+    lifts_off = not math.isnan(f["liftOffSpeed"])
+    return {
+        "peak_force": f["peakForce"],
+        "peak_load_factor": f["peakLoadFactor"],
+        "max_stroke": f["maxStroke"],
+        "time_of_max_stroke": f["timeOfMaxStroke"],
+        "absorbed_energy": f["absorbedEnergy"],
+        "net_work": f["netWork"],
+        "damperDissipation": f["damperDissipation"],
+        "efficiency": f["efficiency"],
+        "lifts_off": lifts_off,
+        "lift_off_speed": f["liftOffSpeed"] if lifts_off else None,
+        "bounce_height": nan_none(f["bounceHeight"]),
+        "end_of_cycle_time": f["endOfCycleTime"],
+        "stroke_at_end_of_cycle": f["strokeAtEndOfCycle"],
+        "required_energy": f["requiredEnergy"],
+    }
+
+
 def landings(session, sink_speeds=SINK_SPEEDS, dampers=DAMPERS, step_size=STEP):
     """(sink speed, c_d) -> (Landing, summary)."""
     out = {}
     for v0 in sink_speeds:
         for c_d in dampers:
             landing = session.land(step_size, STOP_TIME, sinkSpeed=v0, c_d=c_d)
-            out[(v0, c_d)] = landing, summary(landing, MASS, G)
+            out[(v0, c_d)] = landing, summary(landing)
     return out
 
 
@@ -65,7 +92,7 @@ def hard_landings(session, speeds=HARD_SPEEDS, step_size=STEP):
     out = {}
     for v0 in speeds:
         landing = session.land(step_size, STOP_TIME, sinkSpeed=v0)
-        out[v0] = landing, summary(landing, MASS, G)
+        out[v0] = landing, summary(landing)
     return out
 
 

@@ -361,7 +361,7 @@ def test_every_figure_has_a_unit():
 
 
 def test_rows_bit_for_bit_with_cosim(on_cluster):
-    from drop_test_report.cosim import Session
+    from oracle.cosim import Session
 
     out, _ = on_cluster
     d = pq.read_table(out / "results.parquet").to_pydict()

@@ -1,6 +1,6 @@
 """The compiled campaign master (fourbar_campaign._engine, crates/campaign-engine)
-against the reference master of scripts/drop_test_report/cosim.py: the same
-landings bit for bit, the figures as metrics.py computes them, the stop after
+against the reference master of tests/python/oracle/cosim.py: the same
+landings bit for bit, the figures as the oracle's numpy computes them (oracle/figures.py), the stop after
 a lift-off for good changing no figure, fmi2Reset between landings, a refused
 landing as a failed row, and the SSP's component order not mattering."""
 
@@ -19,8 +19,8 @@ except ImportError as error:
 REPO = Path(__file__).resolve().parents[2]
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report.cosim import Session  # noqa: E402
-from drop_test_report.metrics import summary  # noqa: E402
+from oracle.cosim import Session  # noqa: E402
+from oracle.figures import summary  # noqa: E402
 
 STEP, STOP = 1e-5, 0.3
 # Landings of docs/drop-test.md: undamped, damped (lifting off and staying on
@@ -98,7 +98,7 @@ def sequential_work(f, x):
 
 
 @pytest.mark.parametrize("i", range(len(LANDINGS)))
-def test_figures_as_metrics_py(system, reference, i):
+def test_figures_as_the_oracles(system, reference, i):
     ref = reference[i]
     r = system.run(names(LANDINGS[i]), STOP, STEP)
     full = system.run(names(LANDINGS[i]), STOP, STEP, early_stop=False, record=True)
@@ -115,7 +115,7 @@ def test_figures_as_metrics_py(system, reference, i):
     after = np.nonzero(f[i_max:] <= 0)[0]
     if len(after):
         assert r["liftOffSpeed"] == -ref.strokeRate[i_max + after[0]]
-        # the same formula as metrics.py, from the same point: the same bits
+        # the same formula as the oracle, from the same point: the same bits
         assert r["bounceHeight"] == m["bounce_height"]
     else:
         assert np.isnan(r["liftOffSpeed"])

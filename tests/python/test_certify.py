@@ -21,8 +21,8 @@ REPO = Path(__file__).resolve().parents[2]
 CERTIFY = REPO / "scripts" / "certify"
 
 sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance, certification, metrics, weights  # noqa: E402
-from drop_test_report.cosim import Session  # noqa: E402
+from drop_test_report import balance, certification, weights  # noqa: E402
+from drop_test_report.landing import Session  # noqa: E402
 
 G = 9.81
 GEAR = balance.Gear()
@@ -220,7 +220,7 @@ def test_the_mechanical_drops_follow_the_energy_balance(tricycle, weight):
         assert d["strokeMarginToCapacity"] == pytest.approx(r["gear"]["strokeAtCapacity"] - d["maxStroke"], rel=1e-12)
         assert d["strokeMarginToTravel"] == pytest.approx(r["gear"]["travel"] - d["maxStroke"], rel=1e-12)
         assert not d["snapThrough"] and not d["bottomed"] and d["peakStopForce"] == 0.0
-        assert set(d["memberLoads"]) == set(metrics.MEMBER_LOADS), "the gear FMU's member-load outputs, by name"
+        assert set(d["memberLoads"]) == set(certification.MEMBER_LOADS), "the gear FMU's member-load outputs, by name"
         assert d["memberLoads"]["springForce"] == pytest.approx(GEAR.k_s * (GEAR.spring_length(x_max) - GEAR.L0), 3e-3)
         # elastic: it leaves the ground at v0 and, with the lift on, climbs to v0^2 / (2 g (1 - L))
         assert d["liftOffSpeed"] == pytest.approx(d["sinkSpeed"], rel=2e-3)
@@ -298,7 +298,7 @@ def test_the_member_loads_peak_where_the_free_body_says(tricycle):
         assert d["memberLoads"]["axialForceBC"] < 0 and d["memberLoads"]["axialForceAD"] < 0
         assert d["memberLoads"]["bendingMomentDE"] > 0
     assert checked >= 6, "both weights' limit, reserve and 2.25 h drops"
-    for name in metrics.MEMBER_LOADS:
+    for name in certification.MEMBER_LOADS:
         assert r["units"][f"memberLoads.{name}"] == ("N.m" if name.startswith("bending") else "N")
 
 
@@ -308,7 +308,7 @@ def test_certify_prints_each_member_loads_peak(tricycle):
     head = lines.index(next(line for line in lines if line.startswith("member loads: ")))
     assert "the largest magnitude, with its sign" in lines[head]
     columns = lines[head + 1].split()
-    for name in metrics.MEMBER_LOADS:
+    for name in certification.MEMBER_LOADS:
         assert name in columns
     drops = [d for d in r["drops"] if d.get("memberLoads")]  # not a height never reached
     assert len(drops) >= 6
@@ -316,7 +316,7 @@ def test_certify_prints_each_member_loads_peak(tricycle):
     assert lines[head + 2 + len(drops)].startswith("certify: wrote")
     for d, cells in zip(drops, rows, strict=True):
         assert cells[:2] == [d["weight"], d["name"]]
-        assert cells[2:] == [f"{d['memberLoads'][n]:.1f}" for n in metrics.MEMBER_LOADS]
+        assert cells[2:] == [f"{d['memberLoads'][n]:.1f}" for n in certification.MEMBER_LOADS]
 
 
 def test_the_landing_limit_drop_fails_at_6_with_its_reason(tricycle):
@@ -609,7 +609,7 @@ def test_the_committed_certification_page_is_the_reports_output():
     # the member loads: every output's peak, and the spring's tension over the ground load
     # rising to the closed form's 3L/h at the capacity (182.05 mm)
     head = next(line for line in page.splitlines() if line.startswith("| drop | F_max (N) | T/F_max |"))
-    assert all(f"| {name} (" in head for name in metrics.MEMBER_LOADS)
+    assert all(f"| {name} (" in head for name in certification.MEMBER_LOADS)
     x_cap = 0.18205
     ratio = 3 * GEAR.spring_length(x_cap) / (GEAR.h0 - x_cap)
     assert f"to {ratio:.3f} at the capacity" in page and "1.763 times the ground load in the limit drop" in page
@@ -647,8 +647,10 @@ def test_the_step_rule_names_the_stiffest_pair(session):
 @pytest.mark.parametrize(
     "k_stop, words",
     [
-        (1e10, "is past the travel plus the stop's reach"),  # the hold at 1 ms gains energy on the stop
-        (1e300, "overflows"),  # the rig refuses a force it cannot integrate: its own words
+        (1e10, "past the gear's travel"),  # the hold at 1 ms gains energy on the stop: the master stops it
+        # the master's range check stops it on the first point past the travel, before the
+        # rig would refuse to integrate the stop's force (it overflows there)
+        (1e300, "plus the stop's reach 0.000000 m"),
     ],
 )
 def test_a_landing_that_leaves_the_physical_range_is_a_failed_drop(session, k_stop, words):
@@ -681,6 +683,8 @@ def leaves(value, key=""):
 
 
 def test_the_json_traces_the_run(tricycle):
+    import hashlib
+
     from fmpy import read_model_description
 
     _, r = tricycle
@@ -692,7 +696,8 @@ def test_the_json_traces_the_run(tricycle):
         md = read_model_description(str(REPO / "target" / "fmu" / f"{name}.fmu"))
         fmu = r["fmus"][role]
         assert fmu["guid"] == md.guid and fmu["version"] == version and fmu["modelName"] == name
-        assert fmu["file"] == f"target/fmu/{name}.fmu"
+        assert fmu["file"] == f"target/ssp/DropTest.ssp:resources/{name}.fmu"
+        assert fmu["sha256"] == hashlib.sha256((REPO / "target" / "fmu" / f"{name}.fmu").read_bytes()).hexdigest()
     assert r["commandLine"].startswith("scripts/certify --aircraft-mass 90 --wing-area 2.4 --x-nose 0")
     assert r["ssp"] is None
     missing = {key for key, _ in leaves({k: v for k, v in r.items() if k != "units"}) if key not in r["units"]}

@@ -36,8 +36,8 @@ GEAR_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 
 sys.path.insert(0, str(REPO / "scripts"))
 from drop_test_report import balance  # noqa: E402
-from drop_test_report.cosim import FmiStatusError, Session  # noqa: E402
-from drop_test_report.metrics import summary  # noqa: E402
+from oracle.cosim import FmiStatusError, Session  # noqa: E402
+from oracle.figures import summary  # noqa: E402
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

@@ -256,7 +256,7 @@ def test_the_fmi3_cross_check_packages_validate_and_the_fmu_meets_the_reference(
 def land(version, step=1e-4, stop=0.3, gear_params=None):
     """The drop test (DropTestRig on FourBarLandingGearStroke, 40 kg at 2 m/s, no lift)
     through fmpy's FMU{2,3}Slave, Gauss-Seidel with the rig first as
-    scripts/drop_test_report/cosim.py: every sample of both FMUs' outputs. gear_params:
+    tests/python/oracle/cosim.py: every sample of both FMUs' outputs. gear_params:
     the gear's Reals, and damperLaw (an Enumeration: fmi3SetInt64, fmi2SetInteger)."""
     from fmpy.fmi2 import FMU2Slave
     from fmpy.fmi3 import FMU3Slave

@@ -28,9 +28,8 @@ except ImportError as error:
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report.cosim import Session  # noqa: E402
 from oracle import figures as oracle  # noqa: E402
+from oracle.cosim import Session  # noqa: E402
 
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 STEP = 1e-5
@@ -199,7 +198,7 @@ def test_the_gears_limits_and_static_curve_are_the_oracles(system, session):
     forces = [row[0] for row in system.drive(params, "gear", ["stroke", "strokeRate"], [[x, 0.0] for x in strokes],
                                              ["force"])]  # fmt: skip
     assert forces == list(session.static_force(strokes, gear=gear))
-    from drop_test_report.cosim import LIMITS, _Slave
+    from oracle.cosim import LIMITS, _Slave
 
     slave = _Slave(session.gear_dir, session.gear_md, "limits", session.log, gear)
     try:

@@ -1,12 +1,12 @@
 """The orifice damper (damperLaw = 2) and its rebound factor through the packaged FMUs.
 
 - single-mass and two-mass landings (the reference master of
-  scripts/drop_test_report/cosim.py) against accurate solutions of physics.md's
+  tests/python/oracle/cosim.py) against accurate solutions of physics.md's
   equations: scipy's solve_ivp at rtol 1e-10, the gear's force written here
   from the contract's closed form (the joint positions of docs/model.md), not
-  from the FMUs, balance.py or metrics.py;
+  from the FMUs, balance.py or the oracle's figures (oracle/figures.py);
 - the dissipation balance: what the drop lost is the spring energy still held
-  plus the damper's dissipation (metrics.py and the campaign engine);
+  plus the damper's dissipation (the oracle's figures and the campaign engine);
 - Model Exchange (the gear's FMU integrated by classic Runge-Kutta here) against
   Co-Simulation and the oracle, and the two interfaces' outputs bit for bit;
 - the rebound factor: the bounce falls, the peak load does not change.
@@ -26,8 +26,8 @@ GEAR_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 RIG_FMU = REPO / "target" / "fmu" / "DropTestRig.fmu"
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report.cosim import Session  # noqa: E402
-from drop_test_report.metrics import summary  # noqa: E402
+from oracle.cosim import Session  # noqa: E402
+from oracle.figures import summary  # noqa: E402
 
 A, B, L0, K_S, K_STOP = 0.2, 0.3, 0.24, 1e5, 1e7
 M, G, V0 = 40.0, 9.81, 2.0
@@ -201,7 +201,7 @@ def test_a_stiffer_rebound_lowers_the_bounce_and_not_the_load(session, oracles):
 
 def test_the_dissipation_balance(session, oracles):
     """Energy in = spring energy + damper dissipation: at every point of the contact the
-    rig's loss of energy is the spring energy held plus the dissipation so far (metrics.py's
+    rig's loss of energy is the spring energy held plus the dissipation so far (the oracle's
     damping strokeRate^2 / 2 for the orifice), to the master's first-order error (below 0.1 %
     of the drop's energy at 1e-5 s, halving with h); damping strokeRate^2, the linear law's
     power, would count it twice. A rebound damper that pulls the massless wheel off at a

@@ -3,7 +3,7 @@ on FourBarLandingGearStroke as a strut (strutOnly = true).
 
 - target/ssp/DropTestTwoMass.ssp read as XML, and run by OMSimulator, fmpy's
   simulate_ssp and libcosim;
-- the landing through the reference master (scripts/drop_test_report/cosim.py)
+- the landing through the reference master (tests/python/oracle/cosim.py)
   against an accurate solution of physics.md's equations (scipy's Radau at
   rtol 1e-10, the strut force written here from the closed forms of
   balance.py, not taken from the FMUs);
@@ -34,7 +34,7 @@ LOAD_FMU = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
 
 sys.path.insert(0, str(REPO / "scripts"))
 from drop_test_report import balance  # noqa: E402
-from drop_test_report.cosim import Session  # noqa: E402
+from oracle.cosim import Session  # noqa: E402
 
 M1, M2, G, K_T, K_STOP, V0 = 40.0, 1.0, 9.81, 1.5e5, 1e7, 2.0
 WHEEL = {"wheelMass": M2, "tyreStiffness": K_T, "strutOnly": True}
@@ -236,10 +236,10 @@ def test_damped_it_settles_where_the_load_driven_fmu_deflects(session):
 
 
 def test_damper_dissipation_is_the_energy_the_landing_loses(session):
-    """metrics' damperDissipation (the integral of damping strokeRate^2 dt) against the
+    """The oracle's damperDissipation (the integral of damping strokeRate^2 dt) against the
     work-energy balance of the single-mass rig: what the mass lost less what the spring
     still holds; and the net work of the first cycle is not it where the mass stays down."""
-    from drop_test_report.metrics import summary
+    from oracle.figures import summary
 
     landing = session.land(1e-5, 0.3, c_d=3000.0)
     s = summary(landing, M1, G)

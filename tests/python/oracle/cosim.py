@@ -1,6 +1,8 @@
-"""A landing co-simulated through the packaged FMUs: DropTestRig on
-FourBarLandingGearStroke, both in Co-Simulation through fmpy's FMU2Slave,
-coupled by a fixed-step master written here.
+"""The test oracle of the compiled master (crates/campaign-engine): a landing
+co-simulated through the packaged FMUs, DropTestRig on FourBarLandingGearStroke,
+both in Co-Simulation through fmpy's FMU2Slave, coupled by a fixed-step master
+written here in Python. The product's tools run on the compiled master;
+tests/python/test_landing_master.py holds it to this one bit for bit.
 
 The master, per communication step [t_n, t_n + h] (Gauss-Seidel, rig first,
 zero-order hold):
@@ -43,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 FMU_DIR = REPO / "target" / "fmu"
 RIG_FMU = FMU_DIR / "DropTestRig.fmu"
 GEAR_FMU = FMU_DIR / "FourBarLandingGearStroke.fmu"
