@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from . import balance
-from .landing import SSP_REL
 from .figures import HARD, LOOPS, TIME
+from .landing import SSP_REL
 from .runs import MASS
 
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "drop-test.md"
