@@ -4,12 +4,10 @@ through the packaged FMUs (DropTestRig on FourBarLandingGearStroke).
 Modules, one job each:
 - balance: the undamped landing's energy balance from the closed forms of
   docs/model.md, independent of the FMUs;
-- cosim: the fixed-step master over fmpy's FMU2Slave (one landing, and the
-  gear's static curve);
-- metrics: peak force, load factor, stroke, absorbed energy, net work and the
-  damper's dissipation,
-  efficiency, lift-off speed of one landing;
-- runs: the landings of docs/drop-test.md;
+- landing: one landing on the compiled master (fourbar_campaign._engine, the
+  campaigns' own), with its figures (crates/campaign-engine/src/metrics.rs),
+  and the gear's limits and static curve;
+- runs: the landings of docs/drop-test.md and their figures by the page's names;
 - certification: the drops of FAR/CS 23.723-23.727 (scripts/certify), with
   weights (the unit's share of the weight) and ssp (the rig/gear pair of a
   drop-test SSP); the communication step's rule is the campaigns' own,

@@ -1,7 +1,8 @@
-//! The compiled master of landing campaigns: the FMI 2.0 Co-Simulation FMUs of
-//! an SSP system through their C API (`fmi`), the SSP (`ssp`, `md`), a fixed-step
-//! Gauss-Seidel zero-order-hold loop (`master`) and the landing's figures
-//! (`metrics`). The Python extension module (crates/campaign-py) wraps it.
+//! The landing master (campaigns, certify, the drop tests, the reports): the
+//! FMI 2.0 Co-Simulation FMUs of an SSP system through their C API (`fmi`), the
+//! SSP (`ssp`, `md`), a fixed-step Gauss-Seidel zero-order-hold loop (`master`)
+//! and every figure of a landing (`metrics`). The Python extension module
+//! (crates/campaign-py) wraps it.
 #![deny(unsafe_code)]
 
 pub mod fmi;

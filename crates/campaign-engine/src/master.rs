@@ -1,6 +1,6 @@
 //! The fixed-step master over an SSP system: every component instantiated
 //! once, reset between landings, and stepped Gauss-Seidel with a zero-order
-//! hold, in the sequence of scripts/drop_test_report/cosim.py:
+//! hold, in the sequence of the tests' oracle tests/python/oracle/cosim.py:
 //!
 //! - t = 0, after initialization: in execution order, each component gets the
 //!   connected inputs whose source has been read already, then its outputs are

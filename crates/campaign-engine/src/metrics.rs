@@ -1,6 +1,9 @@
-//! The figures of one landing, accumulated point by point over the
-//! communication points t_n = n h, as scripts/drop_test_report/metrics.py and
-//! docs/drop-test.md define them (trapezoidal integrals over the points):
+//! Every figure of one landing, the only place they are computed (the
+//! campaigns, certify, the drop tests and the reports read them), accumulated
+//! point by point over the communication points t_n = n h as docs/drop-test.md
+//! and docs/certification.md define them (trapezoidal integrals over the
+//! points; tests/python/oracle/figures.py computes them again in numpy, for
+//! the tests):
 //!
 //! - maxStroke x_max at its first index i_max, timeOfMaxStroke = i_max h;
 //! - peakForce F_max, the largest force;
