@@ -103,6 +103,12 @@ struct Node {
     logs_events: bool,
     out_vr: Vec<u32>,
     out_buf: Vec<f64>,
+    /// Each slot's variable (index into md.variables).
+    out_idx: Vec<usize>,
+    /// The slots read after the node's step, and after its inputs from later
+    /// nodes are set (those that depend on them), with their buffers.
+    step_read: Reads,
+    back_read: Reads,
     bool_vr: Vec<u32>,
     bool_buf: Vec<i32>,
 }
@@ -233,6 +239,28 @@ pub struct System {
     ground_load_factor: Slot,
 }
 
+/// Some of a node's output slots, read in one fmi2GetReal.
+#[derive(Clone, Debug, Default)]
+struct Reads {
+    slots: Vec<usize>,
+    vr: Vec<u32>,
+    buf: Vec<f64>,
+}
+
+impl Reads {
+    #[inline]
+    fn read(&mut self, inst: &mut Instance, out: &mut [f64]) -> Status {
+        if self.vr.is_empty() {
+            return fmi::OK;
+        }
+        let st = inst.get_real(&self.vr, &mut self.buf);
+        for (&slot, &x) in self.slots.iter().zip(&self.buf) {
+            out[slot] = x;
+        }
+        st
+    }
+}
+
 /// Where a variable a run records is read: a Real or a Boolean slot.
 #[derive(Clone, Copy, Debug)]
 enum Column {
@@ -285,6 +313,7 @@ fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
         None => {
             node.out_vr.push(vr);
             node.out_buf.push(0.0);
+            node.out_idx.push(i);
             node.out_vr.len() - 1
         }
     })
@@ -431,6 +460,9 @@ impl System {
                 logs_events: false,
                 out_vr: Vec::new(),
                 out_buf: Vec::new(),
+                out_idx: Vec::new(),
+                step_read: Reads::default(),
+                back_read: Reads::default(),
                 bool_vr: Vec::new(),
                 bool_buf: Vec::new(),
             });
@@ -1003,14 +1035,48 @@ impl System {
     }
 
     /// Reads node k's outputs (Real, then Boolean).
+    /// Reads node k's outputs after its step: those that do not depend on its
+    /// inputs from later nodes (all of them where it has none), its Booleans
+    /// where it has none.
     fn read(&mut self, k: usize) -> Status {
         let node = &mut self.nodes[k];
         let inst = node.instance.as_mut().expect("instance");
-        let mut st = inst.get_real(&node.out_vr, &mut node.out_buf);
-        if st <= fmi::WARNING && !node.bool_vr.is_empty() {
+        let mut st = node.step_read.read(inst, &mut node.out_buf);
+        if st <= fmi::WARNING && node.back_src.is_empty() && !node.bool_vr.is_empty() {
             st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
         }
         st
+    }
+
+    /// Splits each node's slots between the read after its step and the read
+    /// after its inputs from later nodes (the outputs that depend on them, by
+    /// the ModelStructure; locals too).
+    fn plan_reads(&mut self) {
+        for node in &mut self.nodes {
+            let back: Vec<usize> = node
+                .back_vr
+                .iter()
+                .filter_map(|&vr| {
+                    node.md.variables.iter().position(|v| {
+                        v.value_reference == vr
+                            && v.var_type == VarType::Real
+                            && v.causality == "input"
+                    })
+                })
+                .collect();
+            let (mut step, mut after) = (Reads::default(), Reads::default());
+            for (slot, &i) in node.out_idx.iter().enumerate() {
+                let depends = !back.is_empty()
+                    && (node.md.variables[i].causality != "output"
+                        || node.md.feeds_through(i, &back));
+                let r = if depends { &mut after } else { &mut step };
+                r.slots.push(slot);
+                r.vr.push(node.out_vr[slot]);
+                r.buf.push(0.0);
+            }
+            node.step_read = step;
+            node.back_read = after;
+        }
     }
 
     /// After a sweep: each node with inputs from later nodes gets them, and
@@ -1026,13 +1092,13 @@ impl System {
                 self.nodes[k].back_buf[j] = v;
             }
             let node = &mut self.nodes[k];
-            let mut st = node
-                .instance
-                .as_mut()
-                .expect("instance")
-                .set_real(&node.back_vr, &node.back_buf);
+            let inst = node.instance.as_mut().expect("instance");
+            let mut st = inst.set_real(&node.back_vr, &node.back_buf);
             if st <= fmi::WARNING {
-                st = self.read(k);
+                st = node.back_read.read(inst, &mut node.out_buf);
+            }
+            if st <= fmi::WARNING && !node.bool_vr.is_empty() {
+                st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
             }
             check!(
                 &mut self.nodes[k],
@@ -1066,6 +1132,7 @@ impl System {
         }
         let steps = steps as usize;
         self.prepare(params, opts.log_events)?;
+        self.plan_reads();
         let mass = self.parameter(MASS)?.ok_or("the figures need rig.mass")?;
         let g = self.parameter(GRAVITY)?.ok_or("the figures need rig.g")?;
         let lift_factor = self
