@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 try:
-    from fourbar_campaign import _engine as engine
+    from fourbar import _engine as engine
 except ImportError as error:
     raise ImportError(f"{error}: run scripts/python-env (it builds the campaign engine)") from error
 

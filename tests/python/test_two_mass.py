@@ -24,6 +24,8 @@ from pathlib import Path
 import fmi_tools
 import numpy as np
 import pytest
+from fourbar.droptest import balance
+from oracle.cosim import Session
 from test_drop_test import LIBCOSIM_RUN, NS, omsimulator_lua, read_csv
 
 REPO = Path(__file__).resolve().parents[2]
@@ -32,9 +34,6 @@ RIG_FMU = REPO / "target" / "fmu" / "DropTestRig.fmu"
 GEAR_FMU = REPO / "target" / "fmu" / "FourBarLandingGearStroke.fmu"
 LOAD_FMU = REPO / "target" / "fmu" / "FourBarLandingGear.fmu"
 
-sys.path.insert(0, str(REPO / "scripts"))
-from drop_test_report import balance  # noqa: E402
-from oracle.cosim import Session  # noqa: E402
 
 M1, M2, G, K_T, K_STOP, V0 = 40.0, 1.0, 9.81, 1.5e5, 1e7, 2.0
 WHEEL = {"wheelMass": M2, "tyreStiffness": K_T, "strutOnly": True}

@@ -1,4 +1,4 @@
-//! `fourbar_campaign._engine`: the landing master (crates/campaign-engine) for
+//! `fourbar._engine`: the landing master (crates/campaign-engine) for
 //! Python. `System(ssp, workdir)` unpacks and loads the SSP's FMUs and
 //! instantiates them once; `System.run(params, stop_time, step)` runs one
 //! landing (the GIL released meanwhile) and returns its campaign row as a dict;
@@ -80,7 +80,7 @@ fn figures<'py>(py: Python<'py>, l: &Landing, members: &[String]) -> PyResult<Bo
     Ok(d)
 }
 
-#[pyclass(module = "fourbar_campaign._engine")]
+#[pyclass(module = "fourbar._engine")]
 struct System {
     inner: Master,
 }

@@ -24,7 +24,7 @@ The two-mass rig (rig wheelMass > 0, gear strutOnly = true) runs through the
 same loop: the rig steps its wheel on the tyre itself, under the same held
 strut force. Its fastest dynamics is the carriage and the wheel ringing on the
 top-out stop, sqrt(k_stop (1/m1 + 1/m2)) = 3202 rad/s for 1 kg under 40 kg on
-1e7 N/m: at 1e-5 s, omega h = 0.032 (fourbar_campaign.step_rule).
+1e7 N/m: at 1e-5 s, omega h = 0.032 (fourbar.campaign.step_rule).
 
 Every FMI call's status must be fmi2OK: anything else raises FmiStatusError at
 once. The FMUs' log messages (logEvents and the status categories) are
@@ -37,18 +37,22 @@ at 1e-5 s (0.9 s before the loop read the gear's damping and the rig's tyre
 force and inertia load factor for the two-mass rig); 0.22 s was measured for
 the older loop on an idle machine."""
 
+from __future__ import annotations
+
 import ctypes
 import shutil
 import tempfile
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Self
 
 import numpy as np
+from fourbar import fmus
+from numpy.typing import NDArray
 
-REPO = Path(__file__).resolve().parents[3]
-FMU_DIR = REPO / "target" / "fmu"
-RIG_FMU = FMU_DIR / "DropTestRig.fmu"
-GEAR_FMU = FMU_DIR / "FourBarLandingGearStroke.fmu"
+RIG_FMU = fmus.FMU_DIR / "DropTestRig.fmu"
+GEAR_FMU = fmus.FMU_DIR / "FourBarLandingGearStroke.fmu"
 FMU_REL = "target/fmu/"
 
 FMI2_OK = 0
@@ -56,7 +60,9 @@ STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal"
 LOG_CATEGORIES = ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal"]
 FLAGS = ("contact", "snapThrough", "bottomed")
 
-_LOGS = []  # fmpy's logger proxy is process-global: its target must never be freed
+Array = NDArray[np.float64]
+LogRecord = tuple[str, int, str, str]  # (instance, status, category, message)
+_LOGS: list["FmuLog"] = []  # fmpy's logger proxy is process-global: its target must never be freed
 
 
 class FmiStatusError(RuntimeError):
@@ -68,7 +74,7 @@ class FmiStepError(FmiStatusError):
     than fmi2OK: the landing went where the FMUs refuse to follow (a value that is not
     finite), at time t (s)."""
 
-    def __init__(self, message, t):
+    def __init__(self, message: str, t: float) -> None:
         super().__init__(message)
         self.t = t
 
@@ -80,21 +86,21 @@ class FmuLog:
     process-wide Python logger, the last registered: callbacks() (re)points it
     here."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         from fmpy.fmi2 import fmi2CallbackLoggerTYPE
 
-        self.records = []
+        self.records: list[LogRecord] = []
         self._thunk = fmi2CallbackLoggerTYPE(self._log)
-        self._keep = []  # callback structs must outlive their instances
+        self._keep: list[Any] = []  # callback structs must outlive their instances
         _LOGS.append(self)
 
-    def _log(self, env, name, status, category, message):
-        def text(b):
+    def _log(self, env: object, name: bytes | None, status: int, category: bytes | None, message: bytes | None) -> None:
+        def text(b: bytes | None) -> str:
             return b.decode("utf-8", "replace") if b is not None else ""
 
         self.records.append((text(name), int(status), text(category), text(message)))
 
-    def callbacks(self):
+    def callbacks(self) -> Any:
         from fmpy import calloc, free
         from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions
         from fmpy.logging import addLoggerProxy
@@ -109,6 +115,10 @@ class FmuLog:
         return cb
 
 
+def _empty() -> Array:
+    return np.empty(0)
+
+
 @dataclass
 class Landing:
     """One co-simulated landing, sampled at every communication point
@@ -116,43 +126,43 @@ class Landing:
     them. stroke is compression positive, strokeRate compressing positive
     (the rig's -v), force up positive."""
 
-    params: dict
+    params: dict[str, Any]
     step_size: float
-    t: np.ndarray
-    stroke: np.ndarray
-    strokeRate: np.ndarray
-    force: np.ndarray
-    energy: np.ndarray  # the rig's 1/2 m v^2 + m g (1 - lambda) z (+ the wheel's and the tyre's)
-    flags: dict  # name -> bool array
-    messages: list = field(default_factory=list)  # (instance, status, category, text)
-    limits: dict = field(default_factory=dict)  # the gear's capacity, strokeAtCapacity, travel
-    damping: np.ndarray = None  # the gear's d force / d strokeRate
-    tyreForce: np.ndarray = None  # the ground reaction (the gear force without a wheel)
-    inertiaLoadFactor: np.ndarray = None  # (gearForce + lift) / (m g): gearForce / (m g) + lambda without a wheel
-    groundLoadFactor: np.ndarray = None  # tyreForce / ((m + m2) g)
-    tyreDeflection: np.ndarray = None  # the rig's -zWheel (0 without a wheel)
-    z: np.ndarray = None  # the mass's (the carriage's) height, m: 0 at touchdown from dropHeight 0
-    v: np.ndarray = None  # its velocity, m/s, up positive
-    gear_outputs: dict = field(default_factory=dict)  # name -> array: the gear's Real outputs asked for
+    t: Array
+    stroke: Array
+    strokeRate: Array
+    force: Array
+    energy: Array  # the rig's 1/2 m v^2 + m g (1 - lambda) z (+ the wheel's and the tyre's)
+    flags: dict[str, NDArray[np.bool_]]  # name -> bool array
+    messages: list[LogRecord] = field(default_factory=list)  # (instance, status, category, text)
+    limits: dict[str, float] = field(default_factory=dict)  # the gear's capacity, strokeAtCapacity, travel
+    damping: Array = field(default_factory=_empty)  # the gear's d force / d strokeRate
+    tyreForce: Array = field(default_factory=_empty)  # the ground reaction (the gear force without a wheel)
+    inertiaLoadFactor: Array = field(default_factory=_empty)  # (gearForce + lift) / (m g): + lambda without a wheel
+    groundLoadFactor: Array = field(default_factory=_empty)  # tyreForce / ((m + m2) g)
+    tyreDeflection: Array = field(default_factory=_empty)  # the rig's -zWheel (0 without a wheel)
+    z: Array = field(default_factory=_empty)  # the mass's (the carriage's) height, m: 0 at touchdown from dropHeight 0
+    v: Array = field(default_factory=_empty)  # its velocity, m/s, up positive
+    gear_outputs: dict[str, Array] = field(default_factory=dict)  # name -> array: the gear's Real outputs asked for
 
-    def events(self):
+    def events(self) -> list[tuple[str, int, str]]:
         """The logEvents messages (instance, status, text)."""
         return [(i, s, m) for (i, s, c, m) in self.messages if c == "logEvents"]
 
 
-def _check(status, instance, function):
+def _check(status: int, instance: str, function: str) -> None:
     if status != FMI2_OK:
         name = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
         raise FmiStatusError(f"{instance}: {function} returned {name}")
 
 
-def parameters(md):
+def parameters(md: Any) -> dict[str, str]:
     """name -> type ("Real", "Integer", "Boolean", "Enumeration", "String") of the
     modelDescription's parameters (causality parameter), in declaration order."""
     return {v.name: v.type for v in md.modelVariables if v.causality == "parameter"}
 
 
-def outputs(md):
+def outputs(md: Any) -> list[str]:
     """The names of the modelDescription's Real outputs."""
     return [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
 
@@ -160,7 +170,7 @@ def outputs(md):
 class _Slave:
     """One initialized Co-Simulation instance with status-checked raw calls."""
 
-    def __init__(self, unzipped, md, name, log, params):
+    def __init__(self, unzipped: str, md: Any, name: str, log: FmuLog, params: Mapping[str, Any]) -> None:
         from fmpy.fmi2 import FMU2Slave
 
         self.name = name
@@ -193,30 +203,30 @@ class _Slave:
             self.slave.freeInstance()
             raise
 
-    def call(self, function, *args):
+    def call(self, function: str, *args: Any) -> None:
         status = self._f[function](self.slave.component, *args)
         self.in_error = self.in_error or status >= 3
         _check(status, self.name, function)
 
-    def set_boolean(self, names, values):
+    def set_boolean(self, names: Sequence[str], values: Sequence[Any]) -> None:
         from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
 
         vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
         self.call("fmi2SetBoolean", vr, len(names), (fmi2Boolean * len(names))(*[bool(v) for v in values]))
 
-    def set_integer(self, names, values):
+    def set_integer(self, names: Sequence[str], values: Sequence[Any]) -> None:
         from fmpy.fmi2 import fmi2Integer, fmi2ValueReference
 
         vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
         self.call("fmi2SetInteger", vr, len(names), (fmi2Integer * len(names))(*[int(v) for v in values]))
 
-    def set_real(self, names, values):
+    def set_real(self, names: Sequence[str], values: Sequence[Any]) -> None:
         from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
         vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
         self.call("fmi2SetReal", vr, len(names), (fmi2Real * len(names))(*[float(v) for v in values]))
 
-    def get_real(self, names):
+    def get_real(self, names: Sequence[str]) -> list[float]:
         from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
         vr = (fmi2ValueReference * len(names))(*[self.vr[n] for n in names])
@@ -224,12 +234,12 @@ class _Slave:
         self.call("fmi2GetReal", vr, len(names), out)
         return list(out)
 
-    def buffers(self, names, ctype):
+    def buffers(self, names: Sequence[str], ctype: Any) -> tuple[Any, Any]:
         from fmpy.fmi2 import fmi2ValueReference
 
         return (fmi2ValueReference * len(names))(*[self.vr[n] for n in names]), (ctype * len(names))()
 
-    def free(self):
+    def free(self) -> None:
         """Terminates and frees the instance; one in the standard's Error state (after a
         refused call, which has raised already) is freed without fmi2Terminate, which the
         standard does not allow there."""
@@ -252,12 +262,12 @@ CHECK_EVERY = 500  # steps between two calls of a landing's `until`
 class Session:
     """Both FMUs extracted once; landings and static curves through them."""
 
-    def __init__(self, rig_fmu=RIG_FMU, gear_fmu=GEAR_FMU):
+    def __init__(self, rig_fmu: str | Path = RIG_FMU, gear_fmu: str | Path = GEAR_FMU) -> None:
         import fmpy
 
         for path in (rig_fmu, gear_fmu):
             if not Path(path).is_file():
-                raise FileNotFoundError(f"{path} not found: run `cargo run --release` at the repository root first")
+                raise FileNotFoundError(fmus.missing(Path(path)))
         self.dir = tempfile.mkdtemp(prefix="drop-test-")
         self.rig_md = fmpy.read_model_description(str(rig_fmu))
         self.gear_md = fmpy.read_model_description(str(gear_fmu))
@@ -269,16 +279,16 @@ class Session:
         self.log = FmuLog()
         self.steps = 0
 
-    def __enter__(self):
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def close(self):
+    def close(self) -> None:
         shutil.rmtree(self.dir, ignore_errors=True)
 
-    def _split(self, params):
+    def _split(self, params: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
         unknown = set(params) - set(self.rig_parameters) - set(self.gear_parameters)
         if unknown:
             raise ValueError(f"no such parameter of the rig or the gear: {sorted(unknown)}")
@@ -286,7 +296,16 @@ class Session:
         gear = {k: v for k, v in params.items() if k in self.gear_parameters}
         return rig, gear
 
-    def land(self, step_size=1e-5, stop_time=0.3, until=None, gear_outputs=(), rig=None, gear=None, **params):
+    def land(
+        self,
+        step_size: float = 1e-5,
+        stop_time: float = 0.3,
+        until: Callable[[Landing], bool] | None = None,
+        gear_outputs: Sequence[str] = (),
+        rig: Mapping[str, Any] | None = None,
+        gear: Mapping[str, Any] | None = None,
+        **params: Any,
+    ) -> Landing:
         """A landing from t = 0 to stop_time at the communication step
         step_size (s). params: the rig's (mass, g, liftFactor, sinkSpeed,
         dropHeight, wheelMass, tyreStiffness, tyreDamping) and the gear's (a, b,
@@ -305,30 +324,39 @@ class Session:
         if steps < 1 or abs(steps * step_size - stop_time) > 1e-9 * stop_time:
             raise ValueError(f"stop_time {stop_time} s is not a whole number of steps of {step_size} s")
         first = len(self.log.records)
-        rig = _Slave(self.rig_dir, self.rig_md, "rig", self.log, rig_params)
+        rig_slave = _Slave(self.rig_dir, self.rig_md, "rig", self.log, rig_params)
         try:
-            gear = _Slave(self.gear_dir, self.gear_md, "gear", self.log, gear_params)
+            gear_slave = _Slave(self.gear_dir, self.gear_md, "gear", self.log, gear_params)
         except Exception:
-            rig.free()
+            rig_slave.free()
             raise
         try:
-            missing = [n for n in ("gearForce", *RIG_STATE_OUTPUTS, *RIG_FORCE_OUTPUTS) if n not in rig.vr]
-            missing += [n for n in (*GEAR_VARIABLES, *gear_outputs) if n not in gear.vr]
+            missing = [n for n in ("gearForce", *RIG_STATE_OUTPUTS, *RIG_FORCE_OUTPUTS) if n not in rig_slave.vr]
+            missing += [n for n in (*GEAR_VARIABLES, *gear_outputs) if n not in gear_slave.vr]
             if missing:
                 raise ValueError(
                     f"the FMUs have no variable {', '.join(missing)}: not a rig and gear of this drop test"
                 )
-            limits = dict(zip(LIMITS, gear.get_real(list(LIMITS))))
-            run = self._loop(rig, gear, step_size, steps, list(gear_outputs), until, params, limits)
+            limits = dict(zip(LIMITS, gear_slave.get_real(list(LIMITS))))
+            run = self._loop(rig_slave, gear_slave, step_size, steps, list(gear_outputs), until, params, limits)
         finally:
-            gear.free()
-            rig.free()
+            gear_slave.free()
+            rig_slave.free()
         self.steps += len(run.t) - 1
         run.messages = self.log.records[first:]
         return run
 
     @staticmethod
-    def _loop(rig, gear, h, steps, gear_names, until, params, limits):
+    def _loop(
+        rig: _Slave,
+        gear: _Slave,
+        h: float,
+        steps: int,
+        gear_names: list[str],
+        until: Callable[[Landing], bool] | None,
+        params: Mapping[str, Any],
+        limits: dict[str, float],
+    ) -> Landing:
         from fmpy.fmi2 import fmi2Boolean, fmi2Real
 
         n_state, n_force, n_gear = len(RIG_STATE_OUTPUTS), len(RIG_FORCE_OUTPUTS), 2 + len(gear_names)
@@ -349,7 +377,7 @@ class Session:
             gear._f[n] for n in ("fmi2SetReal", "fmi2GetReal", "fmi2GetBoolean", "fmi2DoStep")
         )
 
-        def check(status, n, instance, function):
+        def check(status: int, n: int, instance: str, function: str) -> None:
             if status != FMI2_OK:
                 slave = rig if instance == "rig" else gear
                 slave.in_error = slave.in_error or status >= 3
@@ -358,13 +386,13 @@ class Session:
                 except FmiStatusError as e:
                     raise FmiStepError(str(e), n * h) from None
 
-        def landing(points):
+        def landing(points: int) -> Landing:
             """The run up to `points` communication points."""
             k = points
             return Landing(
                 params=dict(params),
                 step_size=h,
-                t=np.arange(k) * h,
+                t=np.asarray(np.arange(k) * h, dtype=np.float64),
                 stroke=states[:k, 0],
                 strokeRate=states[:k, 1],
                 force=geared[:k, 0],
@@ -381,7 +409,7 @@ class Session:
                 gear_outputs={name: geared[:k, 2 + i] for i, name in enumerate(gear_names)},
             )
 
-        def gear_point(n):
+        def gear_point(n: int) -> None:
             """The rig's state at point n into the gear, the gear's outputs read back."""
             stroke_in[0], stroke_in[1] = state_values[0], state_values[1]
             check(gear_set(gc, gear_in, 2, stroke_in), n, "gear", "fmi2SetReal")
@@ -394,7 +422,7 @@ class Session:
             flags[n] = tuple(flag_values)
             force_held[0] = gear_values[0]
 
-        def force_point(n):
+        def force_point(n: int) -> None:
             """The gear's force at point n onto the rig: the rig's outputs of that force."""
             check(rig_set(rc, rig_in, 1, force_held), n, "rig", "fmi2SetReal")
             check(rig_get(rc, rig_force, n_force, force_values), n, "rig", "fmi2GetReal")
@@ -417,7 +445,9 @@ class Session:
         force_point(last)
         return landing(last + 1)
 
-    def static_force(self, strokes, gear=None, **gear_params):
+    def static_force(
+        self, strokes: Iterable[float], gear: Mapping[str, Any] | None = None, **gear_params: Any
+    ) -> Array:
         """The gear's force at strokeRate 0 for each stroke (the static curve),
         one fmi2DoStep per stroke through the stroke-driven FMU; gear= a dict of
         the gear's own parameters, or them by name."""

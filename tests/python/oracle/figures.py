@@ -33,20 +33,30 @@ a drop test, computed in numpy from one landing of the oracle master
 
 Integrals are trapezoidal over the communication points."""
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
+# one landing's figures, by name (None where a figure does not exist)
+Summary = dict[str, Any]
 
-def _work(force, stroke):
+if TYPE_CHECKING:
+    from oracle.cosim import Array, Landing
+
+
+def _work(force: Array, stroke: Array) -> float:
     return float(np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(stroke)))
 
 
-def damper_degree(landing):
+def damper_degree(landing: Landing) -> int:
     """The degree of the gear's damper force in the stroke rate: 2 for the
     orifice law (damperLaw = 2), 1 for the linear one."""
     return 2 if int(landing.params.get("damperLaw", 1)) == 2 else 1
 
 
-def damper_dissipation(landing):
+def damper_dissipation(landing: Landing) -> float:
     """The integral of the damper's power damping * strokeRate^2 / n dt over the
     run (J, trapezoidal; n = damper_degree)."""
     power = landing.damping * landing.strokeRate**2
@@ -56,7 +66,7 @@ def damper_dissipation(landing):
     return float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(landing.t)))
 
 
-def summary(landing, mass, g=9.81, lift_factor=0.0):
+def summary(landing: Landing, mass: float, g: float = 9.81, lift_factor: float = 0.0) -> Summary:
     x, f, xd = landing.stroke, landing.force, landing.strokeRate
     if x[0] != 0.0:
         raise ValueError("summary() expects a touchdown at t = 0 (dropHeight = 0)")
@@ -105,7 +115,7 @@ def summary(landing, mass, g=9.81, lift_factor=0.0):
 
 
 # --------------------------------------------------------------------------
-# A certification drop's figures (drop_test_report/certification.py). The
+# A certification drop's figures (fourbar.droptest.certification). The
 # carriage is the rig's mass: its height z, 0 at touchdown (dropHeight 0), and
 # its velocity v; with a wheel the stroke is the strut's and the ground
 # reaction the tyre's (without one the gear force), so one rule serves both.
@@ -124,7 +134,7 @@ MEMBER_LOADS = (
 )
 
 
-def first_rebound_end(landing):
+def first_rebound_end(landing: Landing) -> int | None:
     """Index of the first rebound's end: the lift-off (the ground reaction back to
     0 after the carriage's lowest point) or, where the carriage stays on the
     ground, the top of its rebound (v from rising back to falling); None while
@@ -143,12 +153,12 @@ def first_rebound_end(landing):
     return min(ends) if ends else None
 
 
-def lifts_off(landing, i_end):
+def lifts_off(landing: Landing, i_end: int) -> bool:
     """True where the first rebound ends with the ground reaction at 0."""
     return bool(landing.tyreForce[i_end] <= 0.0 and i_end > int(np.argmax(-landing.z)))
 
 
-def rebound(landing, i_end, net_gravity):
+def rebound(landing: Landing, i_end: int, net_gravity: float) -> tuple[float | None, float | None]:
     """(lift-off speed, bounce height) of the carriage, m/s and m: its upward
     speed where the ground reaction goes to 0, and its apex above its touchdown
     position, ballistic from that state under the net gravity g (1 - lift);
@@ -162,12 +172,12 @@ def rebound(landing, i_end, net_gravity):
     return v, z + max(v, 0.0) ** 2 / (2.0 * net_gravity)
 
 
-def peak_signed(values):
+def peak_signed(values: Array) -> float:
     """The value of the largest magnitude, with its sign."""
     return float(values[int(np.argmax(np.abs(values)))])
 
 
-def drop_figures(landing, i_end, frozen_force):
+def drop_figures(landing: Landing, i_end: int, frozen_force: float) -> dict[str, Any]:
     """Peaks and the energy figures over the drop up to i_end: the gear's
     work to the largest stroke, the efficiency, the bottoming stop's force (the
     gear force beyond the travel less the linkage's frozen force there) and the
