@@ -123,8 +123,10 @@ def test_fourbar_help_lists_the_subcommands(installed):
 
 
 def comparable(result):
-    """The certify JSON less where its FMU files are (the package's, or target/fmu)."""
+    """The certify JSON less where its FMU files are (the package's SSP, or target/ssp's) and its
+    command line (whose --json differs)."""
     out = json.loads(json.dumps(result))
+    out.pop("commandLine")
     for role in ("rig", "gear"):
         out["fmus"][role].pop("file")
     return out
@@ -141,7 +143,7 @@ def test_certify_from_the_wheel_is_the_checkouts_bit_for_bit(installed, tmp_path
     r = run([CHECKOUT_PYTHON, "-m", "fourbar", "certify", *CERTIFY, "--json", tmp_path / "repo.json"], REPO)
     assert r.returncode in (0, 1), r.stderr
     in_repo = json.loads((tmp_path / "repo.json").read_text())
-    assert in_repo["fmus"]["gear"]["file"] == "target/fmu/FourBarLandingGearStroke.fmu"
+    assert in_repo["fmus"]["gear"]["file"] == "target/ssp/DropTest.ssp:resources/FourBarLandingGearStroke.fmu"
 
     limit = [d for d in from_wheel["drops"] if d["name"] == "limit"]
     assert limit and all(d["inertiaLoadFactor"] > 1 for d in limit)
