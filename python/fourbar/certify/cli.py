@@ -25,9 +25,9 @@ import math
 import shlex
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
-from ..droptest import certification, weights
+from ..droptest import certification, ssp, weights
 from ..droptest.landing import SSP, SSP_REL, Session
 from ..fmus import REPO
 
@@ -43,11 +43,11 @@ GONE = (
 class Parser(argparse.ArgumentParser):
     """argparse, with its errors as one line and exit status 2."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         raise certification.InputError(message)
 
 
-def parse(argv):
+def parse(argv: list[str]) -> argparse.Namespace:
     if any(a == "--mass" or a.startswith("--mass=") for a in argv):
         raise certification.InputError(GONE)
     parser = Parser(prog=PROG, description=__doc__.split("\n\n")[0], allow_abbrev=False)
@@ -109,13 +109,13 @@ def parse(argv):
     return args
 
 
-def _mass(option, value):
+def _mass(option: str, value: float) -> float:
     if not (math.isfinite(value) and value > 0.0):
         raise certification.InputError(f"{option} must be positive")
     return value
 
 
-def design_weights(args):
+def design_weights(args: argparse.Namespace) -> list[certification.Weight]:
     """[landing Weight, take-off Weight] from the options."""
     landing = _mass("--aircraft-mass", args.aircraft_mass)
     takeoff = landing if args.takeoff_mass is None else _mass("--takeoff-mass", args.takeoff_mass)
@@ -158,10 +158,11 @@ def design_weights(args):
     ]
 
 
-def bindings(system, session):
+def bindings(system: ssp.DropTestSsp, session: Session) -> tuple[dict[str, float | int | bool], list[str]]:
     """The SSP's parameter bindings as --set would give them, less those the drops set
     themselves: (base, ignored)."""
-    base, ignored = {}, []
+    base: dict[str, float | int | bool] = {}
+    ignored: list[str] = []
     for role, values in (("rig", system.rig_bindings), ("gear", system.gear_bindings)):
         for name, (_, value) in values.items():
             key = f"{role}.{name}"
@@ -204,7 +205,7 @@ def certify(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     return result
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     """`fourbar certify`: argv the arguments after the subcommand (default sys.argv[1:])."""
     argv = sys.argv[1:] if argv is None else argv
     try:
