@@ -1,6 +1,6 @@
 """The compiled campaign master (fourbar._engine, crates/campaign-engine)
-against the reference master of python/fourbar/droptest/cosim.py: the same
-landings bit for bit, the figures as metrics.py computes them, the stop after
+against the reference master of tests/python/oracle/cosim.py: the same
+landings bit for bit, the figures as the oracle's numpy computes them (oracle/figures.py), the stop after
 a lift-off for good changing no figure, fmi2Reset between landings, a refused
 landing as a failed row, and the SSP's component order not mattering."""
 
@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fourbar.droptest.cosim import Session
-from fourbar.droptest.metrics import summary
+from oracle.cosim import Session
+from oracle.figures import summary
 
 try:
     from fourbar import _engine as engine
@@ -97,7 +97,7 @@ def sequential_work(f, x):
 
 
 @pytest.mark.parametrize("i", range(len(LANDINGS)))
-def test_figures_as_metrics_py(system, reference, i):
+def test_figures_as_the_oracles(system, reference, i):
     ref = reference[i]
     r = system.run(names(LANDINGS[i]), STOP, STEP)
     full = system.run(names(LANDINGS[i]), STOP, STEP, early_stop=False, record=True)
@@ -114,7 +114,7 @@ def test_figures_as_metrics_py(system, reference, i):
     after = np.nonzero(f[i_max:] <= 0)[0]
     if len(after):
         assert r["liftOffSpeed"] == -ref.strokeRate[i_max + after[0]]
-        # the same formula as metrics.py, from the same point: the same bits
+        # the same formula as the oracle, from the same point: the same bits
         assert r["bounceHeight"] == m["bounce_height"]
     else:
         assert np.isnan(r["liftOffSpeed"])

@@ -27,8 +27,8 @@ import fmi_tools
 import numpy as np
 import pytest
 from fourbar.droptest import balance
-from fourbar.droptest.cosim import FmiStatusError, Session
-from fourbar.droptest.metrics import summary
+from oracle.cosim import FmiStatusError, Session
+from oracle.figures import summary
 
 REPO = Path(__file__).resolve().parents[2]
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"

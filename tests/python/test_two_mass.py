@@ -3,7 +3,7 @@ on FourBarLandingGearStroke as a strut (strutOnly = true).
 
 - target/ssp/DropTestTwoMass.ssp read as XML, and run by OMSimulator, fmpy's
   simulate_ssp and libcosim;
-- the landing through the reference master (python/fourbar/droptest/cosim.py)
+- the landing through the reference master (tests/python/oracle/cosim.py)
   against an accurate solution of physics.md's equations (scipy's Radau at
   rtol 1e-10, the strut force written here from the closed forms of
   balance.py, not taken from the FMUs);
@@ -25,7 +25,7 @@ import fmi_tools
 import numpy as np
 import pytest
 from fourbar.droptest import balance
-from fourbar.droptest.cosim import Session
+from oracle.cosim import Session
 from test_drop_test import LIBCOSIM_RUN, NS, omsimulator_lua, read_csv
 
 REPO = Path(__file__).resolve().parents[2]
@@ -235,10 +235,10 @@ def test_damped_it_settles_where_the_load_driven_fmu_deflects(session):
 
 
 def test_damper_dissipation_is_the_energy_the_landing_loses(session):
-    """metrics' damperDissipation (the integral of damping strokeRate^2 dt) against the
+    """The oracle's damperDissipation (the integral of damping strokeRate^2 dt) against the
     work-energy balance of the single-mass rig: what the mass lost less what the spring
     still holds; and the net work of the first cycle is not it where the mass stays down."""
-    from fourbar.droptest.metrics import summary
+    from oracle.figures import summary
 
     landing = session.land(1e-5, 0.3, c_d=3000.0)
     s = summary(landing, M1, G)

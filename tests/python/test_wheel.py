@@ -133,7 +133,7 @@ def test_fourbar_land_says_where_this_build_has_none(installed, wheel):
 
 
 def comparable(result):
-    """The certify JSON less where its FMU files are (the package's, or target/fmu)."""
+    """The certify JSON less where its FMU files are (the package's SSP, or target/ssp's)."""
     out = json.loads(json.dumps(result))
     for role in ("rig", "gear"):
         out["fmus"][role].pop("file")
@@ -152,7 +152,7 @@ def test_certify_from_the_wheel_is_the_checkouts_bit_for_bit(installed, tmp_path
     r = run([CHECKOUT_PYTHON, "-m", "fourbar", "certify", *CERTIFY, "--json", "wheel.json"], tmp_path)
     assert r.returncode in (0, 1), r.stderr
     in_repo = json.loads((tmp_path / "wheel.json").read_text())
-    assert in_repo["fmus"]["gear"]["file"] == "target/fmu/FourBarLandingGearStroke.fmu"
+    assert in_repo["fmus"]["gear"]["file"] == "target/ssp/DropTest.ssp:resources/FourBarLandingGearStroke.fmu"
 
     limit = [d for d in from_wheel["drops"] if d["name"] == "limit"]
     assert limit and all(d["inertiaLoadFactor"] > 1 for d in limit)

@@ -1,6 +1,6 @@
 //! The fixed-step master over an SSP system: every component instantiated
 //! once, reset between landings, and stepped Gauss-Seidel with a zero-order
-//! hold, in the sequence of scripts/drop_test_report/cosim.py:
+//! hold, in the sequence of the tests' oracle tests/python/oracle/cosim.py:
 //!
 //! - t = 0, after initialization: in execution order, each component gets the
 //!   connected inputs whose source has been read already, then its outputs are
@@ -10,9 +10,18 @@
 //!   this step give their new values, the others hold theirs from t_n),
 //!   fmi2DoStep(t_n, h), its outputs read.
 //!
+//! - after the sweep (and at t = 0), each component whose connected inputs come
+//!   from components after it (the rig's gearForce) gets them, and its outputs
+//!   are read again: the rig's outputs of the force it holds over the next step
+//!   (tyreForce, the load factors) belong to the point, as in cosim.py.
+//!
 //! The execution order puts first the components none of whose connected
 //! outputs depend directly on their connected inputs (the rig, whose stroke
 //! and rate are its states), in the SSD's order otherwise.
+//!
+//! This is the only landing master: the campaigns (`System::run`), the
+//! certification drops, the drop tests and the reports (`System::run_one`)
+//! run on it, and its figures are metrics.rs's.
 
 use crate::fmi::{self, Instance, Library, Status};
 use crate::md::{ModelDescription, VarType};
@@ -37,6 +46,14 @@ pub const PIN_FORCES: [&str; 4] = [
     "gear.pinForceD",
 ];
 pub const SNAP_THROUGH: &str = "gear.snapThrough";
+/// The carriage (the rig's mass): its height and velocity (locals of the rig),
+/// the ground reaction and the rig's own load factors.
+pub const Z: &str = "rig.z";
+pub const V: &str = "rig.v";
+pub const TYRE_FORCE: &str = "rig.tyreForce";
+pub const LOAD_FACTOR: &str = "rig.loadFactor";
+pub const INERTIA_LOAD_FACTOR: &str = "rig.inertiaLoadFactor";
+pub const GROUND_LOAD_FACTOR: &str = "rig.groundLoadFactor";
 pub const BOTTOMED: &str = "gear.bottomed";
 pub const MASS: &str = "rig.mass";
 pub const GRAVITY: &str = "rig.g";
@@ -61,6 +78,12 @@ pub const K_STOP: &str = "gear.k_stop";
 pub const STOP_REACH_CAPACITIES: f64 = 100.0;
 
 const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
+const EVENT_CATEGORIES: [&str; 4] = [
+    "logEvents",
+    "logStatusWarning",
+    "logStatusError",
+    "logStatusFatal",
+];
 
 struct Node {
     name: String,
@@ -73,8 +96,19 @@ struct Node {
     in_vr: Vec<u32>,
     in_src: Vec<(usize, usize)>,
     in_buf: Vec<f64>,
+    /// The inputs whose sources come later in the order (set after the sweep).
+    back_vr: Vec<u32>,
+    back_src: Vec<(usize, usize)>,
+    back_buf: Vec<f64>,
+    logs_events: bool,
     out_vr: Vec<u32>,
     out_buf: Vec<f64>,
+    /// Each slot's variable (index into md.variables).
+    out_idx: Vec<usize>,
+    /// The slots read after the node's step, and after its inputs from later
+    /// nodes are set (those that depend on them), with their buffers.
+    step_read: Reads,
+    back_read: Reads,
     bool_vr: Vec<u32>,
     bool_buf: Vec<i32>,
 }
@@ -93,14 +127,27 @@ pub struct VariableInfo {
     pub unit: Option<String>,
 }
 
+/// Where a landing ends before its stop time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// At the stop time.
+    Never,
+    /// Once the single mass has left the ground for good (changes no
+    /// campaign figure).
+    LiftedOffForGood,
+    /// At the end of the first rebound (metrics.rs): the drop's figures.
+    FirstRebound,
+}
+
 #[derive(Clone, Copy, Debug)]
 pub struct Options {
     pub stop_time: f64,
     pub step: f64,
-    /// Stop once the mass has left the ground for good (changes no figure).
-    pub early_stop: bool,
-    /// Keep every communication point (for tests and plots).
+    pub stop: Stop,
+    /// Keep every communication point of the figures' variables (for tests).
     pub record: bool,
+    /// Log the FMUs' logEvents too (Outcome::messages).
+    pub log_events: bool,
 }
 
 /// Every communication point of a recorded landing.
@@ -139,6 +186,11 @@ pub struct Outcome {
     /// The FMUs' warnings of an ok run.
     pub warnings: String,
     pub trace: Option<Trace>,
+    /// Every communication point of the variables asked for (`run_one`), one
+    /// column each, in their order (Booleans as 0 and 1).
+    pub recorded: Vec<Vec<f64>>,
+    /// Every message the FMUs logged: (component, status, category, text).
+    pub messages: Vec<(String, i32, String, String)>,
 }
 
 #[derive(Clone, Debug)]
@@ -151,25 +203,17 @@ pub struct Landing {
     pub wheel_mass: f64,
     /// Communication steps taken (fewer than stop_time / step after a stop).
     pub steps: usize,
+    /// The stroke rate at t = 0, m/s (the sink speed at a touchdown there).
+    pub initial_stroke_rate: f64,
 }
 
 impl Landing {
-    /// The peak gear force over the carriage's weight, `peakForce / (m1 g)`.
-    pub fn peak_load_factor(&self) -> f64 {
-        self.figures.peak_force / (self.mass * self.g)
-    }
-
-    /// The limit inertia load factor with the lift applied mechanically, as DropTestRig's
-    /// `inertiaLoadFactor`: `peakLoadFactor + L` on the single-mass rig; with a wheel the
-    /// lift device carries L (m1 + m2) g on the carriage, so `(F_s + L (m1 + m2) g)/(m1 g)`.
-    pub fn inertia_load_factor(&self) -> f64 {
-        if self.wheel_mass == 0.0 {
-            self.peak_load_factor() + self.lift_factor
-        } else {
-            let weight = self.mass * self.g;
-            (self.figures.peak_force + self.lift_factor * (self.mass + self.wheel_mass) * self.g)
-                / weight
-        }
+    /// What the gear must absorb by the balance of the mass, J: its kinetic
+    /// energy at t = 0 plus the fall over the largest stroke under the lift,
+    /// `m v0² / 2 + m g (1 - λ) x_max` (the single-mass rig's).
+    pub fn required_energy(&self) -> f64 {
+        let (m, v0) = (self.mass, self.initial_stroke_rate);
+        0.5 * m * v0 * v0 + m * self.g * (1.0 - self.lift_factor) * self.figures.max_stroke
     }
 }
 
@@ -177,6 +221,8 @@ type Slot = (usize, usize);
 
 pub struct System {
     nodes: Vec<Node>,
+    /// The components in the roles of the rig and the gear (see [`roles`]).
+    roles: (String, String),
     stroke: Slot,
     stroke_rate: Slot,
     force: Slot,
@@ -185,6 +231,41 @@ pub struct System {
     pin_forces: [Slot; 4],
     snap_through: Slot,
     bottomed: Slot,
+    z: Slot,
+    v: Slot,
+    tyre_force: Slot,
+    load_factor: Slot,
+    inertia_load_factor: Slot,
+    ground_load_factor: Slot,
+}
+
+/// Some of a node's output slots, read in one fmi2GetReal.
+#[derive(Clone, Debug, Default)]
+struct Reads {
+    slots: Vec<usize>,
+    vr: Vec<u32>,
+    buf: Vec<f64>,
+}
+
+impl Reads {
+    #[inline]
+    fn read(&mut self, inst: &mut Instance, out: &mut [f64]) -> Status {
+        if self.vr.is_empty() {
+            return fmi::OK;
+        }
+        let st = inst.get_real(&self.vr, &mut self.buf);
+        for (&slot, &x) in self.slots.iter().zip(&self.buf) {
+            out[slot] = x;
+        }
+        st
+    }
+}
+
+/// Where a variable a run records is read: a Real or a Boolean slot.
+#[derive(Clone, Copy, Debug)]
+enum Column {
+    Real(Slot),
+    Boolean(Slot),
 }
 
 fn resource_uri(dir: &Path) -> String {
@@ -211,6 +292,96 @@ fn binary(dir: &Path, id: &str) -> std::path::PathBuf {
     dir.join("binaries")
         .join(platform)
         .join(format!("{id}.{ext}"))
+}
+
+/// The slot of a Real variable's value in its node's outputs read at every
+/// point (added there the first time).
+fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
+    let v = &nodes[n].md.variables[i];
+    if v.var_type != VarType::Real {
+        return Err(format!(
+            "{}.{} is a {}, not a Real",
+            nodes[n].name,
+            v.name,
+            v.var_type.name()
+        ));
+    }
+    let vr = v.value_reference;
+    let node = &mut nodes[n];
+    Ok(match node.out_vr.iter().position(|&r| r == vr) {
+        Some(s) => s,
+        None => {
+            node.out_vr.push(vr);
+            node.out_buf.push(0.0);
+            node.out_idx.push(i);
+            node.out_vr.len() - 1
+        }
+    })
+}
+
+/// The components in the roles of the rig and the gear: those named `rig` and
+/// `gear`, or else the one pair connected as a drop test connects them (the
+/// rig's stroke and strokeRate into the gear's, the gear's force into the
+/// rig's gearForce), whatever their names.
+pub fn roles(structure: &ssp::SystemStructure) -> Result<(String, String), String> {
+    let named = |n: &str| structure.components.iter().any(|c| c.name == n);
+    if named("rig") && named("gear") {
+        return Ok(("rig".into(), "gear".into()));
+    }
+    let linked = |from: (&str, &str), to: (&str, &str)| {
+        structure.connections.iter().any(|c| {
+            (c.from.0.as_str(), c.from.1.as_str()) == from
+                && (c.to.0.as_str(), c.to.1.as_str()) == to
+        })
+    };
+    let mut pairs = Vec::new();
+    for r in &structure.components {
+        for g in &structure.components {
+            let (r, g) = (r.name.as_str(), g.name.as_str());
+            if r != g
+                && linked((r, "stroke"), (g, "stroke"))
+                && linked((r, "strokeRate"), (g, "strokeRate"))
+                && linked((g, "force"), (r, "gearForce"))
+            {
+                pairs.push((r.to_string(), g.to_string()));
+            }
+        }
+    }
+    match pairs.len() {
+        1 => Ok(pairs.remove(0)),
+        n => Err(format!(
+            "{} rig/gear pair: expected components named rig and gear, or one component whose stroke and \
+             strokeRate feed another's stroke and strokeRate and whose gearForce takes its force",
+            if n == 0 { "no" } else { "more than one" }
+        )),
+    }
+}
+
+/// A figure's variable ("rig.x", "gear.x") in the system's components.
+fn in_roles(roles: &(String, String), name: &str) -> String {
+    match name.split_once('.') {
+        Some(("rig", var)) => format!("{}.{var}", roles.0),
+        Some(("gear", var)) => format!("{}.{var}", roles.1),
+        _ => name.to_string(),
+    }
+}
+
+/// A variable the master can read at every point: an output or a local.
+fn readable(nodes: &[Node], name: &str) -> Result<(usize, usize), String> {
+    let (comp, var) = split(name)?;
+    let n = nodes
+        .iter()
+        .position(|n| n.name == comp)
+        .ok_or_else(|| format!("no component {comp} in the SSP"))?;
+    let i = nodes[n]
+        .md
+        .index(var)
+        .ok_or_else(|| format!("{comp} has no variable {var}"))?;
+    let causality = &nodes[n].md.variables[i].causality;
+    if causality != "output" && causality != "local" {
+        return Err(format!("{name} is a {causality}, not an output or a local"));
+    }
+    Ok((n, i))
 }
 
 fn split(name: &str) -> Result<(&str, &str), String> {
@@ -256,6 +427,8 @@ impl System {
     /// ssp::open), loads them and instantiates each component.
     pub fn open(path: &Path, dir: &Path) -> Result<System, String> {
         let (structure, unpacked) = ssp::open(path, dir)?;
+        let roles = roles(&structure)?;
+        let role = |name: &str| in_roles(&roles, name);
         let mut nodes = Vec::new();
         for (c, u) in structure.components.iter().zip(unpacked) {
             let lib = Arc::new(Library::open(&binary(&u.dir, &u.md.model_identifier))?);
@@ -281,8 +454,15 @@ impl System {
                 in_vr: Vec::new(),
                 in_src: Vec::new(),
                 in_buf: Vec::new(),
+                back_vr: Vec::new(),
+                back_src: Vec::new(),
+                back_buf: Vec::new(),
+                logs_events: false,
                 out_vr: Vec::new(),
                 out_buf: Vec::new(),
+                out_idx: Vec::new(),
+                step_read: Reads::default(),
+                back_read: Reads::default(),
                 bool_vr: Vec::new(),
                 bool_buf: Vec::new(),
             });
@@ -339,27 +519,6 @@ impl System {
                 .collect()
         };
         // Output slots: connected outputs and the figures' outputs.
-        fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
-            let v = &nodes[n].md.variables[i];
-            if v.var_type != VarType::Real {
-                return Err(format!(
-                    "{}.{} is a {}, not a Real",
-                    nodes[n].name,
-                    v.name,
-                    v.var_type.name()
-                ));
-            }
-            let vr = v.value_reference;
-            let node = &mut nodes[n];
-            Ok(match node.out_vr.iter().position(|&r| r == vr) {
-                Some(s) => s,
-                None => {
-                    node.out_vr.push(vr);
-                    node.out_buf.push(0.0);
-                    node.out_vr.len() - 1
-                }
-            })
-        }
         for c in &structure.connections {
             let (sn, si) = find(&nodes, &c.from.0, &c.from.1, "output")?;
             let (tn, ti) = find(&nodes, &c.to.0, &c.to.1, "input")?;
@@ -372,9 +531,15 @@ impl System {
                 ));
             }
             let vr = tv.value_reference;
-            nodes[tn].in_vr.push(vr);
-            nodes[tn].in_src.push((sn, slot));
-            nodes[tn].in_buf.push(0.0);
+            if sn < tn {
+                nodes[tn].in_vr.push(vr);
+                nodes[tn].in_src.push((sn, slot));
+                nodes[tn].in_buf.push(0.0);
+            } else {
+                nodes[tn].back_vr.push(vr);
+                nodes[tn].back_src.push((sn, slot));
+                nodes[tn].back_buf.push(0.0);
+            }
         }
         let mut real = |name: &str| -> Result<Slot, String> {
             let (comp, var) = split(name)?;
@@ -382,16 +547,16 @@ impl System {
                 .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
             Ok((n, real_slot(&mut nodes, n, i)?))
         };
-        let stroke = real(STROKE)?;
-        let stroke_rate = real(STROKE_RATE)?;
-        let force = real(FORCE)?;
-        let damping = real(DAMPING)?;
-        let spring_force = real(SPRING_FORCE)?;
+        let stroke = real(&role(STROKE))?;
+        let stroke_rate = real(&role(STROKE_RATE))?;
+        let force = real(&role(FORCE))?;
+        let damping = real(&role(DAMPING))?;
+        let spring_force = real(&role(SPRING_FORCE))?;
         let pin_forces = [
-            real(PIN_FORCES[0])?,
-            real(PIN_FORCES[1])?,
-            real(PIN_FORCES[2])?,
-            real(PIN_FORCES[3])?,
+            real(&role(PIN_FORCES[0]))?,
+            real(&role(PIN_FORCES[1]))?,
+            real(&role(PIN_FORCES[2]))?,
+            real(&role(PIN_FORCES[3]))?,
         ];
         let mut boolean = |name: &str| -> Result<Slot, String> {
             let (comp, var) = split(name)?;
@@ -406,10 +571,22 @@ impl System {
             nodes[n].bool_buf.push(0);
             Ok((n, nodes[n].bool_vr.len() - 1))
         };
-        let snap_through = boolean(SNAP_THROUGH)?;
-        let bottomed = boolean(BOTTOMED)?;
+        let snap_through = boolean(&role(SNAP_THROUGH))?;
+        let bottomed = boolean(&role(BOTTOMED))?;
+        let mut carriage = |name: &str| -> Result<Slot, String> {
+            let (n, i) = readable(&nodes, name)
+                .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
+            Ok((n, real_slot(&mut nodes, n, i)?))
+        };
+        let z = carriage(&role(Z))?;
+        let v = carriage(&role(V))?;
+        let tyre_force = carriage(&role(TYRE_FORCE))?;
+        let load_factor = carriage(&role(LOAD_FACTOR))?;
+        let inertia_load_factor = carriage(&role(INERTIA_LOAD_FACTOR))?;
+        let ground_load_factor = carriage(&role(GROUND_LOAD_FACTOR))?;
         let mut system = System {
             nodes,
+            roles,
             stroke,
             stroke_rate,
             force,
@@ -418,6 +595,12 @@ impl System {
             pin_forces,
             snap_through,
             bottomed,
+            z,
+            v,
+            tyre_force,
+            load_factor,
+            inertia_load_factor,
+            ground_load_factor,
         };
         for k in 0..system.nodes.len() {
             system.instantiate(k)?;
@@ -436,6 +619,7 @@ impl System {
         let st = i.set_debug_logging(&LOG_CATEGORIES);
         node.instance = Some(i);
         node.needs_reset = false;
+        node.logs_events = false;
         check!(node, st, "fmi2SetDebugLogging", None);
         Ok(())
     }
@@ -474,6 +658,11 @@ impl System {
             .collect()
     }
 
+    /// The components in the roles of the rig and the gear.
+    pub fn roles(&self) -> (String, String) {
+        self.roles.clone()
+    }
+
     /// (component, model name, GUID) in execution order.
     pub fn components(&self) -> Vec<(String, String, String)> {
         self.nodes
@@ -485,16 +674,48 @@ impl System {
     /// One landing from t = 0 to opts.stop_time with the parameters set over
     /// the SSP's bindings.
     pub fn run(&mut self, params: &[(&str, f64)], opts: &Options) -> Outcome {
+        self.run_one(params, opts, &[], &[])
+    }
+
+    /// One landing as [`System::run`], recording every point of the variables
+    /// `record` (outputs or locals, Real or Boolean) and the signed peaks of
+    /// the Real variables `members` (Figures::member_peaks, in their order).
+    pub fn run_one(
+        &mut self,
+        params: &[(&str, f64)],
+        opts: &Options,
+        record: &[&str],
+        members: &[&str],
+    ) -> Outcome {
         let mut trace = opts.record.then(Trace::default);
-        let result = self.simulate(params, opts, trace.as_mut());
+        let mut recorded = Vec::new();
+        let result = self.columns(record).and_then(|columns| {
+            let members = self.columns(members)?;
+            if members.iter().any(|c| matches!(c, Column::Boolean(_))) {
+                return Err("a member load is a Real".to_string());
+            }
+            recorded = vec![Vec::new(); columns.len()];
+            self.simulate(
+                params,
+                opts,
+                trace.as_mut(),
+                &columns,
+                &members,
+                &mut recorded,
+            )
+        });
         let mut warnings = Vec::new();
+        let mut messages = Vec::new();
         for node in &mut self.nodes {
             if let Some(i) = node.instance.as_mut() {
                 if result.is_ok() {
                     let _ = i.terminate();
                 }
-                for (_, _, m) in i.take_messages() {
-                    warnings.push(format!("{}: {m}", node.name));
+                for (status, category, m) in i.take_messages() {
+                    if category != "logEvents" {
+                        warnings.push(format!("{}: {m}", node.name));
+                    }
+                    messages.push((node.name.clone(), status as i32, category, m));
                 }
                 node.needs_reset = true;
             }
@@ -503,10 +724,131 @@ impl System {
             result,
             warnings: warnings.join("; "),
             trace,
+            recorded,
+            messages,
         }
     }
 
-    fn prepare(&mut self, params: &[(&str, f64)]) -> Result<(), String> {
+    /// The values of the Real variables `names` right after initialization with
+    /// `params` (e.g. the gear's capacity, strokeAtCapacity and travel).
+    pub fn values(&mut self, params: &[(&str, f64)], names: &[&str]) -> Result<Vec<f64>, String> {
+        let result = self.prepare(params, false).and_then(|()| {
+            names
+                .iter()
+                .map(|&name| self.parameter(name)?.ok_or(format!("no variable {name}")))
+                .collect()
+        });
+        self.finish(result.is_ok());
+        result
+    }
+
+    /// One component driven alone after initialization with `params`: for each
+    /// row of `rows` its Real `inputs` are set to the row, fmi2DoStep(i dt, dt)
+    /// and its Real `outputs` read (e.g. the gear's static curve: stroke and
+    /// strokeRate 0 in, force out). One row of outputs per row.
+    pub fn drive(
+        &mut self,
+        params: &[(&str, f64)],
+        component: &str,
+        inputs: &[&str],
+        rows: &[Vec<f64>],
+        outputs: &[&str],
+        dt: f64,
+    ) -> Result<Vec<Vec<f64>>, String> {
+        let result = self.prepare(params, false).and_then(|()| {
+            let n = self
+                .nodes
+                .iter()
+                .position(|n| n.name == component)
+                .ok_or_else(|| format!("no component {component} in the SSP"))?;
+            let vr = |names: &[&str], node: &Node| -> Result<Vec<u32>, String> {
+                names
+                    .iter()
+                    .map(|name| {
+                        node.md
+                            .variable(name)
+                            .filter(|v| v.var_type == VarType::Real)
+                            .map(|v| v.value_reference)
+                            .ok_or_else(|| format!("{component} has no Real variable {name}"))
+                    })
+                    .collect()
+            };
+            let (in_vr, out_vr) = (vr(inputs, &self.nodes[n])?, vr(outputs, &self.nodes[n])?);
+            let mut out = Vec::with_capacity(rows.len());
+            for (i, row) in rows.iter().enumerate() {
+                if row.len() != in_vr.len() {
+                    return Err(format!(
+                        "row {i} has {} values for {} inputs",
+                        row.len(),
+                        in_vr.len()
+                    ));
+                }
+                let node = &mut self.nodes[n];
+                let inst = node.instance.as_mut().expect("instance");
+                let mut values = vec![0.0; out_vr.len()];
+                let t = i as f64 * dt;
+                let mut st = inst.set_real(&in_vr, row);
+                if st <= fmi::WARNING {
+                    st = inst.do_step(t, dt);
+                }
+                if st <= fmi::WARNING {
+                    st = inst.get_real(&out_vr, &mut values);
+                }
+                check!(node, st, "fmi2SetReal/fmi2DoStep/fmi2GetReal", Some(t));
+                out.push(values);
+            }
+            Ok(out)
+        });
+        self.finish(result.is_ok());
+        result
+    }
+
+    /// After a run: terminated where it went well, reset before the next.
+    fn finish(&mut self, ok: bool) {
+        for node in &mut self.nodes {
+            if let Some(i) = node.instance.as_mut() {
+                if ok {
+                    let _ = i.terminate();
+                }
+                // Said in the result already where it failed.
+                drop(i.take_messages());
+                node.needs_reset = true;
+            }
+        }
+    }
+
+    /// Where each named variable is read at every point.
+    fn columns(&mut self, names: &[&str]) -> Result<Vec<Column>, String> {
+        names
+            .iter()
+            .map(|name| {
+                let (n, i) = readable(&self.nodes, name)?;
+                let v = &self.nodes[n].md.variables[i];
+                match v.var_type {
+                    VarType::Real => Ok(Column::Real((n, real_slot(&mut self.nodes, n, i)?))),
+                    VarType::Boolean => {
+                        let vr = v.value_reference;
+                        let node = &mut self.nodes[n];
+                        let slot = match node.bool_vr.iter().position(|&r| r == vr) {
+                            Some(s) => s,
+                            None => {
+                                node.bool_vr.push(vr);
+                                node.bool_buf.push(0);
+                                node.bool_vr.len() - 1
+                            }
+                        };
+                        Ok(Column::Boolean((n, slot)))
+                    }
+                    t => Err(format!(
+                        "{name} is a {}: only Reals and Booleans are recorded",
+                        t.name()
+                    )),
+                }
+            })
+            .collect()
+    }
+
+    fn prepare(&mut self, params: &[(&str, f64)], log_events: bool) -> Result<(), String> {
         // Resolve every name before any call.
         let mut per_node: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.nodes.len()];
         for &(name, value) in params {
@@ -539,6 +881,21 @@ impl System {
                 }
             }
             let node = &mut self.nodes[k];
+            // A reset may or may not restore the instantiation's categories.
+            if log_events || node.logs_events {
+                let categories: &[&str] = if log_events {
+                    &EVENT_CATEGORIES
+                } else {
+                    &LOG_CATEGORIES
+                };
+                let st = node
+                    .instance
+                    .as_mut()
+                    .expect("instance")
+                    .set_debug_logging(categories);
+                check!(node, st, "fmi2SetDebugLogging", None);
+                node.logs_events = log_events;
+            }
             let st = node.instance.as_mut().expect("instance").setup_experiment();
             check!(node, st, "fmi2SetupExperiment", None);
             let bound: Vec<(usize, f64)> = node
@@ -600,7 +957,8 @@ impl System {
     /// The degree of the gear's damper force in the stroke rate, from
     /// [`DAMPER_LAW`]: 1 (linear, or no such parameter) or 2 (orifice).
     fn damper_degree(&mut self) -> Result<f64, String> {
-        let (comp, var) = split(DAMPER_LAW)?;
+        let name = in_roles(&self.roles, DAMPER_LAW);
+        let (comp, var) = split(&name)?;
         let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
             return Ok(1.0);
         };
@@ -626,7 +984,8 @@ impl System {
     }
 
     fn parameter(&mut self, name: &str) -> Result<Option<f64>, String> {
-        let (comp, var) = split(name)?;
+        let name = in_roles(&self.roles, name);
+        let (comp, var) = split(&name)?;
         let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
             return Ok(None);
         };
@@ -658,7 +1017,97 @@ impl System {
             pin_force: self.pin_forces.iter().fold(0.0, |m, &s| r(s).max(m)),
             snap_through: b(self.snap_through),
             bottomed: b(self.bottomed),
+            z: r(self.z),
+            v: r(self.v),
+            tyre_force: r(self.tyre_force),
+            load_factor: r(self.load_factor),
+            inertia_load_factor: r(self.inertia_load_factor),
+            ground_load_factor: r(self.ground_load_factor),
         }
+    }
+
+    #[inline]
+    fn value(&self, c: Column) -> f64 {
+        match c {
+            Column::Real(s) => self.nodes[s.0].out_buf[s.1],
+            Column::Boolean(s) => f64::from(u8::from(self.nodes[s.0].bool_buf[s.1] != 0)),
+        }
+    }
+
+    /// Reads node k's outputs (Real, then Boolean).
+    /// Reads node k's outputs after its step: those that do not depend on its
+    /// inputs from later nodes (all of them where it has none), its Booleans
+    /// where it has none.
+    fn read(&mut self, k: usize) -> Status {
+        let node = &mut self.nodes[k];
+        let inst = node.instance.as_mut().expect("instance");
+        let mut st = node.step_read.read(inst, &mut node.out_buf);
+        if st <= fmi::WARNING && node.back_src.is_empty() && !node.bool_vr.is_empty() {
+            st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
+        }
+        st
+    }
+
+    /// Splits each node's slots between the read after its step and the read
+    /// after its inputs from later nodes (the outputs that depend on them, by
+    /// the ModelStructure; locals too).
+    fn plan_reads(&mut self) {
+        for node in &mut self.nodes {
+            let back: Vec<usize> = node
+                .back_vr
+                .iter()
+                .filter_map(|&vr| {
+                    node.md.variables.iter().position(|v| {
+                        v.value_reference == vr
+                            && v.var_type == VarType::Real
+                            && v.causality == "input"
+                    })
+                })
+                .collect();
+            let (mut step, mut after) = (Reads::default(), Reads::default());
+            for (slot, &i) in node.out_idx.iter().enumerate() {
+                let depends = !back.is_empty()
+                    && (node.md.variables[i].causality != "output"
+                        || node.md.feeds_through(i, &back));
+                let r = if depends { &mut after } else { &mut step };
+                r.slots.push(slot);
+                r.vr.push(node.out_vr[slot]);
+                r.buf.push(0.0);
+            }
+            node.step_read = step;
+            node.back_read = after;
+        }
+    }
+
+    /// After a sweep: each node with inputs from later nodes gets them, and
+    /// its outputs are read again.
+    fn feed_back(&mut self, t: f64) -> Result<(), String> {
+        for k in 0..self.nodes.len() {
+            if self.nodes[k].back_src.is_empty() {
+                continue;
+            }
+            for j in 0..self.nodes[k].back_src.len() {
+                let (s, slot) = self.nodes[k].back_src[j];
+                let v = self.nodes[s].out_buf[slot];
+                self.nodes[k].back_buf[j] = v;
+            }
+            let node = &mut self.nodes[k];
+            let inst = node.instance.as_mut().expect("instance");
+            let mut st = inst.set_real(&node.back_vr, &node.back_buf);
+            if st <= fmi::WARNING {
+                st = node.back_read.read(inst, &mut node.out_buf);
+            }
+            if st <= fmi::WARNING && !node.bool_vr.is_empty() {
+                st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
+            }
+            check!(
+                &mut self.nodes[k],
+                st,
+                "fmi2SetReal/fmi2GetReal/fmi2GetBoolean",
+                Some(t)
+            );
+        }
+        Ok(())
     }
 
     fn simulate(
@@ -666,6 +1115,9 @@ impl System {
         params: &[(&str, f64)],
         opts: &Options,
         mut trace: Option<&mut Trace>,
+        columns: &[Column],
+        members: &[Column],
+        recorded: &mut [Vec<f64>],
     ) -> Result<Landing, String> {
         let h = opts.step;
         if !(h > 0.0 && h.is_finite() && opts.stop_time.is_finite()) {
@@ -679,7 +1131,8 @@ impl System {
             ));
         }
         let steps = steps as usize;
-        self.prepare(params)?;
+        self.prepare(params, opts.log_events)?;
+        self.plan_reads();
         let mass = self.parameter(MASS)?.ok_or("the figures need rig.mass")?;
         let g = self.parameter(GRAVITY)?.ok_or("the figures need rig.g")?;
         let lift_factor = self
@@ -695,6 +1148,7 @@ impl System {
             self.parameter(K_STOP)?,
             !single_mass,
         );
+        let mut member_values = vec![0.0; members.len()];
 
         // t = 0
         for k in 0..self.nodes.len() {
@@ -702,36 +1156,41 @@ impl System {
             let mut values = Vec::new();
             for j in 0..self.nodes[k].in_src.len() {
                 let (s, slot) = self.nodes[k].in_src[j];
-                if s < k {
-                    vr.push(self.nodes[k].in_vr[j]);
-                    values.push(self.nodes[s].out_buf[slot]);
-                }
+                vr.push(self.nodes[k].in_vr[j]);
+                values.push(self.nodes[s].out_buf[slot]);
             }
-            let node = &mut self.nodes[k];
-            let inst = node.instance.as_mut().expect("instance");
             let mut st = fmi::OK;
             if !vr.is_empty() {
-                st = inst.set_real(&vr, &values);
+                st = self.nodes[k]
+                    .instance
+                    .as_mut()
+                    .expect("instance")
+                    .set_real(&vr, &values);
             }
             if st <= fmi::WARNING {
-                st = inst.get_real(&node.out_vr, &mut node.out_buf);
-                if st <= fmi::WARNING && !node.bool_vr.is_empty() {
-                    st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
-                }
+                st = self.read(k);
             }
             check!(
-                node,
+                &mut self.nodes[k],
                 st,
                 "fmi2SetReal/fmi2GetReal/fmi2GetBoolean",
                 Some(0.0)
             );
         }
+        self.feed_back(0.0)?;
         let p0 = self.point();
-        range.check(&p0, 0.0)?;
         let mut acc = Accumulator::with_damper_degree(h, p0, damper_degree);
-        if let Some(t) = trace.as_deref_mut() {
-            t.push(&p0);
-        }
+        self.observe(
+            &p0,
+            &mut acc,
+            trace.as_deref_mut(),
+            columns,
+            members,
+            &mut member_values,
+            recorded,
+        );
+        // The point that leaves the range is recorded, then refused.
+        range.check(&p0, 0.0)?;
         let mut taken = steps;
         for n in 0..steps {
             let t = n as f64 * h;
@@ -741,53 +1200,65 @@ impl System {
                     let v = self.nodes[s].out_buf[slot];
                     self.nodes[k].in_buf[j] = v;
                 }
-                let node = &mut self.nodes[k];
-                let inst = node.instance.as_mut().expect("instance");
-                let mut st = fmi::OK;
-                if !node.in_vr.is_empty() {
-                    st = inst.set_real(&node.in_vr, &node.in_buf);
-                }
-                if st <= fmi::WARNING {
-                    st = inst.do_step(t, h);
-                    if st <= fmi::WARNING {
-                        st = inst.get_real(&node.out_vr, &mut node.out_buf);
-                        if st <= fmi::WARNING && !node.bool_vr.is_empty() {
-                            st = inst.get_boolean(&node.bool_vr, &mut node.bool_buf);
-                        }
+                let mut st = {
+                    let node = &mut self.nodes[k];
+                    let inst = node.instance.as_mut().expect("instance");
+                    let mut st = fmi::OK;
+                    if !node.in_vr.is_empty() {
+                        st = inst.set_real(&node.in_vr, &node.in_buf);
                     }
+                    if st <= fmi::WARNING {
+                        st = inst.do_step(t, h);
+                    }
+                    st
+                };
+                if st <= fmi::WARNING {
+                    st = self.read(k);
                 }
                 check!(
-                    node,
+                    &mut self.nodes[k],
                     st,
                     "fmi2SetReal/fmi2DoStep/fmi2GetReal/fmi2GetBoolean",
                     Some(t)
                 );
             }
+            self.feed_back(t + h)?;
             let p = self.point();
-            if let Some(tr) = trace.as_deref_mut() {
-                tr.push(&p);
-            }
-            range.check(&p, (n + 1) as f64 * h)?;
             acc.push(p);
-            if opts.early_stop
-                && single_mass
-                && p.force == 0.0
-                && p.damping == 0.0
-                && p.stroke < 0.0
-                && acc.lifted_off()
-                && !returns_before(
-                    -p.stroke,
-                    -p.stroke_rate,
-                    descent,
-                    opts.stop_time - (n + 1) as f64 * h,
-                    h,
-                )
-            {
+            self.observe(
+                &p,
+                &mut acc,
+                trace.as_deref_mut(),
+                columns,
+                members,
+                &mut member_values,
+                recorded,
+            );
+            range.check(&p, (n + 1) as f64 * h)?;
+            let stop = match opts.stop {
+                Stop::Never => false,
+                Stop::LiftedOffForGood => {
+                    single_mass
+                        && p.force == 0.0
+                        && p.damping == 0.0
+                        && p.stroke < 0.0
+                        && acc.lifted_off()
+                        && !returns_before(
+                            -p.stroke,
+                            -p.stroke_rate,
+                            descent,
+                            opts.stop_time - (n + 1) as f64 * h,
+                            h,
+                        )
+                }
+                Stop::FirstRebound => acc.rebound_end().is_some(),
+            };
+            if stop {
                 taken = n + 1;
                 break;
             }
         }
-        let figures = acc.figures(single_mass.then_some(descent));
+        let figures = acc.figures_of_carriage(single_mass.then_some(descent), descent);
         let finite = [
             figures.max_stroke,
             figures.peak_force,
@@ -808,7 +1279,35 @@ impl System {
             lift_factor,
             wheel_mass,
             steps: taken,
+            initial_stroke_rate: p0.stroke_rate,
         })
+    }
+
+    /// One point's records: the trace, the recorded columns, the member loads.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn observe(
+        &self,
+        p: &Point,
+        acc: &mut Accumulator,
+        trace: Option<&mut Trace>,
+        columns: &[Column],
+        members: &[Column],
+        member_values: &mut [f64],
+        recorded: &mut [Vec<f64>],
+    ) {
+        if let Some(t) = trace {
+            t.push(p);
+        }
+        for (c, out) in columns.iter().zip(recorded.iter_mut()) {
+            out.push(self.value(*c));
+        }
+        if !members.is_empty() {
+            for (c, x) in members.iter().zip(member_values.iter_mut()) {
+                *x = self.value(*c);
+            }
+            acc.members(member_values);
+        }
     }
 }
 
@@ -925,10 +1424,7 @@ mod tests {
             stroke_rate: 0.0,
             force: 0.0,
             damping: 0.0,
-            spring_force: 0.0,
-            pin_force: 0.0,
-            snap_through: false,
-            bottomed: false,
+            ..Point::default()
         }
     }
 

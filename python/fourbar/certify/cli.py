@@ -1,6 +1,7 @@
 """The certification drop tests of FAR/CS 23.723-23.727 for the gear as
-configured, through the packaged FMUs (DropTestRig on FourBarLandingGearStroke)
-and the reference master of fourbar.droptest.cosim, at --step (1e-5 s).
+configured, through the packaged FMUs (DropTestRig on FourBarLandingGearStroke,
+DropTest.ssp) on the compiled master (crates/campaign-engine), at --step
+(1e-5 s).
 
 Usage: fourbar certify --aircraft-mass KG --wing-area M2 --limit-load-factor N
                        [--takeoff-mass KG] [--lift L] [--lift-method mechanical|effective-weight]
@@ -23,12 +24,11 @@ import json
 import math
 import shlex
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any, NoReturn
 
 from ..droptest import certification, ssp, weights
-from ..droptest.cosim import GEAR_FMU, RIG_FMU, FmiStatusError, Session
+from ..droptest.landing import SSP, SSP_REL, Session
 from ..fmus import REPO
 
 PROG = "fourbar certify"
@@ -158,12 +158,6 @@ def design_weights(args: argparse.Namespace) -> list[certification.Weight]:
     ]
 
 
-def fmu_message(session: Session, error: Exception) -> str:
-    """The FMU's own words for a refused call (its last error-level log message)."""
-    errors = [m for (_, status, _, m) in session.log.records if status >= 3]
-    return f"{error}: {errors[-1]}" if errors else str(error)
-
-
 def bindings(system: ssp.DropTestSsp, session: Session) -> tuple[dict[str, float | int | bool], list[str]]:
     """The SSP's parameter bindings as --set would give them, less those the drops set
     themselves: (base, ignored)."""
@@ -182,37 +176,32 @@ def bindings(system: ssp.DropTestSsp, session: Session) -> tuple[dict[str, float
     return base, ignored
 
 
-def certify(args: argparse.Namespace, argv: list[str], folder: str) -> dict[str, Any]:
-    """The run: the JSON's dict, or an InputError / FmiStatusError / ValueError."""
+def certify(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
+    """The run: the JSON's dict, or an InputError / SetupError / ValueError."""
     trace: dict[str, Any] = {"commandLine": " ".join([PROG, shlex.join(argv)]) if argv else PROG, "ssp": None}
-    if args.ssp is not None:
-        system = ssp.read(args.ssp, folder)
-        rig_fmu, gear_fmu = system.rig_fmu, system.gear_fmu
-    else:
-        system, rig_fmu, gear_fmu = None, RIG_FMU, GEAR_FMU
-    with Session(rig_fmu, gear_fmu) as session:
-        try:
-            base, ignored = bindings(system, session) if system else ({}, [])
-            if system:
-                trace["ssp"] = {"file": str(args.ssp), "rig": system.rig, "gear": system.gear, "ignored": ignored}
-            sets = dict(certification.parse_set(s, session) for s in args.set)
-            result = certification.run(
-                session,
-                args.weights,
-                args.wing_area,
-                args.limit_load_factor,
-                args.lift,
-                sets,
-                args.lift_method,
-                args.step,
-                base=base,
-                trace=trace,
-            )
-        except FmiStatusError as e:
-            raise certification.InputError(fmu_message(session, e)) from None
-    if system:  # the FMUs as the SSP names them, not where they were extracted
-        result["fmus"]["rig"]["file"] = f"{args.ssp}:{system.rig_source}"
-        result["fmus"]["gear"]["file"] = f"{args.ssp}:{system.gear_source}"
+    with Session(SSP if args.ssp is None else args.ssp) as session:
+        system = session.ssp
+        # the SSP's bindings are --set's base where the user gave the SSP (DropTest.ssp's are the FMUs' defaults)
+        base, ignored = bindings(system, session) if args.ssp is not None else ({}, [])
+        if args.ssp is not None:
+            trace["ssp"] = {"file": str(args.ssp), "rig": system.rig, "gear": system.gear, "ignored": ignored}
+        sets = dict(certification.parse_set(s, session) for s in args.set)
+        result = certification.run(
+            session,
+            args.weights,
+            args.wing_area,
+            args.limit_load_factor,
+            args.lift,
+            sets,
+            args.lift_method,
+            args.step,
+            base=base,
+            trace=trace,
+        )
+    # the FMUs as the SSP names them, not where they were extracted
+    shown = SSP_REL if args.ssp is None else str(args.ssp)
+    result["fmus"]["rig"]["file"] = f"{shown}:{system.rig_source}"
+    result["fmus"]["gear"]["file"] = f"{shown}:{system.gear_source}"
     return result
 
 
@@ -225,9 +214,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"certify: {e}", file=sys.stderr)
         return 2
     try:
-        with tempfile.TemporaryDirectory(prefix="certify-ssp-") as folder:
-            result = certify(args, argv, folder)
-    except (FileNotFoundError, ValueError) as e:  # InputError and SspError are ValueErrors
+        result = certify(args, argv)
+    except (FileNotFoundError, ValueError) as e:  # InputError, SspError and SetupError are ValueErrors
         print(f"certify: {e}", file=sys.stderr)
         return 2
     for w in result["weights"]:

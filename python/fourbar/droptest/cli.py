@@ -1,6 +1,6 @@
 """Drop tests of the four-bar landing gear, co-simulated through the packaged
-FMUs: DropTestRig (a 40 kg mass) on FourBarLandingGearStroke, coupled by the
-fixed-step master of fourbar.droptest.cosim. Writes the figures
+FMUs: DropTestRig (a 40 kg mass) on FourBarLandingGearStroke (DropTest.ssp),
+coupled by the compiled master (crates/campaign-engine). Writes the figures
 docs/figures/drop_test_*.png and docs/drop-test.md (its prose is the template
 templates/drop-test.md).
 
@@ -21,7 +21,7 @@ import numpy as np
 from ..cli import Parser
 from ..fmus import REPO
 from . import figures, markdown, runs
-from .cosim import Session
+from .landing import Session
 
 PROG = "fourbar drop-test"
 # the command a page names: the repository's own pages are regenerated with scripts/drop-test
@@ -64,7 +64,7 @@ def generate(
         strokes = np.concatenate([np.linspace(0.0, 0.2, 401)[:-1], np.linspace(0.2, travel, 401)])
         r["static"] = strokes, session.static_force(strokes)
         r["steps"] = session.steps
-        unexpected = [m for m in session.log.records if m[2] != "logEvents" and m[1] >= 1]
+        unexpected = [m for m in session.messages if m[2] != "logEvents" and m[1] >= 1]
         if unexpected:
             raise RuntimeError(f"the FMUs logged warnings or errors: {unexpected[:5]}")
     r["spike_force"] = markdown.spike_force(max(runs.DAMPERS), max(runs.SINK_SPEEDS))

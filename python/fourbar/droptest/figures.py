@@ -12,8 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
-    from .cosim import Landing
-    from .metrics import Summary
+    from .landing import Landing
+    from .runs import Summary
 
 TIME = "drop_test_time.png"
 LOOPS = "drop_test_loops.png"

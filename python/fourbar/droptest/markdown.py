@@ -19,13 +19,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import balance
-from .cosim import FMU_REL
 from .figures import HARD, LOOPS, TIME
+from .landing import SSP_REL
 from .runs import MASS
 
 if TYPE_CHECKING:
-    from .cosim import Landing
-    from .metrics import Summary
+    from .landing import Landing
+    from .runs import Summary
 
 TEMPLATE = Path(__file__).resolve().parent / "templates" / "drop-test.md"
 CRITICAL_C_D = 5196.2  # N.s/m, docs/model.md: critical damping of 40 kg on the unloaded gear
@@ -186,7 +186,7 @@ def fields(r: Mapping[str, Any]) -> dict[str, Any]:
     return {
         "command": r["command"],
         "versions": versions(),
-        "fmu_dir": FMU_REL,
+        "fmu_dir": SSP_REL,
         "step_s": r["step_size"],
         "stop_time": r["stop_time"],
         "steps": r["steps"],

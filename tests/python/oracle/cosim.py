@@ -1,6 +1,8 @@
-"""A landing co-simulated through the packaged FMUs: DropTestRig on
-FourBarLandingGearStroke, both in Co-Simulation through fmpy's FMU2Slave,
-coupled by a fixed-step master written here.
+"""The test oracle of the compiled master (crates/campaign-engine): a landing
+co-simulated through the packaged FMUs, DropTestRig on FourBarLandingGearStroke,
+both in Co-Simulation through fmpy's FMU2Slave, coupled by a fixed-step master
+written here in Python. The product's tools run on the compiled master;
+tests/python/test_landing_master.py holds it to this one bit for bit.
 
 The master, per communication step [t_n, t_n + h] (Gauss-Seidel, rig first,
 zero-order hold):
@@ -46,9 +48,8 @@ from pathlib import Path
 from typing import Any, Self
 
 import numpy as np
+from fourbar import fmus
 from numpy.typing import NDArray
-
-from .. import fmus
 
 RIG_FMU = fmus.FMU_DIR / "DropTestRig.fmu"
 GEAR_FMU = fmus.FMU_DIR / "FourBarLandingGearStroke.fmu"

@@ -1,5 +1,7 @@
-"""The numbers a landing-gear engineer reads off a drop test, from one
-co-simulated landing (cosim.Landing).
+"""The test oracle of the landing's figures (crates/campaign-engine/src/metrics.rs
+computes them for the product): the numbers a landing-gear engineer reads off
+a drop test, computed in numpy from one landing of the oracle master
+(cosim.Landing).
 
 - peak force F_max (N) and peak load factor F_max / (m g);
 - maximum stroke x_max (m);
@@ -41,7 +43,7 @@ import numpy as np
 Summary = dict[str, Any]
 
 if TYPE_CHECKING:
-    from .cosim import Array, Landing
+    from oracle.cosim import Array, Landing
 
 
 def _work(force: Array, stroke: Array) -> float:
