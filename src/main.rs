@@ -12,7 +12,7 @@
 #![deny(unsafe_code)]
 mod cross_check;
 
-use fourbar_landing_gear::host::{self, Fmu};
+use fmi_importer::fmi2::{self as host, Fmu};
 use landing_gear_model::{ForceLaw, Gear, Params};
 use std::io::BufRead;
 use std::path::Path;

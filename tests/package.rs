@@ -1,6 +1,6 @@
 //! The packaged FMU as users get it: its contents, its exported symbols,
 //! its modelDescription against the binary, and the main job.
-use fourbar_landing_gear::host::{self, Fmu};
+use fmi_importer::fmi2::{self as host, Fmu};
 use landing_gear_md::ModelDescription;
 use std::io::Read;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! (`fourbar_landing_gear::host`), timed per step and per instantiation.
 
 use crate::cases::{Checksum, Sequence, StepBench, H, INSTANTIATIONS, ROUNDS, STEPS};
-use fourbar_landing_gear::host::{self, Fmu, Slave};
+use fmi_importer::fmi2::{self as host, Fmu, Slave};
 use std::ffi::c_void;
 use std::path::Path;
 use std::time::Instant;

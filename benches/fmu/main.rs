@@ -172,7 +172,7 @@ fn measure(bench: &'static StepBench, path: &Path, opts: &Options) -> Result<Mea
 
 /// The in-process check of one sequence, whose outputs through dlopen had `timing`'s checksum.
 fn check(
-    fmu: &fourbar_landing_gear::host::Fmu,
+    fmu: &fmi_importer::fmi2::Fmu,
     bench: &StepBench,
     sequence: Sequence,
     timing: &driver::Timing,

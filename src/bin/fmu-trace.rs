@@ -11,7 +11,7 @@
 //! `log,status,category` (the format: `fourbar_landing_gear::trace`).
 //! `fmu-trace3` is its FMI 3.0 counterpart.
 #![deny(unsafe_code)]
-use fourbar_landing_gear::host::{self, Fmu, Slave, Status};
+use fmi_importer::fmi2::{self as host, Fmu, Slave, Status};
 use fourbar_landing_gear::trace::{self, line};
 use landing_gear_md::VarType;
 use std::ffi::{c_int, c_void, CStr};

@@ -12,8 +12,9 @@
 //! fmi3Status of the calls) and `log,status,category` per log message, the
 //! format of `fourbar_landing_gear::trace`.
 #![deny(unsafe_code)]
-use fourbar_landing_gear::host3::{Fmu, Instance, Status, Variable, OK};
+use fmi_importer::fmi3::{Fmu, Instance, Status, OK};
 use fourbar_landing_gear::trace::{self, line};
+use landing_gear_md::{VarType, Variable};
 use std::ffi::c_void;
 use std::path::{Path, PathBuf};
 use std::ptr;
@@ -135,7 +136,7 @@ fn main() {
             Path::new(fourbar_landing_gear::FMU3_DIR).join("FourBarLandingGear.fmu")
         });
     let fmu = Fmu::load(&path).unwrap_or_else(|e| fail(&e));
-    let id = fmu.md.model_identifier().unwrap_or_default();
+    let id = fmu.md.model_identifier.as_str();
     let sweep = SWEEPS
         .iter()
         .find(|s| s.model == id)
@@ -170,15 +171,15 @@ fn flags(values: &[bool]) -> Vec<f64> {
 #[allow(unsafe_code)]
 impl<'a> Trace<'a> {
     fn new(fmu: &'a Fmu, sweep: &'a Sweep) -> Trace<'a> {
-        let of = |ty: &str, causalities: &[&str]| -> Vec<&'a Variable> {
+        let of = |ty: VarType, causalities: &[&str]| -> Vec<&'a Variable> {
             fmu.md
                 .variables
                 .iter()
-                .filter(|v| v.type_name == ty && causalities.contains(&v.causality.as_str()))
+                .filter(|v| v.var_type == ty && causalities.contains(&v.causality.as_str()))
                 .collect()
         };
         let vrs = |vars: Vec<&Variable>| vars.iter().map(|v| v.value_reference).collect();
-        let inputs = of("Float64", &["input"]);
+        let inputs = of(VarType::Real, &["input"]);
         let input_names: Vec<&str> = inputs.iter().map(|v| v.name.as_str()).collect();
         // The names the sweep sets (the values do not matter here).
         let mut swept: Vec<&str> = (sweep.inputs)(0, &|_| 1.0)
@@ -199,9 +200,9 @@ impl<'a> Trace<'a> {
             sweep,
             inputs: vrs(inputs),
             input_names,
-            outputs: vrs(of("Float64", &["output"])),
-            reals: vrs(of("Float64", &["output", "calculatedParameter"])),
-            booleans: vrs(of("Boolean", &["output", "calculatedParameter"])),
+            outputs: vrs(of(VarType::Real, &["output"])),
+            reals: vrs(of(VarType::Real, &["output", "calculatedParameter"])),
+            booleans: vrs(of(VarType::Boolean, &["output", "calculatedParameter"])),
         }
     }
 
@@ -219,6 +220,13 @@ impl<'a> Trace<'a> {
         self.log(inst);
     }
 
+    /// The Float64 variable `name` (NaN if the call fails).
+    fn float64(&self, inst: &Instance, name: &str) -> f64 {
+        let mut v = [f64::NAN];
+        inst.get_float64(&[self.fmu.vr(name)], &mut v);
+        v[0]
+    }
+
     fn log(&self, inst: &Instance) {
         for m in inst.take_log() {
             trace::log(m.status, &m.category);
@@ -227,7 +235,7 @@ impl<'a> Trace<'a> {
 
     /// Sets the sweep's inputs of step `i` (in the order of `self.inputs`).
     fn set_inputs(&self, inst: &Instance, i: usize) -> Status {
-        let values = (self.sweep.inputs)(i, &|n| inst.float64(n));
+        let values = (self.sweep.inputs)(i, &|n| self.float64(inst, n));
         let by_name = |name: &str| values.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
         let values: Vec<f64> = self
             .input_names
@@ -243,9 +251,9 @@ impl<'a> Trace<'a> {
         inst.set_float64(&vrs, &values)
     }
 
-    fn instantiate_co_simulation(&self, name: &str) -> Instance<'a> {
+    fn instantiate_co_simulation(&self, name: &str) -> Instance {
         self.fmu
-            .instantiate_co_simulation(name, &self.fmu.md.instantiation_token)
+            .instantiate_co_simulation(name, self.fmu.token())
             .unwrap_or_else(|log| fail(&format!("fmi3InstantiateCoSimulation {name}: {log:?}")))
     }
 
@@ -390,7 +398,7 @@ impl<'a> Trace<'a> {
         let f = &self.fmu.functions;
         let me = self
             .fmu
-            .instantiate_model_exchange("me", &self.fmu.md.instantiation_token)
+            .instantiate_model_exchange("me", self.fmu.token())
             .unwrap_or_else(|log| fail(&format!("fmi3InstantiateModelExchange: {log:?}")));
         let (mut nx, mut nz) = (0, 0);
         let s = unsafe {
@@ -401,13 +409,13 @@ impl<'a> Trace<'a> {
         let md = &self.fmu.md;
         if (nx, nz)
             != (
-                md.number_of_continuous_states,
+                md.number_of_continuous_states(),
                 md.number_of_event_indicators,
             )
         {
             fail(&format!(
                 "the FMU has {nx} continuous states and {nz} event indicators, its modelDescription {} and {}",
-                md.number_of_continuous_states, md.number_of_event_indicators
+                md.number_of_continuous_states(), md.number_of_event_indicators
             ));
         }
         let s = self.set_parameters(&me).max(me.initialize(0.0));

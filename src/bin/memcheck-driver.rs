@@ -3,7 +3,7 @@
 //! `scripts/memcheck` runs it under valgrind memcheck; the test suite does
 //! too when valgrind is installed (tests/memcheck.rs).
 #![deny(unsafe_code)]
-use fourbar_landing_gear::host::{Fmu, ERROR, FATAL, WARNING};
+use fmi_importer::fmi2::{Fmu, ERROR, FATAL, WARNING};
 use std::ffi::c_void;
 use std::path::Path;
 use std::ptr;

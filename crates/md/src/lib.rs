@@ -12,6 +12,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 pub mod fmi3;
+mod read;
 mod tree;
 
 pub use fmi3::{render_fmi3, Fmi3Interface};
@@ -185,6 +186,13 @@ fn attributes_in_order(e: &BytesStart) -> Result<Vec<(String, String)>, Error> {
 impl ModelDescription {
     /// Parses the source and checks its structure (see [`ModelDescription::check`]).
     pub fn parse(xml: &str) -> Result<ModelDescription, Error> {
+        let md = ModelDescription::parse_fmi2(xml)?;
+        md.check()?;
+        Ok(md)
+    }
+
+    /// Reads an FMI 2.0 document into the tree, without the source's checks.
+    fn parse_fmi2(xml: &str) -> Result<ModelDescription, Error> {
         let mut md = ModelDescription::default();
         let mut reader = Reader::from_str(xml);
         let mut path: Vec<String> = Vec::new();
@@ -347,7 +355,6 @@ impl ModelDescription {
                 path.push(tag);
             }
         }
-        md.check()?;
         Ok(md)
     }
 
