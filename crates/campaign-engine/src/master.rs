@@ -15,9 +15,9 @@
 //! and rate are its states), in the SSD's order otherwise.
 
 use crate::fmi::{self, Instance, Library, Status};
-use crate::md::{ModelDescription, VarType};
 use crate::metrics::{Accumulator, Figures, Point};
 use crate::ssp::{self, Bound};
+use fmi_importer::md::{ModelDescription, VarType, Variable};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -84,7 +84,8 @@ struct Node {
 pub struct VariableInfo {
     pub component: String,
     pub name: String,
-    pub var_type: VarType,
+    /// Real, Integer, Boolean, Enumeration or String.
+    pub type_name: &'static str,
     pub causality: String,
     pub variability: String,
     pub start: Option<f64>,
@@ -188,29 +189,7 @@ pub struct System {
 }
 
 fn resource_uri(dir: &Path) -> String {
-    let mut uri = String::from("file://");
-    for b in dir.join("resources").to_string_lossy().bytes() {
-        match b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
-                uri.push(b as char)
-            }
-            _ => uri.push_str(&format!("%{b:02X}")),
-        }
-    }
-    uri
-}
-
-fn binary(dir: &Path, id: &str) -> std::path::PathBuf {
-    let (platform, ext) = if cfg!(target_os = "macos") {
-        ("darwin64", "dylib")
-    } else if cfg!(windows) {
-        ("win64", "dll")
-    } else {
-        ("linux64", "so")
-    };
-    dir.join("binaries")
-        .join(platform)
-        .join(format!("{id}.{ext}"))
+    fmi::file_uri(&dir.join("resources"))
 }
 
 fn split(name: &str) -> Result<(&str, &str), String> {
@@ -258,7 +237,7 @@ impl System {
         let (structure, unpacked) = ssp::open(path, dir)?;
         let mut nodes = Vec::new();
         for (c, u) in structure.components.iter().zip(unpacked) {
-            let lib = Arc::new(Library::open(&binary(&u.dir, &u.md.model_identifier))?);
+            let lib = Arc::new(Library::open(&fmi::binary(&u.dir, &u.md.model_identifier))?);
             for (name, _) in &c.parameters {
                 match u.md.variable(name) {
                     Some(v) if v.causality == "parameter" => {}
@@ -346,7 +325,7 @@ impl System {
                     "{}.{} is a {}, not a Real",
                     nodes[n].name,
                     v.name,
-                    v.var_type.name()
+                    v.type_name()
                 ));
             }
             let vr = v.value_reference;
@@ -427,7 +406,7 @@ impl System {
 
     fn instantiate(&mut self, k: usize) -> Result<(), String> {
         let node = &mut self.nodes[k];
-        let mut i = Instance::new(
+        let i = Instance::new(
             node.lib.clone(),
             &node.name,
             &node.md.guid,
@@ -448,12 +427,12 @@ impl System {
                 out.push(VariableInfo {
                     component: n.name.clone(),
                     name: v.name.clone(),
-                    var_type: v.var_type,
+                    type_name: v.type_name(),
                     causality: v.causality.clone(),
                     variability: v.variability.clone(),
-                    start: v.start,
-                    min: v.min,
-                    max: v.max,
+                    start: v.start_value().ok().flatten(),
+                    min: v.min_value().ok().flatten(),
+                    max: v.max_value().ok().flatten(),
                     unit: v.unit.clone(),
                 });
             }
@@ -553,7 +532,7 @@ impl System {
                 let inst = node.instance.as_mut().expect("instance");
                 let st = match v.var_type {
                     VarType::Real => inst.set_real(&vr, &[value]),
-                    VarType::Integer | VarType::Enumeration => {
+                    VarType::Integer => {
                         if value.fract() != 0.0 || value.abs() > i32::MAX as f64 {
                             return Err(format!("{what}: not an integer"));
                         }
@@ -572,12 +551,14 @@ impl System {
                 check!(
                     node,
                     st,
-                    &format!("fmi2Set{} of {}", v.var_type.name(), v.name),
+                    &format!("fmi2Set{} of {}", v.type_name(), v.name),
                     None
                 );
                 // What the FMU accepted but its modelDescription excludes
                 // (a bound it does not check, e.g. of an unused parameter).
-                if v.min.is_some_and(|m| value < m) || v.max.is_some_and(|m| value > m) {
+                if bounds(v).is_some_and(|(min, max)| {
+                    min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m)
+                }) {
                     return Err(out_of_bounds(&node.name, v, value));
                 }
             }
@@ -812,9 +793,14 @@ impl System {
     }
 }
 
-fn out_of_bounds(component: &str, v: &crate::md::Variable, value: f64) -> String {
+/// A variable's declared min and max (None where unparsable, as unbounded).
+fn bounds(v: &Variable) -> Option<(Option<f64>, Option<f64>)> {
+    Some((v.min_value().ok()?, v.max_value().ok()?))
+}
+
+fn out_of_bounds(component: &str, v: &Variable, value: f64) -> String {
     let unit = v.unit.as_deref().map_or(String::new(), |u| format!(" {u}"));
-    let (relation, bound) = match (v.min, v.max) {
+    let (relation, bound) = match bounds(v).unwrap_or_default() {
         (Some(m), _) if value < m => ("below its declared min", m),
         (_, Some(m)) => ("above its declared max", m),
         _ => ("outside its declared bounds", f64::NAN),

@@ -53,7 +53,7 @@ impl System {
                 let d = PyDict::new(py);
                 d.set_item("component", v.component)?;
                 d.set_item("name", v.name)?;
-                d.set_item("type", v.var_type.name())?;
+                d.set_item("type", v.type_name)?;
                 d.set_item("causality", v.causality)?;
                 d.set_item("variability", v.variability)?;
                 d.set_item("start", v.start)?;

@@ -8,7 +8,7 @@ use crate::log::{Log, LogMessage};
 use crate::platform::Platform;
 use crate::unpack::{file_uri, Unpacked};
 use fmi2::types::*;
-use landing_gear_md::ModelDescription;
+use landing_gear_md::{ModelDescription, VarType};
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 use std::path::Path;
 use std::sync::Arc;
@@ -133,6 +133,15 @@ pub fn read(xml: &str) -> Result<ModelDescription, String> {
     }
     if md.model_identifier.is_empty() {
         return Err("modelDescription.xml: the FMU does not implement Co-Simulation".into());
+    }
+    for v in md
+        .variables
+        .iter()
+        .filter(|v| v.var_type != VarType::String)
+    {
+        for number in [v.start_value(), v.min_value(), v.max_value()] {
+            number.map_err(|e| format!("modelDescription.xml: {e}"))?;
+        }
     }
     Ok(md)
 }

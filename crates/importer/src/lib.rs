@@ -13,6 +13,7 @@ pub mod fmi3;
 pub mod library;
 pub mod log;
 pub mod platform;
+pub mod ssp;
 pub mod unpack;
 
 pub use landing_gear_md as md;

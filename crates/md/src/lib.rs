@@ -13,7 +13,7 @@ use std::fmt;
 
 pub mod fmi3;
 mod read;
-mod tree;
+pub mod tree;
 
 pub use fmi3::{render_fmi3, Fmi3Interface};
 

@@ -58,6 +58,16 @@ impl ModelDescription {
 }
 
 impl Variable {
+    /// The type as FMI 2.0 names its element: Real, Integer, Boolean, String,
+    /// or Enumeration (read and written as an Integer).
+    pub fn type_name(&self) -> &'static str {
+        if self.enumeration.is_some() {
+            "Enumeration"
+        } else {
+            self.var_type.name()
+        }
+    }
+
     /// The declared start as a number (a Boolean's true is 1), if any.
     pub fn start_value(&self) -> Result<Option<f64>, Error> {
         number(&self.name, "start", self.start.as_deref())
