@@ -1,4 +1,4 @@
-//! Packaging: builds every FMU crate listed in `src/packaging.rs`
+//! Packaging: builds every FMU crate listed in `crates/packaging`
 //! (`crates/gear-load`, `crates/gear-stroke`, `crates/drop-rig`, `crates/landing-wheel`) as a release
 //! cdylib for this machine, zips `target/fmu/<modelIdentifier>.fmu` with that
 //! one binary, and the drop tests' SSP files `target/ssp/DropTest.ssp` and
@@ -13,12 +13,6 @@
 //! FMU is always the release build: the tests test what users get.
 //! `scripts/dist` packages every platform with the same code
 //! (`src/bin/package.rs`).
-#[path = "src/packaging.rs"]
-#[allow(dead_code)] // the parts for other platforms serve src/bin/package.rs
-mod packaging;
-#[path = "src/ssp.rs"]
-mod ssp;
-
 use packaging::{Platform, Platform3, FMI3_FEATURE, FMUS};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -26,7 +20,9 @@ use std::process::Command;
 fn main() {
     let root =
         PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
-    let mut watched = vec!["src/packaging.rs", "src/ssp.rs", "Cargo.toml", "Cargo.lock"];
+    // crates/packaging and the importer are build-dependencies: cargo reruns
+    // this script when they change.
+    let mut watched = vec!["Cargo.toml", "Cargo.lock"];
     for fmu in FMUS {
         watched.extend(fmu.watched());
     }

@@ -1,10 +1,8 @@
-//! Packaging and the main job of the four-bar landing gear FMU:
-//! `packaging` zips the `.fmu` files (for the build script and `scripts/dist`);
-//! the FMUs are loaded through the importer (crates/importer, `fmi_importer`).
+//! What the root package's binaries share: where the build script put the
+//! packaged FMUs, and the line format of the C-API traces. The packaging is
+//! crates/packaging, the importer crates/importer (`fmi_importer`).
 #![deny(unsafe_code)]
 
-pub mod packaging;
-pub mod ssp;
 pub mod trace;
 /// Where the build script put the packaged FMU.
 pub const FMU_PATH: &str = env!("FMU_PATH");

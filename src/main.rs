@@ -8,9 +8,8 @@
 //! the Python tests compare the FMU against.
 //!
 //! `fourbar-landing-gear cross-check [--out DIR] [FMU]` writes the FMI Cross-Check packages of
-//! the FMU (see `cross_check.rs`; `scripts/cross-check` runs it).
+//! the FMU (see crates/cross-check; `scripts/cross-check` runs it).
 #![deny(unsafe_code)]
-mod cross_check;
 
 use fmi_importer::fmi2::{self as host, Fmu};
 use landing_gear_model::{ForceLaw, Gear, Params};
@@ -35,7 +34,9 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("reference") => reference(&args[1..]),
-        Some("cross-check") => cross_check::run(&args[1..]),
+        Some("cross-check") => {
+            cross_check::run(&args[1..], Path::new(fourbar_landing_gear::FMU_PATH))
+        }
         None => main_job(Path::new(fourbar_landing_gear::FMU_PATH)),
         Some(path) if !path.starts_with('-') => main_job(Path::new(path)),
         Some(other) => Err(format!("unknown argument {other}; usage: fourbar-landing-gear [FMU] | reference [--a A] [--b B] [--L0 L0] [--k_s K] [--forceLaw N] | cross-check [--out DIR] [FMU]")),
@@ -52,7 +53,7 @@ fn main() -> ExitCode {
 fn main_job(path: &Path) -> Result<(), String> {
     let fmu = Fmu::load(path)?;
     println!("FMU: {}  (GUID {})", path.display(), fmu.guid);
-    let slave = fmu
+    let mut slave = fmu
         .instantiate("gear", false)
         .map_err(|log| format!("fmi2Instantiate failed: {log:?}"))?;
     let status = slave.initialize();
@@ -91,7 +92,7 @@ fn main_job(path: &Path) -> Result<(), String> {
     let steps = 20;
     let h = 0.05;
     let mut t = 0.0;
-    let row = |slave: &host::Slave, t: f64, status: u32| -> Result<(), String> {
+    let row = |slave: &mut host::Slave, t: f64, status: u32| -> Result<(), String> {
         let mut y = [0.0; OUTPUTS.len()];
         let mut flag = [0];
         let s = slave
@@ -116,7 +117,7 @@ fn main_job(path: &Path) -> Result<(), String> {
         );
         Ok(())
     };
-    row(&slave, t, status)?;
+    row(&mut slave, t, status)?;
     // Extra load from 0 to capacity - m g, then one step beyond the peak.
     for i in 1..=steps + 1 {
         let extra = (capacity - weight) * (i as f64 / steps as f64).min(1.0)
@@ -131,7 +132,7 @@ fn main_job(path: &Path) -> Result<(), String> {
                 slave.take_log()
             ));
         }
-        row(&slave, t, s)?;
+        row(&mut slave, t, s)?;
     }
     for m in slave.take_log() {
         println!(

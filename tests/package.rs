@@ -44,7 +44,7 @@ fn the_archive_holds_the_binary_the_description_and_the_documentation() {
 /// modelDescription and on its page, and a bound on every Real parameter.
 #[test]
 fn every_fmu_carries_the_licences_the_version_and_bounds_on_its_parameters() {
-    use fourbar_landing_gear::packaging::{self, COMMON_FILES, FMUS};
+    use packaging::{self, COMMON_FILES, FMUS};
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let fmu_dir = fmu_path().parent().unwrap();
     for fmu in FMUS {
@@ -140,7 +140,7 @@ fn the_packaged_description_is_the_source_with_the_derived_guid() {
 #[test]
 fn the_binary_accepts_the_packaged_guid_and_refuses_another() {
     let fmu = Fmu::load(fmu_path()).unwrap();
-    let slave = fmu
+    let mut slave = fmu
         .instantiate("a", false)
         .expect("the packaged GUID is the binary's");
     assert_eq!(slave.initialize(), host::OK);
@@ -175,8 +175,8 @@ fn the_documentation_lists_every_variable() {
 #[test]
 fn two_loaded_instances_with_different_parameters_run_side_by_side() {
     let fmu = Fmu::load(fmu_path()).unwrap();
-    let soft = fmu.instantiate("soft", false).unwrap();
-    let stiff = fmu.instantiate("stiff", false).unwrap();
+    let mut soft = fmu.instantiate("soft", false).unwrap();
+    let mut stiff = fmu.instantiate("stiff", false).unwrap();
     assert_eq!(soft.set_real(&[fmu.vr("k_s")], &[5e4]), host::OK);
     assert_eq!(soft.initialize().max(stiff.initialize()), host::OK);
     let (_, x_soft) = soft.real("deflection");

@@ -1,8 +1,8 @@
 //! The FMI 3.0 FMUs as users get them (`target/fmu/fmi3/<Model>.fmu`, build.rs):
 //! the layout, and a binary that exports exactly the 75 functions of
 //! `fmi3Functions.h` and no fmi2 one.
-use fourbar_landing_gear::packaging::{Platform3, FMUS};
 use landing_gear_md::Fmi3Interface;
+use packaging::{Platform3, FMUS};
 use std::io::Read;
 use std::path::Path;
 use std::process::Command;

@@ -28,7 +28,7 @@ impl<'a> Dlopen<'a> {
             .iter()
             .map(|name| value_reference(fmu, name))
             .collect::<Result<_, _>>()?;
-        let slave = fmu
+        let mut slave = fmu
             .instantiate("bench", false)
             .map_err(|log| format!("fmi2Instantiate failed: {log:?}"))?;
         let status = slave.initialize();
@@ -49,9 +49,12 @@ impl<'a> Dlopen<'a> {
 
     /// fmi2GetReal of the variable `name`.
     pub fn real(&self, name: &str) -> Result<f64, String> {
-        let vr = value_reference(self.slave.fmu, name)?;
+        let vr = [value_reference(self.slave.fmu, name)?];
         let mut value = [f64::NAN];
-        let status = self.slave.get_real(&[vr], &mut value);
+        // Through a shared reference (the sequences read values by a Fn).
+        let status = unsafe {
+            (self.slave.f().fmi2GetReal)(self.slave.c, vr.as_ptr(), 1, value.as_mut_ptr())
+        };
         if status != host::OK {
             return Err(format!(
                 "fmi2GetReal({name}) returned {}",
@@ -200,7 +203,7 @@ pub fn time_initialization(fmu: &Fmu) -> Result<(f64, f64), String> {
     let mut times = Vec::with_capacity(INSTANTIATIONS);
     for _ in 0..INSTANTIATIONS {
         let start = Instant::now();
-        let slave = fmu
+        let mut slave = fmu
             .instantiate("bench", false)
             .map_err(|log| format!("fmi2Instantiate failed: {log:?}"))?;
         let status = slave.initialize();

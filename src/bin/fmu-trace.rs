@@ -58,7 +58,7 @@ impl<'a> Trace<'a> {
     }
 
     /// The status and values of every Real and Boolean output.
-    fn outputs(&self, slave: &Slave, label: &str, status: Status) {
+    fn outputs(&self, slave: &mut Slave, label: &str, status: Status) {
         let mut reals = vec![0.0; self.reals.len()];
         let mut flags: Vec<c_int> = vec![0; self.booleans.len()];
         let read = slave
@@ -91,9 +91,9 @@ impl<'a> Trace<'a> {
 
         // Co-simulation: a softer spring, a load ramp through the capacity
         // and back down to a pull beyond full extension.
-        let cs = self.instantiate("cs", 1);
+        let mut cs = self.instantiate("cs", 1);
         let s = cs.set_real(&[k_s], &[8e4]).max(cs.initialize());
-        self.outputs(&cs, "cs_initialized", s);
+        self.outputs(&mut cs, "cs_initialized", s);
         let (_, capacity) = cs.real("capacity");
         let weight = cs.real("mass").1 * cs.real("g").1;
         let peak = 1.1 * (capacity - weight);
@@ -106,7 +106,7 @@ impl<'a> Trace<'a> {
         for (i, extra) in loads.enumerate() {
             let s = cs.set_real(&[load], &[extra]).max(cs.do_step(t, h));
             t += h;
-            self.outputs(&cs, &format!("cs_step_{i}"), s);
+            self.outputs(&mut cs, &format!("cs_step_{i}"), s);
         }
 
         // Directional derivatives at a mid load, and output derivatives.
@@ -114,7 +114,7 @@ impl<'a> Trace<'a> {
             .set_real(&[load], &[0.5 * (capacity - weight)])
             .max(cs.do_step(t, h));
         t += h;
-        self.outputs(&cs, "cs_mid_load", s);
+        self.outputs(&mut cs, "cs_mid_load", s);
         let outputs: Vec<u32> = self.reals.clone();
         for (name, known) in [("mass", mass), ("load", load), ("k_s", k_s)] {
             let mut d = vec![0.0; outputs.len()];
@@ -144,9 +144,9 @@ impl<'a> Trace<'a> {
         unsafe {
             let mut state: *mut c_void = ptr::null_mut();
             let s = (f.fmi2GetFMUstate)(cs.c, &mut state);
-            self.outputs(&cs, "state_taken", s);
+            self.outputs(&mut cs, "state_taken", s);
             let s = cs.set_real(&[load], &[0.0]).max(cs.do_step(t, h));
-            self.outputs(&cs, "state_moved_on", s);
+            self.outputs(&mut cs, "state_moved_on", s);
             let mut size = 0;
             let s = (f.fmi2SerializedFMUstateSize)(cs.c, state, &mut size);
             let mut bytes = vec![0; size];
@@ -160,7 +160,7 @@ impl<'a> Trace<'a> {
             let mut copy: *mut c_void = ptr::null_mut();
             let s = (f.fmi2DeSerializeFMUstate)(cs.c, bytes.as_ptr(), size, &mut copy)
                 .max((f.fmi2SetFMUstate)(cs.c, copy));
-            self.outputs(&cs, "state_restored", s);
+            self.outputs(&mut cs, "state_restored", s);
             bytes[size / 2] ^= 4;
             let mut bad: *mut c_void = ptr::null_mut();
             let s = (f.fmi2DeSerializeFMUstate)(cs.c, bytes.as_ptr(), size, &mut bad);
@@ -172,28 +172,28 @@ impl<'a> Trace<'a> {
 
         // Bad input, then reset and reuse.
         let s = cs.set_real(&[mass], &[f64::NAN]);
-        self.outputs(&cs, "nan_mass", s);
+        self.outputs(&mut cs, "nan_mass", s);
         let s = cs.reset().max(cs.initialize());
-        self.outputs(&cs, "reset", s);
+        self.outputs(&mut cs, "reset", s);
         drop(cs);
 
         // The paper's load law (forceLaw 2).
-        let paper = self.instantiate("paper", 1);
+        let mut paper = self.instantiate("paper", 1);
         let s = paper
             .set_integer(&[fmu.vr("forceLaw")], &[2])
             .max(paper.initialize());
         let s = s
             .max(paper.set_real(&[load], &[500.0]))
             .max(paper.do_step(0.0, h));
-        self.outputs(&paper, "paper_law", s);
+        self.outputs(&mut paper, "paper_law", s);
         drop(paper);
 
         // Model exchange: event indicators along a ramp through the capacity.
-        let me = self.instantiate("me", 0);
+        let mut me = self.instantiate("me", 0);
         let s = me
             .initialize()
             .max(unsafe { (f.fmi2EnterContinuousTimeMode)(me.c) });
-        self.outputs(&me, "me_initialized", s);
+        self.outputs(&mut me, "me_initialized", s);
         let n = fmu.md.number_of_event_indicators;
         let (_, capacity) = me.real("capacity");
         for i in 0..=10 {
@@ -203,7 +203,7 @@ impl<'a> Trace<'a> {
                 .max(me.set_real(&[load], &[(capacity - weight) * 1.2 * ti]))
                 .max(unsafe { (f.fmi2GetEventIndicators)(me.c, z.as_mut_ptr(), n) });
             line(&format!("me_event_indicators_{i}"), s, &z);
-            self.outputs(&me, &format!("me_outputs_{i}"), s);
+            self.outputs(&mut me, &format!("me_outputs_{i}"), s);
         }
         drop(me);
 

@@ -15,8 +15,8 @@ fn main() {
     let [load, mass, ks, defl] = ["load", "mass", "k_s", "deflection"].map(|n| fmu.vr(n));
     let mut worst = 0;
     for round in 0..3 {
-        let a = fmu.instantiate("a", round == 1).expect("instantiate");
-        let b = fmu.instantiate("b", false).expect("instantiate");
+        let mut a = fmu.instantiate("a", round == 1).expect("instantiate");
+        let mut b = fmu.instantiate("b", false).expect("instantiate");
         assert!(a.set_real(&[ks], &[8e4]) <= WARNING);
         assert!(a.initialize() <= WARNING && b.initialize() <= WARNING);
         let mut t = 0.0;
@@ -67,7 +67,7 @@ fn main() {
         drop(b);
     }
     // Model Exchange instance.
-    let me = fmu
+    let mut me = fmu
         .instantiate_with("me", &fmu.guid, 0, false)
         .expect("Model Exchange instance");
     assert!(me.initialize() <= WARNING);

@@ -17,7 +17,7 @@
 //! folders for darwin64 (x86_64 and arm64) become one universal binary.
 //! Every platform is required: a distribution never ships fewer.
 #![deny(unsafe_code)]
-use fourbar_landing_gear::packaging::{self, Platform, Platform3, FMUS};
+use packaging::{self, Platform, Platform3, FMUS};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

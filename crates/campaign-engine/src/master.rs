@@ -406,7 +406,7 @@ impl System {
 
     fn instantiate(&mut self, k: usize) -> Result<(), String> {
         let node = &mut self.nodes[k];
-        let i = Instance::new(
+        let mut i = Instance::new(
             node.lib.clone(),
             &node.name,
             &node.md.guid,

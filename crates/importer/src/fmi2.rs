@@ -197,9 +197,12 @@ pub struct Instance {
     _name: CString,
 }
 
-// SAFETY: FMI 2.0 allows calls on an instance from any thread, one at a time;
-// Instance is not Sync, so one thread at a time holds it.
+// SAFETY: FMI 2.0 allows calls on an instance from any thread, one at a time,
+// which `&mut self` on every call guarantees.
 unsafe impl Send for Instance {}
+// SAFETY: through a shared reference no call reaches the FMU (only `f()`, whose
+// entry points are plain function pointers, and the Mutex-guarded log).
+unsafe impl Sync for Instance {}
 
 impl Instance {
     /// fmi2Instantiate: the instance, or the messages of its refusal.
@@ -291,7 +294,7 @@ impl Instance {
             .collect()
     }
 
-    pub fn set_debug_logging(&self, categories: &[&str]) -> Status {
+    pub fn set_debug_logging(&mut self, categories: &[&str]) -> Status {
         let c: Vec<CString> = categories
             .iter()
             .map(|s| CString::new(*s).expect("no NUL in a log category"))
@@ -302,7 +305,7 @@ impl Instance {
     }
 
     /// fmi2SetupExperiment without tolerance, from `start` to `stop` if given.
-    pub fn setup(&self, start: f64, stop: Option<f64>) -> Status {
+    pub fn setup(&mut self, start: f64, stop: Option<f64>) -> Status {
         // SAFETY: a live instance.
         unsafe {
             (self.f().fmi2SetupExperiment)(
@@ -317,61 +320,61 @@ impl Instance {
     }
 
     /// fmi2SetupExperiment from 0, no tolerance or stop time.
-    pub fn setup_experiment(&self) -> Status {
+    pub fn setup_experiment(&mut self) -> Status {
         self.setup(0.0, None)
     }
 
-    pub fn enter_initialization_mode(&self) -> Status {
+    pub fn enter_initialization_mode(&mut self) -> Status {
         // SAFETY: a live instance.
         unsafe { (self.f().fmi2EnterInitializationMode)(self.c) }
     }
 
-    pub fn exit_initialization_mode(&self) -> Status {
+    pub fn exit_initialization_mode(&mut self) -> Status {
         // SAFETY: a live instance.
         unsafe { (self.f().fmi2ExitInitializationMode)(self.c) }
     }
 
     /// SetupExperiment, Enter and Exit initialization: the worst status.
-    pub fn initialize(&self) -> Status {
+    pub fn initialize(&mut self) -> Status {
         self.setup_experiment()
             .max(self.enter_initialization_mode())
             .max(self.exit_initialization_mode())
     }
 
     #[inline]
-    pub fn set_real(&self, vr: &[u32], values: &[f64]) -> Status {
+    pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Status {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both buffers hold vr.len() elements.
         unsafe { (self.f().fmi2SetReal)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
     }
 
     #[inline]
-    pub fn get_real(&self, vr: &[u32], values: &mut [f64]) -> Status {
+    pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Status {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both buffers hold vr.len() elements.
         unsafe { (self.f().fmi2GetReal)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
     }
 
-    pub fn set_integer(&self, vr: &[u32], values: &[i32]) -> Status {
+    pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Status {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both buffers hold vr.len() elements.
         unsafe { (self.f().fmi2SetInteger)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
     }
 
-    pub fn get_integer(&self, vr: &[u32], values: &mut [i32]) -> Status {
+    pub fn get_integer(&mut self, vr: &[u32], values: &mut [i32]) -> Status {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both buffers hold vr.len() elements.
         unsafe { (self.f().fmi2GetInteger)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
     }
 
-    pub fn set_boolean(&self, vr: &[u32], values: &[i32]) -> Status {
+    pub fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Status {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both buffers hold vr.len() elements.
         unsafe { (self.f().fmi2SetBoolean)(self.c, vr.as_ptr(), vr.len(), values.as_ptr()) }
     }
 
     #[inline]
-    pub fn get_boolean(&self, vr: &[u32], values: &mut [i32]) -> Status {
+    pub fn get_boolean(&mut self, vr: &[u32], values: &mut [i32]) -> Status {
         assert_eq!(vr.len(), values.len());
         // SAFETY: both buffers hold vr.len() elements.
         unsafe { (self.f().fmi2GetBoolean)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr()) }
@@ -379,17 +382,17 @@ impl Instance {
 
     /// fmi2DoStep with noSetFMUStatePriorToCurrentPoint = true.
     #[inline]
-    pub fn do_step(&self, t: f64, h: f64) -> Status {
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         // SAFETY: a live instance.
         unsafe { (self.f().fmi2DoStep)(self.c, t, h, 1) }
     }
 
-    pub fn reset(&self) -> Status {
+    pub fn reset(&mut self) -> Status {
         // SAFETY: a live instance.
         unsafe { (self.f().fmi2Reset)(self.c) }
     }
 
-    pub fn terminate(&self) -> Status {
+    pub fn terminate(&mut self) -> Status {
         // SAFETY: a live instance.
         unsafe { (self.f().fmi2Terminate)(self.c) }
     }
@@ -415,11 +418,18 @@ impl std::ops::Deref for Slave<'_> {
     }
 }
 
+impl std::ops::DerefMut for Slave<'_> {
+    fn deref_mut(&mut self) -> &mut Instance {
+        &mut self.instance
+    }
+}
+
 impl Slave<'_> {
     /// The Real variable `name`: the status and its value.
-    pub fn real(&self, name: &str) -> (Status, f64) {
+    pub fn real(&mut self, name: &str) -> (Status, f64) {
         let mut v = [f64::NAN];
-        let s = self.get_real(&[self.fmu.vr(name)], &mut v);
+        let vr = self.fmu.vr(name);
+        let s = self.instance.get_real(&[vr], &mut v);
         (s, v[0])
     }
 }

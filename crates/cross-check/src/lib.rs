@@ -1,4 +1,4 @@
-//! `fourbar-landing-gear cross-check [--out DIR] [FMU]`: writes the FMU's FMI Cross-Check
+//! `fourbar-landing-gear cross-check [--out DIR] [FMU]` ([`run`]): writes the FMU's FMI Cross-Check
 //! packages (the layout of modelica/fmi-cross-check, rules 4.1, section 9.1):
 //!
 //! ```text
@@ -19,16 +19,19 @@
 //! parameters, the inputs' start values and the experiment are read from the FMU's
 //! modelDescription, and so is the list of outputs the reference must hold (fmpy's cross-check
 //! reads every output from it).
-use fourbar_landing_gear::packaging::{self, Platform3};
+use fmi_importer::platform::Platform3;
 use landing_gear_md::{Fmi3Interface, ModelDescription, VarType, Variable};
 use landing_gear_model::{ForceLaw, Gear, Members, Params, State};
 use std::fmt::Write as _;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// The exporting tool, as the cross-check layout names it.
-const TOOL: &str = env!("CARGO_PKG_NAME");
+/// The exporting tool as the cross-check layout names it: the root package,
+/// whose `cross-check` command this is, and the workspace's version.
+const TOOL: &str = "fourbar-landing-gear";
 const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
+/// The repository (this crate is crates/cross-check).
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 /// FMI 2.0 platform folders and the extension of their shared library.
 const PLATFORMS: [(&str, &str); 6] = [
@@ -48,7 +51,9 @@ const PEAK_OVER_CAPACITY: f64 = 1.2;
 /// Exchange importer only locates the two overload events with it).
 const REL_TOL: f64 = 1e-6;
 
-pub fn run(args: &[String]) -> Result<(), String> {
+/// The command: `args` after `cross-check`; `default_fmu` is the packaged
+/// `target/fmu/FourBarLandingGear.fmu`.
+pub fn run(args: &[String], default_fmu: &Path) -> Result<(), String> {
     let mut out: Option<PathBuf> = None;
     let mut fmu: Option<PathBuf> = None;
     let mut it = args.iter();
@@ -64,10 +69,10 @@ pub fn run(args: &[String]) -> Result<(), String> {
             extra => return Err(format!("unexpected argument {extra}: only one FMU")),
         }
     }
-    let fmu = fmu.unwrap_or_else(|| PathBuf::from(fourbar_landing_gear::FMU_PATH));
+    let fmu = fmu.unwrap_or_else(|| default_fmu.to_path_buf());
     // Default: target/cross-check beside target/fmu/, wherever the command is run from.
     let out = out.unwrap_or_else(|| {
-        Path::new(fourbar_landing_gear::FMU_PATH)
+        default_fmu
             .ancestors()
             .nth(2)
             .unwrap_or(Path::new("target"))
@@ -510,7 +515,7 @@ impl Package {
 /// The FMI 2.0-shaped declaration an FMI 3.0 modelDescription was rendered from, with
 /// `fmi_version` "3.0": the repository's source of the same modelName and instantiationToken.
 fn fmi3_declaration(xml: &str) -> Result<ModelDescription, String> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(ROOT);
     for fmu in packaging::FMUS {
         let source = std::fs::read_to_string(root.join(fmu.model_description))
             .map_err(|e| format!("cannot read {}: {e}", fmu.model_description))?;

@@ -2,11 +2,11 @@
 //! platform folders, and the zip of one `.fmu` from its modelDescription,
 //! documentation and one binary per platform.
 //!
-//! Shared by the root build script (`build.rs` includes this file with
-//! `#[path]`: the host-only FMUs in `target/fmu/`) and `src/bin/package.rs`
-//! (`scripts/dist`: every platform, in `target/dist/`), so both write the
-//! same archive, and the SSP file of the drop test (`ssp.rs`). It uses only std,
-//! zip and landing-gear-md.
+//! Shared by the root build script (`build.rs`, a build-dependency: the
+//! host-only FMUs in `target/fmu/`) and `src/bin/package.rs` (`scripts/dist`:
+//! every platform, in `target/dist/`), so both write the same archive, and the
+//! SSP files of the drop tests (written through the importer's SSP model,
+//! `fmi_importer::ssp`).
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -131,7 +131,7 @@ pub fn drop_test(fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
 /// top-out stop (k_stop = 1e7 N/m) rings against the 40 kg at sqrt(k_stop (1/m1 + 1/m2)) =
 /// 3202 rad/s, and omega h = 0.032.
 pub fn drop_test_two_mass(fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, String> {
-    use crate::ssp::Value;
+    use fmi_importer::ssp::Value;
     drop_test_ssp(
         fmu_dir,
         out_dir,
@@ -153,13 +153,13 @@ pub fn drop_test_two_mass(fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf, Str
 struct DropTestSsp<'a> {
     name: &'a str,
     description: &'a str,
-    gear: &'a [(&'a str, crate::ssp::Value)],
-    rig: &'a [(&'a str, crate::ssp::Value)],
+    gear: &'a [(&'a str, fmi_importer::ssp::Value)],
+    rig: &'a [(&'a str, fmi_importer::ssp::Value)],
     step_size: f64,
 }
 
 fn drop_test_ssp(fmu_dir: &Path, out_dir: &Path, spec: DropTestSsp) -> Result<PathBuf, String> {
-    use crate::ssp::{Component, Connection, System, Value};
+    use fmi_importer::ssp::{resource, Component, Connection, SystemStructure, Value};
     let read = |id: &str| -> Result<(landing_gear_md::ModelDescription, Vec<u8>), String> {
         let fmu = fmu_dir.join(format!("{id}.fmu"));
         let bytes = read_bytes(&fmu)?;
@@ -193,45 +193,45 @@ fn drop_test_ssp(fmu_dir: &Path, out_dir: &Path, spec: DropTestSsp) -> Result<Pa
         ("liftFactor", Value::Real(0.0)),
     ];
     rig_parameters.extend_from_slice(spec.rig);
-    let components = [
-        Component {
-            name: "rig",
-            md: &rig,
-            parameters: &rig_parameters,
-        },
-        Component {
-            name: "gear",
-            md: &gear,
-            parameters: &gear_parameters,
-        },
-    ];
-    let connections = [
-        Connection {
-            from: ("rig", "stroke"),
-            to: ("gear", "stroke"),
-        },
-        Connection {
-            from: ("rig", "strokeRate"),
-            to: ("gear", "strokeRate"),
-        },
-        Connection {
-            from: ("gear", "force"),
-            to: ("rig", "gearForce"),
-        },
-    ];
-    let ssd = crate::ssp::system_structure(&System {
-        name: spec.name,
-        description: spec.description,
-        components: &components,
-        connections: &connections,
+    let own = |parameters: Vec<(&str, Value)>| {
+        parameters
+            .into_iter()
+            .map(|(name, value)| (name.to_string(), value))
+            .collect()
+    };
+    let connection = |from: (&str, &str), to: (&str, &str)| Connection {
+        from: (from.0.into(), from.1.into()),
+        to: (to.0.into(), to.1.into()),
+    };
+    let system = SystemStructure {
+        name: spec.name.into(),
+        description: spec.description.into(),
+        components: vec![
+            Component {
+                name: "rig".into(),
+                source: resource(&rig),
+                parameters: own(rig_parameters),
+            },
+            Component {
+                name: "gear".into(),
+                source: resource(&gear),
+                parameters: own(gear_parameters),
+            },
+        ],
+        connections: vec![
+            connection(("rig", "stroke"), ("gear", "stroke")),
+            connection(("rig", "strokeRate"), ("gear", "strokeRate")),
+            connection(("gear", "force"), ("rig", "gearForce")),
+        ],
         start_time: 0.0,
         stop_time: 0.3,
         step_size: spec.step_size,
-    })?;
+    };
+    let ssd = system.to_ssd(&[&rig, &gear])?;
     let entries = vec![
         ("SystemStructure.ssd".to_string(), ssd.into_bytes()),
-        (crate::ssp::resource(&rig), rig_fmu),
-        (crate::ssp::resource(&gear), gear_fmu),
+        (resource(&rig), rig_fmu),
+        (resource(&gear), gear_fmu),
     ];
     std::fs::create_dir_all(out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
@@ -493,8 +493,9 @@ mod fmi3_tests {
     use super::*;
     use std::io::Read;
 
+    /// The repository (this crate is crates/packaging).
     fn root() -> &'static Path {
-        Path::new(env!("CARGO_MANIFEST_DIR"))
+        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
     }
 
     fn entries(fmu: &Path) -> Vec<(String, Vec<u8>)> {
