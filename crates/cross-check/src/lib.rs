@@ -378,7 +378,7 @@ impl Package {
             }
             _ => {
                 return Err(format!(
-                    "the FMU has an output {} that src/cross_check.rs cannot compute from the model core",
+                    "the FMU has an output {} that the cross-check cannot compute from the model core",
                     v.name
                 ))
             }
