@@ -377,10 +377,8 @@ impl Package {
                 gear_load::model::member_index(var).map_or(f64::NAN, |i| loads.to_array()[i])
             }
             _ => {
-                return Err(format!(
-                    "the FMU has an output {} that the cross-check cannot compute from the model core",
-                    v.name
-                ))
+                let why = "that the cross-check cannot compute from the model core";
+                return Err(format!("the FMU has an output {} {why}", v.name));
             }
         };
         if (v.var_type == VarType::Boolean) != (v.name == "overloaded") {
