@@ -3,7 +3,7 @@
 //! `scripts/memcheck` runs it under valgrind memcheck; the test suite does
 //! too when valgrind is installed (tests/memcheck.rs).
 #![deny(unsafe_code)]
-use fourbar_landing_gear::host::{Fmu, ERROR, FATAL, WARNING};
+use fmi_importer::fmi2::{Fmu, ERROR, FATAL, WARNING};
 use std::ffi::c_void;
 use std::path::Path;
 use std::ptr;
@@ -15,8 +15,8 @@ fn main() {
     let [load, mass, ks, defl] = ["load", "mass", "k_s", "deflection"].map(|n| fmu.vr(n));
     let mut worst = 0;
     for round in 0..3 {
-        let a = fmu.instantiate("a", round == 1).expect("instantiate");
-        let b = fmu.instantiate("b", false).expect("instantiate");
+        let mut a = fmu.instantiate("a", round == 1).expect("instantiate");
+        let mut b = fmu.instantiate("b", false).expect("instantiate");
         assert!(a.set_real(&[ks], &[8e4]) <= WARNING);
         assert!(a.initialize() <= WARNING && b.initialize() <= WARNING);
         let mut t = 0.0;
@@ -67,7 +67,7 @@ fn main() {
         drop(b);
     }
     // Model Exchange instance.
-    let me = fmu
+    let mut me = fmu
         .instantiate_with("me", &fmu.guid, 0, false)
         .expect("Model Exchange instance");
     assert!(me.initialize() <= WARNING);

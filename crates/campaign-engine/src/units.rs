@@ -26,10 +26,10 @@
 
 use crate::fmi::{self, Instance, Library};
 use crate::master::STOP_REACH_CAPACITIES;
-use crate::md::{self, ModelDescription, VarType};
+use fmi_importer::md::{ModelDescription, VarType};
 use std::fs;
 use std::io::Cursor;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
@@ -41,32 +41,6 @@ pub struct Fmu {
     resource_uri: String,
 }
 
-fn binary(dir: &Path, id: &str) -> PathBuf {
-    let (platform, ext) = if cfg!(target_os = "macos") {
-        ("darwin64", "dylib")
-    } else if cfg!(windows) {
-        ("win64", "dll")
-    } else {
-        ("linux64", "so")
-    };
-    dir.join("binaries")
-        .join(platform)
-        .join(format!("{id}.{ext}"))
-}
-
-fn resource_uri(dir: &Path) -> String {
-    let mut uri = String::from("file://");
-    for b in dir.join("resources").to_string_lossy().bytes() {
-        match b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
-                uri.push(b as char)
-            }
-            _ => uri.push_str(&format!("%{b:02X}")),
-        }
-    }
-    uri
-}
-
 impl Fmu {
     /// Unpacks the .fmu at `path` into `dir` (a fresh folder per process) and
     /// loads its binary.
@@ -74,22 +48,19 @@ impl Fmu {
         let bytes = fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         let _ = fs::remove_dir_all(dir);
         fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        zip::ZipArchive::new(Cursor::new(bytes))
-            .map_err(|e| format!("{} is not an FMU (zip) file: {e}", path.display()))?
-            .extract(dir)
-            .map_err(|e| {
-                format!(
-                    "cannot extract {} into {}: {e}",
-                    path.display(),
-                    dir.display()
-                )
-            })?;
-        let text = fs::read_to_string(dir.join("modelDescription.xml"))
-            .map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))?;
-        let md = md::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let lib = Arc::new(Library::open(&binary(dir, &md.model_identifier))?);
+        fmi_importer::unpack::extract(Cursor::new(bytes), dir).map_err(|e| {
+            format!(
+                "cannot extract {} into {}: {e}",
+                path.display(),
+                dir.display()
+            )
+        })?;
+        let text = fmi_importer::unpack::model_description(dir)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let md = ModelDescription::read(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let lib = Arc::new(Library::open(&fmi::binary(dir, &md.model_identifier))?);
         Ok(Fmu {
-            resource_uri: resource_uri(dir),
+            resource_uri: fmi::file_uri(&dir.join("resources")),
             md,
             lib,
         })
@@ -140,9 +111,7 @@ impl Fmu {
             let (vr, ty) = self.vr(p, &["parameter"])?;
             let s = match ty {
                 VarType::Real => inst.set_real(&[vr], &[*value]),
-                VarType::Integer | VarType::Enumeration => {
-                    inst.set_integer(&[vr], &[*value as i32])
-                }
+                VarType::Integer => inst.set_integer(&[vr], &[*value as i32]),
                 VarType::Boolean => inst.set_boolean(&[vr], &[(*value != 0.0) as i32]),
                 VarType::String => return Err(format!("{name}: {p} is a String parameter")),
             };
