@@ -36,6 +36,7 @@ import pyarrow.parquet as pq
 from numpy.typing import NDArray
 
 from . import __version__, columns, sampling, step_rule, worker
+from .landing_spec import LandingSpec
 
 if TYPE_CHECKING:
     from .spec import Spec
@@ -215,7 +216,76 @@ def batch_table(
     return pa.table(data, schema=schema(spec, names))
 
 
-def metadata(spec: Spec, components: Iterable[tuple[str, str, str]]) -> dict[bytes, bytes]:
+def _task(spec: Spec | LandingSpec, payload: Any, names: list[str], rows: list[list[float]]) -> tuple[Any, ...]:
+    """The function and arguments of one batch's task."""
+    if isinstance(spec, LandingSpec):
+        base = {"stop_time": spec.stop_time, "step": spec.step}
+        fixed = list(spec.fixed.items())
+        return (worker.run_landings, payload, spec.aircraft, spec.units, base, spec.conditions, fixed, names, rows)
+    return (worker.run_batch, payload, list(spec.fixed.items()), names, rows, spec.stop_time, spec.step)
+
+
+def landing_columns(spec: LandingSpec) -> list[tuple[str, pa.DataType, str | None]]:
+    """The figures and flags of a JSBSim landing's row: (name, type, unit)."""
+    out: list[tuple[str, pa.DataType, str | None]] = []
+    out += [(k, pa.float64(), columns.LANDING_UNITS[k]) for k in worker.LANDING_FIGURES]
+    for n in spec.units:
+        for k in worker.UNIT_FIGURES:
+            u = columns.LANDING_UNITS.get(k)
+            out.append((f"{n}.{k}", pa.float64() if u else pa.bool_(), u))
+    out += [(k, pa.bool_(), None) for k in worker.LANDING_FLAGS]
+    return out
+
+
+def _landing_inputs(spec: LandingSpec, names: Sequence[str]) -> list[pa.Field]:
+    from .landing_spec import CONDITION, unit_of
+
+    def f(k: str) -> pa.Field:
+        u = unit_of(spec, k)
+        return pa.field(k, pa.float64(), metadata={b"unit": u.encode()} if u else None)
+
+    return [pa.field(CONDITION, pa.string())] + [f(k) for k in spec.fixed] + [f(k) for k in names if k != CONDITION]
+
+
+def landing_schema(spec: LandingSpec, names: Sequence[str]) -> pa.Schema:
+    fields = [pa.field("sample", pa.int64()), *_landing_inputs(spec, names)]
+    for k, t, u in landing_columns(spec):
+        fields.append(pa.field(k, t, metadata={b"unit": u.encode()} if u else None))
+    fields += [pa.field("status", pa.string()), pa.field("message", pa.string())]
+    return pa.schema(fields)
+
+
+def landing_table(
+    spec: LandingSpec,
+    names: list[str],
+    values: NDArray[np.float64],
+    lo: int,
+    hi: int,
+    rows: Sequence[Mapping[str, Any]],
+) -> pa.Table:
+    """A batch of JSBSim landings: the inputs, then each row's figures and flags (null where
+    the landing failed, or a figure has no value: a wheel that never spun up)."""
+    from .landing_spec import CONDITION
+
+    n = hi - lo
+    data: dict[str, Any] = {"sample": pa.array(np.arange(lo, hi, dtype=np.int64))}
+    if CONDITION in names:
+        data[CONDITION] = pa.array([spec.conditions[int(x)] for x in values[lo:hi, names.index(CONDITION)]])
+    else:
+        data[CONDITION] = pa.array([spec.conditions[0]] * n, type=pa.string())
+    for k, v in spec.fixed.items():
+        data[k] = pa.array(np.full(n, v, dtype=np.float64))
+    for j, k in enumerate(names):
+        if k != CONDITION:
+            data[k] = pa.array(values[lo:hi, j])
+    for k, t, _ in landing_columns(spec):
+        data[k] = pa.array([r.get(k) for r in rows], type=t)
+    data["status"] = pa.array([r["status"] for r in rows], type=pa.string())
+    data["message"] = pa.array([r["message"] for r in rows], type=pa.string())
+    return pa.table(data, schema=landing_schema(spec, names))
+
+
+def metadata(spec: Spec | LandingSpec, components: Iterable[tuple[str, str, str]]) -> dict[bytes, bytes]:
     return {
         b"fourbar.campaign": json.dumps(
             {
@@ -287,7 +357,7 @@ def _dashboard(client: Any) -> str | None:
 
 
 def run(
-    spec: Spec,
+    spec: Spec | LandingSpec,
     out_dir: str | Path,
     workers: int | None = None,
     scheduler: str | None = None,
@@ -302,12 +372,15 @@ def run(
     is written) unless allow_coarse_step.
     stop_after: stop after that many new batches as if interrupted (tests)."""
     names, values = sampling.draw(spec)
-    omega_h, which = step_check(spec, names, values)
-    coarse = int((omega_h > step_rule.OMEGA_H_MAX).sum())
-    if coarse and not allow_coarse_step:
-        raise CoarseStep(coarse_step_line(spec, omega_h, which, allowed=False))
-    if coarse:
-        log("warning: " + coarse_step_line(spec, omega_h, which, allowed=True))
+    # a JSBSim landing takes fourbar land's own step rule (or the spec's step)
+    omega_h, coarse = np.full(len(values), np.nan), 0
+    if not isinstance(spec, LandingSpec):
+        omega_h, which = step_check(spec, names, values)
+        coarse = int((omega_h > step_rule.OMEGA_H_MAX).sum())
+        if coarse and not allow_coarse_step:
+            raise CoarseStep(coarse_step_line(spec, omega_h, which, allowed=False))
+        if coarse:
+            log("warning: " + coarse_step_line(spec, omega_h, which, allowed=True))
     out = Path(out_dir)
     parts = out / PARTS
     parts.mkdir(parents=True, exist_ok=True)
@@ -325,7 +398,7 @@ def run(
     n = len(values)
     all_batches = batches(n, spec.batch_size)
     todo = [b for b in all_batches if not (parts / f"batch-{b[0]:06d}.parquet").is_file()]
-    components = worker.system(spec.ssp_bytes).components()
+    components = spec.components if isinstance(spec, LandingSpec) else worker.system(spec.ssp_bytes).components()
     # wall_time: the whole call (cluster start included); compute_time: from
     # sending the FMUs to the last batch back.
     facts: dict[str, Any] = {
@@ -354,18 +427,13 @@ def run(
                 + (f"; dashboard: {facts['dashboard']}" if facts["dashboard"] else "; the scheduler has no dashboard")
             )
             t_submit = time.monotonic()
-            ssp = client.scatter(spec.ssp_bytes, broadcast=True, hash=True)
+            data = spec.aircraft_bytes if isinstance(spec, LandingSpec) else spec.ssp_bytes
+            payload = client.scatter(data, broadcast=True, hash=True)
             tag = spec.digest()[:12]
             futures = {}
             for b, lo, hi in todo:
                 f = client.submit(
-                    worker.run_batch,
-                    ssp,
-                    list(spec.fixed.items()),
-                    names,
-                    values[lo:hi].tolist(),
-                    spec.stop_time,
-                    spec.step,
+                    *_task(spec, payload, names, values[lo:hi].tolist()),
                     key=f"landings-{tag}-{b:06d}",
                     pure=False,
                     retries=2,
@@ -380,7 +448,10 @@ def run(
                         cols = f.result()
                     except Exception as e:
                         raise CampaignError(f"batch {b} (samples {lo}-{hi - 1}) failed on the cluster: {e}") from None
-                    table = batch_table(spec, names, values, lo, hi, cols, omega_h)
+                    if isinstance(spec, LandingSpec):
+                        table = landing_table(spec, names, values, lo, hi, cols)
+                    else:
+                        table = batch_table(spec, names, values, lo, hi, cols, omega_h)
                     path = parts / f"batch-{b:06d}.parquet"
                     tmp = path.with_suffix(f".tmp-{os.getpid()}")
                     pq.write_table(table, tmp)
@@ -439,7 +510,7 @@ def _completed(futures: Iterable[Any], interrupted: threading.Event, poll: float
 
 
 def merge(
-    spec: Spec,
+    spec: Spec | LandingSpec,
     names: Sequence[str],
     out: Path,
     all_batches: Iterable[tuple[int, int, int]],
@@ -452,7 +523,8 @@ def merge(
             raise CampaignError(f"part of batch {b} does not hold samples {lo}-{hi - 1}: delete it and rerun")
         tables.append(t)
     table = pa.concat_tables(tables).sort_by("sample")
-    table = table.cast(schema(spec, names)).replace_schema_metadata(metadata(spec, components))
+    full = landing_schema(spec, names) if isinstance(spec, LandingSpec) else schema(spec, names)
+    table = table.cast(full).replace_schema_metadata(metadata(spec, components))
     tmp = out / (RESULTS + ".tmp")
     pq.write_table(table, tmp)
     os.replace(tmp, out / RESULTS)

@@ -75,9 +75,10 @@ def main(argv: list[str] | None = None) -> int:
 
     from . import campaign, report
     from . import spec as spec_mod
+    from .landing_spec import LandingSpec
 
     try:
-        spec = spec_mod.load(args.spec, _variables)
+        spec = spec_mod.load_any(args.spec, _variables)
     except spec_mod.SpecError as e:
         for line in e.errors:
             sys.stderr.write(f"{PROG}: {args.spec}: {line}\n")
@@ -92,7 +93,11 @@ def main(argv: list[str] | None = None) -> int:
             stop_after=stop_after,
             allow_coarse_step=args.allow_coarse_step,
         )
-        report.write(spec, table, facts, args.out, command=" ".join([PROG, *map(shlex.quote, argv)]))
+        command = " ".join([PROG, *map(shlex.quote, argv)])
+        if isinstance(spec, LandingSpec):
+            report.write_landings(spec, table, facts, args.out, command=command)
+        else:
+            report.write(spec, table, facts, args.out, command=command)
     except KeyboardInterrupt:
         sys.stderr.write(
             f"\n{PROG}: interrupted: the batches written are kept in {args.out}; rerun the same command to finish\n"

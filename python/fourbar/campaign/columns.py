@@ -24,6 +24,20 @@ FIGURE_UNITS = {
     "peakPinForce": "N",
     "bounceHeight": "m",
 }
+# the figures of a JSBSim landing's row (fourbar.campaign.worker.LANDING_FIGURES and, per
+# unit, UNIT_FIGURES; the flags have no unit)
+LANDING_UNITS = {
+    "weight": "N",
+    "step": "s",
+    "peakLoadFactor": "1",
+    "finalPitch": "deg",
+    "peakVerticalForce": "N",
+    "peakDragForce": "N",
+    "peakSideForce": "N",
+    "maxStroke": "m",
+    "spinUpTime": "s",
+    "finalVerticalForce": "N",
+}
 # the step rule's omega h of the landing's fastest pair (fourbar.campaign.step_rule)
 OMEGA_H = "omegaH"
 COARSE_STEP = "coarseStep"

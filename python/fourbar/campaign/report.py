@@ -25,6 +25,7 @@ from . import columns, step_rule
 if TYPE_CHECKING:
     import pyarrow as pa
 
+    from .landing_spec import LandingSpec
     from .spec import Spec
 
 
@@ -78,6 +79,72 @@ def _table(header: Sequence[str], rows: Iterable[Iterable[object]]) -> list[str]
     return lines
 
 
+def _facts(facts: Mapping[str, Any]) -> list[str]:
+    """The run's wall time and batches, where this call ran any."""
+    if not facts.get("batches_run"):
+        return []
+    return [
+        f"Wall time **{facts['wall_time']:.1f} s** on {facts['workers']} workers, "
+        f"{facts['compute_time']:.1f} s of it from sending the FMUs to the last batch back (the rest: "
+        f"starting the cluster, merging) ({facts['batches_run']} of {facts['batches']} batches run in "
+        "this call).",
+        "",
+    ]
+
+
+def write_landings(
+    spec: LandingSpec, table: pa.Table, facts: Mapping[str, Any], out_dir: str | Path, command: str | None = None
+) -> None:
+    """DIR/report.md of a JSBSim landing campaign: what ran, per unit the largest of each
+    peak over the landings, how many crashed, snapped through, bottomed or left the range,
+    and the failed landings with their reasons."""
+    from .landing_spec import unit_of
+    from .worker import LANDING_FLAGS, UNIT_FIGURES
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = table.to_pylist()
+    ok = [r for r in rows if r["status"] == "ok"]
+    lines = [f"# Campaign `{spec.name}`", ""]
+    if command:
+        lines += [f"Command: `{command}`", ""]
+    step = f"{spec.step} s" if spec.step else "fourbar land's step rule"
+    lines += [
+        f"JSBSim landings of `{spec.aircraft}` (`fourbar land`'s, docs/landing.md), condition "
+        f"{' / '.join(spec.conditions)}, {len(rows)} landings ({spec.sampler} sampler, seed {spec.seed}), "
+        f"0 to {spec.stop_time} s at {step}; {len(ok)} ok, {len(rows) - len(ok)} failed.",
+        "",
+        *_facts(facts),
+    ]
+
+    def named(k: str) -> str:
+        u = unit_of(spec, k)
+        return f"`{k}`" + (f" ({u})" if u else "")
+
+    if spec.fixed:
+        lines += ["Fixed: " + ", ".join(f"{named(k)} = {v:g}" for k, v in spec.fixed.items()) + ".", ""]
+    varied = [f"{named(k)} {kind} {v}" for k, (kind, v) in spec.vary.items() if k != "condition"]
+    if varied:
+        lines += ["Varied: " + ", ".join(varied) + ".", ""]
+    figures = [k for k in UNIT_FIGURES if columns.LANDING_UNITS.get(k)]
+    header = ["unit"] + [f"{k} ({columns.LANDING_UNITS[k]})" for k in figures]
+
+    def largest(n: str, k: str) -> object:
+        xs = [r[f"{n}.{k}"] for r in ok if r[f"{n}.{k}"] is not None]
+        return max(xs) if xs else None
+
+    lines += ["Per unit, the largest over the landings that ran:", ""]
+    lines += _table(header, [[n] + [largest(n, k) for k in figures] for n in spec.units])
+    lines += [""]
+    lines += [", ".join(f"`{k}`: {sum(1 for r in ok if r[k])}" for k in LANDING_FLAGS) + " landings.", ""]
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        lines += ["Failed landings:", ""]
+        lines += _table(["sample", "message"], [[r["sample"], r["message"]] for r in failed])
+        lines += [""]
+    (out / "report.md").write_text("\n".join(lines))
+
+
 def write(
     spec: Spec, table: pa.Table, facts: Mapping[str, Any], out_dir: str | Path, command: str | None = None
 ) -> None:
@@ -99,14 +166,7 @@ def write(
         f"0 to {spec.stop_time} s at {spec.step} s; {n_ok} ok, {len(ok) - n_ok} failed.",
         "",
     ]
-    if facts.get("batches_run"):
-        lines += [
-            f"Wall time **{facts['wall_time']:.1f} s** on {facts['workers']} workers, "
-            f"{facts['compute_time']:.1f} s of it from sending the FMUs to the last batch back (the rest: "
-            f"starting the cluster, merging) ({facts['batches_run']} of {facts['batches']} batches run in "
-            "this call).",
-            "",
-        ]
+    lines += _facts(facts)
     bound = [
         (k, v["bound"]) for k, v in variables.items() if "bound" in v and k not in spec.fixed and k not in spec.vary
     ]

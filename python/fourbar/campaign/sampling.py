@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 if TYPE_CHECKING:
+    from .landing_spec import LandingSpec
     from .spec import Spec
 
 
@@ -56,7 +57,7 @@ def _map(kind: str, values: Sequence[float], u: NDArray[np.float64]) -> NDArray[
     return np.asarray(values)[np.minimum((u * k).astype(np.int64), k - 1)]
 
 
-def _grid(spec: Spec) -> NDArray[np.float64]:
+def _grid(spec: Spec | LandingSpec) -> NDArray[np.float64]:
     lists = [(name, kind, v) for name, (kind, v) in spec.vary.items()]
     discrete = math.prod(len(v) for _, kind, v in lists if kind == "values")
     continuous = sum(1 for _, kind, _ in lists if kind != "values")
@@ -78,7 +79,7 @@ def _grid(spec: Spec) -> NDArray[np.float64]:
     return np.array(rows, dtype=np.float64).reshape(len(rows), len(lists))
 
 
-def draw(spec: Spec) -> tuple[list[str], NDArray[np.float64]]:
+def draw(spec: Spec | LandingSpec) -> tuple[list[str], NDArray[np.float64]]:
     """(names, values): the varied parameters' names and an (n, d) float64
     matrix of their values, row i for sample i."""
     names = list(spec.vary)

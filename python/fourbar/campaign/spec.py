@@ -18,15 +18,20 @@ import tomllib
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .._engine import FIGURES as LIMITABLE  # the figures a limit may bound (pass: each at or below it)
 from .._engine import FLAGS
+
+if TYPE_CHECKING:
+    from .landing_spec import LandingSpec
 
 SAMPLERS = ("sobol", "random", "lhs", "grid")
 DISTRIBUTIONS = ("uniform", "normal", "values")
 FLAG_LIMITS = tuple(FLAGS)  # = false: the landing must not set it
 DEFAULT_BATCH = 50
+# a spec of JSBSim landings (fourbar.campaign.landing_spec) says so; without kind, the SSP's
+LANDING_KIND = "jsbsim-landing"
 # The layout of the rows (columns, nulls, units): part of what a campaign's
 # folder holds, so that a folder of an older layout is not resumed into this one.
 RESULTS_FORMAT = 2
@@ -122,36 +127,59 @@ def _wholly_outside(v: Mapping[str, Any], kind: str, values: Sequence[float]) ->
     return (v.get("max") is not None and lo > v["max"]) or (v.get("min") is not None and hi < v["min"])
 
 
-def load(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any]]]) -> Spec:
-    """Reads and checks the spec at path. variables_of(ssp_path) gives the
-    system's variables (dicts with component, name, type, causality)."""
-    path = Path(path)
-    errors: list[str] = []
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise SpecError([f"{path}: cannot read the spec: {e.strerror or e}"]) from None
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise SpecError([f"{path}: not valid TOML: {e}"]) from None
+def _distribution(
+    key: str, dist: Any, v: Mapping[str, Any] | None, errors: list[str]
+) -> tuple[str, list[float]] | None:
+    """A vary entry checked: (kind, values), or None with the problem in errors; v, the
+    variable (None: not known), bounds the range (refused where wholly outside)."""
+    if not isinstance(dist, dict) or len(dist) != 1 or next(iter(dist)) not in DISTRIBUTIONS:
+        errors.append(
+            f"vary: {key}: must be one of {{ uniform = [lo, hi] }}, {{ normal = [mean, sigma] }}, {{ values = [...] }}"
+        )
+        return None
+    kind, values = next(iter(dist.items()))
+    if not isinstance(values, list):
+        errors.append(f"vary: {key}: {kind} must be a list")
+        return None
+    values = [float(x) if isinstance(x, bool) else x for x in values]
+    bad = [x for x in values if not _finite(x)]
+    if bad:
+        errors.append(f"vary: {key}: {kind} has a value that is not a finite number: {bad[0]!r}")
+        return None
+    if kind == "values":
+        if not values:
+            errors.append(f"vary: {key}: values is an empty list")
+            return None
+    else:
+        if len(values) != 2:
+            what = "[lo, hi]" if kind == "uniform" else "[mean, sigma]"
+            errors.append(f"vary: {key}: {kind} needs 2 numbers {what}, got {len(values)}")
+            return None
+        if kind == "uniform" and values[0] > values[1]:
+            errors.append(f"vary: {key}: uniform range [{values[0]}, {values[1]}] has lo > hi")
+            return None
+        if kind == "normal" and values[1] <= 0:
+            errors.append(f"vary: {key}: normal sigma = {values[1]} must be > 0")
+            return None
+        if v is not None and v["type"] != "Real":
+            errors.append(f"vary: {key} is a {v['type']}: a {kind} range needs a Real (use values = [...])")
+            return None
+    if v is not None and _wholly_outside(v, kind, values):
+        what = f"{kind} {values}"
+        errors.append(
+            f"vary: {key}: {what} is wholly outside its declared bounds ({declared_bounds(v)} in the "
+            "modelDescription): no landing could run"
+        )
+        return None
+    return kind, [float(x) for x in values]
 
-    known = {
-        "name",
-        "system",
-        "stop_time",
-        "step",
-        "samples",
-        "seed",
-        "sampler",
-        "fixed",
-        "vary",
-        "limits",
-        "batch_size",
-    }
-    for k in doc:
-        if k not in known:
-            errors.append(f"unknown key {k!r} (known: {', '.join(sorted(known))})")
+
+Getter = Callable[..., Any]
+
+
+def getter(doc: Mapping[str, Any], errors: list[str]) -> Getter:
+    """get(key, check, what, default=None, required=True): doc[key] if check passes, else
+    default with the problem (missing, or not `what`) in errors."""
 
     def get(key: str, check: Callable[[Any], bool], what: str, default: Any = None, required: bool = True) -> Any:
         if key not in doc:
@@ -164,12 +192,31 @@ def load(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any
             return default
         return v
 
+    return get
+
+
+def sampling_keys(
+    path: Path,
+    doc: Mapping[str, Any],
+    get: Getter,
+    errors: list[str],
+    step_required: bool = True,
+    stop_time_default: float | None = None,
+) -> tuple[str, Any, Any, Any, int, str, int]:
+    """The keys every spec kind shares, checked: (name, stop_time, step, samples, seed,
+    sampler, batch_size); a step not given (step_required False) is None, a stop time not
+    given stop_time_default (None: required)."""
     name = get(
         "name", lambda v: isinstance(v, str) and v != "", "a non-empty string", default=path.stem, required=False
     )
-    system_text = get("system", lambda v: isinstance(v, str) and v != "", "the path of an SSP file")
-    stop_time = get("stop_time", lambda v: _finite(v) and v > 0, "a positive number of seconds")
-    step = get("step", lambda v: _finite(v) and v > 0, "a positive number of seconds")
+    stop_time = get(
+        "stop_time",
+        lambda v: _finite(v) and v > 0,
+        "a positive number of seconds",
+        default=stop_time_default,
+        required=stop_time_default is None,
+    )
+    step = get("step", lambda v: _finite(v) and v > 0, "a positive number of seconds", required=step_required)
     samples = get(
         "samples",
         lambda v: isinstance(v, int) and not isinstance(v, bool) and v > 0,
@@ -198,6 +245,65 @@ def load(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any
             errors.append(f"stop_time = {stop_time} is not a whole number of steps of {step}")
     if "samples" not in doc and sampler != "grid":
         errors.append("samples: missing (a positive integer, the number of landings)")
+    return name, stop_time, step, samples, seed, sampler, batch_size
+
+
+def _read(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise SpecError([f"{path}: cannot read the spec: {e.strerror or e}"]) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SpecError([f"{path}: not valid TOML: {e}"]) from None
+
+
+def load_any(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any]]]) -> Spec | LandingSpec:
+    """The spec at path of either kind: a JSBSim landing's (`kind = "jsbsim-landing"`,
+    fourbar.campaign.landing_spec) or, without a kind, the SSP system's ([load])."""
+    path = Path(path)
+    doc = _read(path)
+    if "kind" in doc:
+        if doc["kind"] != LANDING_KIND:
+            raise SpecError(
+                [f"kind = {doc['kind']!r}: must be {LANDING_KIND!r} (or no kind: landings of an SSP's system)"]
+            )
+        from .landing_spec import load_landing
+
+        return load_landing(path, doc)
+    return _load(path, doc, variables_of)
+
+
+def load(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any]]]) -> Spec:
+    """Reads and checks the spec at path. variables_of(ssp_path) gives the
+    system's variables (dicts with component, name, type, causality)."""
+    path = Path(path)
+    return _load(path, _read(path), variables_of)
+
+
+def _load(path: Path, doc: dict[str, Any], variables_of: Callable[[Path], Iterable[dict[str, Any]]]) -> Spec:
+    errors: list[str] = []
+    known = {
+        "name",
+        "system",
+        "stop_time",
+        "step",
+        "samples",
+        "seed",
+        "sampler",
+        "fixed",
+        "vary",
+        "limits",
+        "batch_size",
+    }
+    for k in doc:
+        if k not in known:
+            errors.append(f"unknown key {k!r} (known: {', '.join(sorted(known))})")
+
+    get = getter(doc, errors)
+    name, stop_time, step, samples, seed, sampler, batch_size = sampling_keys(path, doc, get, errors)
+    system_text = get("system", lambda v: isinstance(v, str) and v != "", "the path of an SSP file")
 
     ssp_bytes = b""
     system: Path | None = None
@@ -265,48 +371,9 @@ def load(path: str | Path, variables_of: Callable[[Path], Iterable[dict[str, Any
         v = parameter("vary", key)
         if key in raw_fixed:
             errors.append(f"vary: {key} is also fixed")
-        if not isinstance(dist, dict) or len(dist) != 1 or next(iter(dist)) not in DISTRIBUTIONS:
-            errors.append(
-                f"vary: {key}: must be one of {{ uniform = [lo, hi] }}, "
-                "{ normal = [mean, sigma] }, { values = [...] }"
-            )
-            continue
-        kind, values = next(iter(dist.items()))
-        if not isinstance(values, list):
-            errors.append(f"vary: {key}: {kind} must be a list")
-            continue
-        values = [float(x) if isinstance(x, bool) else x for x in values]
-        bad = [x for x in values if not _finite(x)]
-        if bad:
-            errors.append(f"vary: {key}: {kind} has a value that is not a finite number: {bad[0]!r}")
-            continue
-        if kind == "values":
-            if not values:
-                errors.append(f"vary: {key}: values is an empty list")
-                continue
-        else:
-            if len(values) != 2:
-                what = "[lo, hi]" if kind == "uniform" else "[mean, sigma]"
-                errors.append(f"vary: {key}: {kind} needs 2 numbers {what}, got {len(values)}")
-                continue
-            if kind == "uniform" and values[0] > values[1]:
-                errors.append(f"vary: {key}: uniform range [{values[0]}, {values[1]}] has lo > hi")
-                continue
-            if kind == "normal" and values[1] <= 0:
-                errors.append(f"vary: {key}: normal sigma = {values[1]} must be > 0")
-                continue
-            if v is not None and v["type"] != "Real":
-                errors.append(f"vary: {key} is a {v['type']}: a {kind} range needs a Real (use values = [...])")
-                continue
-        if v is not None and _wholly_outside(v, kind, values):
-            what = f"{kind} {values}"
-            errors.append(
-                f"vary: {key}: {what} is wholly outside its declared bounds ({declared_bounds(v)} in the "
-                "modelDescription): no landing could run"
-            )
-            continue
-        if v is not None:
-            vary[key] = (kind, [float(x) for x in values])
+        checked = _distribution(key, dist, v, errors)
+        if checked is not None and v is not None:
+            vary[key] = checked
 
     limits: dict[str, float | bool] = {}
     raw_limits = doc.get("limits", {})

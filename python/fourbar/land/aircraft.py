@@ -127,11 +127,19 @@ def external_reactions_xml() -> ET.Element:
     return ext
 
 
-def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False, earth_rotation: bool = True) -> Path:
+def write_copy(
+    aircraft: Aircraft,
+    where: Path,
+    keep_bogeys: bool = False,
+    earth_rotation: bool = True,
+    added_mass: tuple[float, tuple[float, float, float]] | None = None,
+) -> Path:
     """A copy of the aircraft's folder under `where` (JSBSim's aircraft path) whose file has
     its BOGEY contacts removed (unless keep_bogeys) and the units' external reactions added;
     without earth_rotation a planet element stops the Earth (its Coriolis force on the sink
-    speed is the one force of a symmetric landing that is not symmetric)."""
+    speed is the one force of a symmetric landing that is not symmetric). added_mass = (kg,
+    structural location in inches): a point mass there (negative: lighter), which at the
+    centre of gravity changes neither it nor the inertias about it."""
     target = where / aircraft.name
     shutil.copytree(aircraft.folder, target, dirs_exist_ok=True)
     tree = ET.parse(aircraft.file)
@@ -151,6 +159,15 @@ def write_copy(aircraft: Aircraft, where: Path, keep_bogeys: bool = False, earth
             # JSBSim reads the sections in any order; before the FCS like its own files.
             index = list(root).index(ground) + 1 if ground is not None else len(root)
             root.insert(index, ext)
+    if added_mass is not None:
+        balance = root.find("mass_balance")
+        if balance is None:
+            raise LandingError(f"aircraft {aircraft.name} has no mass_balance to change the mass of")
+        point = ET.SubElement(balance, "pointmass", name="fourbar landing mass")
+        ET.SubElement(point, "weight", unit="LBS").text = repr(added_mass[0] * STANDARD_GRAVITY / NEWTON_PER_POUND)
+        loc = ET.SubElement(point, "location", unit="IN")
+        for axis, v in zip(("x", "y", "z"), added_mass[1]):
+            ET.SubElement(loc, axis).text = repr(v)
     if not earth_rotation:
         planet = ET.Element("planet", name="Earth without rotation")
         ET.SubElement(planet, "rotation_rate", unit="RAD/SEC").text = "0"

@@ -3,7 +3,7 @@
 DIR/summary.json and the report page DIR/report.md with its plots.
 
 Usage: fourbar land [--aircraft NAME|PATH] [--condition level|tail-down|one-wheel|rest]
-                    [--sink-speed M/S] [--airspeed M/S] [--pitch DEG] [--roll DEG]
+                    [--sink-speed M/S] [--airspeed M/S] [--pitch DEG] [--roll DEG] [--mass KG]
                     [--set UNIT.gear.NAME=VALUE] [--set UNIT.wheel.NAME=VALUE] ...
                     [--stop-time S] [--step S] [--out DIR] [--no-report]
 
@@ -36,6 +36,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--airspeed", type=float, help="m/s (default: lift equal to the weight)")
     p.add_argument("--pitch", type=float, help="deg at touchdown")
     p.add_argument("--roll", type=float, help="deg at touchdown")
+    p.add_argument(
+        "--mass", type=float, help="kg, the all-up mass (default the aircraft file's; the units stay sized for it)"
+    )
     p.add_argument("--set", action="append", default=[], metavar="UNIT.gear|wheel.NAME=VALUE")
     p.add_argument("--stop-time", type=float, default=None, help="s (default 0.5; rest 5)")
     p.add_argument("--step", type=float, help="s (default: the step rule, docs/landing.md)")
@@ -86,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
             stop_time=stop,
             step=args.step,
             overrides=_overrides(args.set),
+            mass=args.mass,
         )
         landing = coupling.land(args.aircraft, setup)
         extra: dict[str, object] = {}

@@ -86,6 +86,9 @@ class Setup:
     # unit name -> ("gear"|"wheel", parameter) -> value
     overrides: dict[str, dict[tuple[str, str], float]] = field(default_factory=dict)
     record_every: float = 1e-3
+    # kg, the all-up mass at touchdown (None: the aircraft file's); the units stay sized for
+    # the file's own mass
+    mass: float | None = None
     # False: a planet that does not rotate (the symmetric landing's check)
     earth_rotation: bool = True
 
@@ -217,9 +220,21 @@ def prepare(aircraft_name: str, setup: Setup, folder: Path) -> Prepared:
                 f"--set {n}...: aircraft {plane.name} has no BOGEY contact {n!r} (its contacts: {', '.join(lay.names)})"
             )
     mass = fdm["inertia/mass-slugs"] * NEWTON_PER_POUND / METRE_PER_FOOT
+    # the units are sized for the file's own mass, whatever the landing's
+    sizing_loads = ac.static_loads(lay, mass * ac.STANDARD_GRAVITY, lay.ground_pitch)
+    if setup.mass is not None:
+        if not (setup.mass > 0.0 and math.isfinite(setup.mass)):
+            raise LandingError(f"--mass {setup.mass:g}: must be a positive number of kg")
+        # the difference as a point mass at the file's centre of gravity (which stays there)
+        path = ac.write_copy(
+            plane, folder / "aircraft", earth_rotation=setup.earth_rotation, added_mass=(setup.mass - mass, cg)
+        )
+        fdm = ac.load(path, plane.name, 1e-3)
+        mass = fdm["inertia/mass-slugs"] * NEWTON_PER_POUND / METRE_PER_FOOT
+        cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
+        lay = ac.layout(plane, cg)
     weight = mass * ac.STANDARD_GRAVITY
     wing_area = fdm["metrics/Sw-sqft"] * METRE_PER_FOOT**2
-    sizing_loads = ac.static_loads(lay, weight, lay.ground_pitch)
     params: dict[str, dict[str, dict[str, float]]] = {}
     for n in lay.names:
         gear, wheel = ac.sized_parameters(sizing_loads[n])
