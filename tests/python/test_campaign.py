@@ -128,7 +128,9 @@ class Cluster:
 
         self.address = json.loads(sched_file.read_text())["address"]
 
-    def worker(self, name, hide_target=False):
+    def worker(self, name, hide_target=False, hide=None):
+        """A worker; hide_target: the checkout's target/ is an empty tmpfs for it
+        (hide: that folder instead)."""
         env = dict(os.environ, FOURBAR_CAMPAIGN_CACHE=str(self.tmp / f"cache-{name}"))
         cmd = [
             str(VENV / "dask"),
@@ -145,15 +147,16 @@ class Cluster:
             "--local-directory",
             str(self.tmp / f"dask-{name}"),
         ]
-        if hide_target:
-            # A worker that cannot see the checkout's target/: a tmpfs over it
-            # in a mount namespace of its own.
+        hidden = REPO / "target" if hide_target else hide
+        if hidden is not None:
+            # A worker that cannot see the checkout's target/ (or `hide`): a tmpfs
+            # over it in a mount namespace of its own.
             cmd = [
                 "unshare",
                 "--mount",
                 "sh",
                 "-c",
-                f'mount -t tmpfs tmpfs "{REPO / "target"}" && exec "$0" "$@"',
+                f'mount -t tmpfs tmpfs "{hidden}" && exec "$0" "$@"',
                 *cmd,
             ]
         p = subprocess.Popen(

@@ -262,3 +262,14 @@ def test_a_hard_landing_says_what_happened_and_still_writes(args, said, tmp_path
     s = json.loads((tmp_path / "summary.json").read_text())
     assert said.split(": ")[-1] in (tmp_path / "report.md").read_text() or said in json.dumps(s)
     assert (tmp_path / "history.parquet").is_file()
+
+
+def test_fourbar_land_mass_is_jsbsims_mass_and_keeps_the_units_sizing():
+    """--mass: JSBSim's own mass is the one given (the file's 90 kg is JSBSim's conversion of
+    it), and the units' parameters are those of the file's mass."""
+    base = coupling.land("fourbar_uav", coupling.Setup(stop_time=0.01))
+    heavy = coupling.land("fourbar_uav", coupling.Setup(stop_time=0.01, mass=110.0))
+    assert heavy.mass == pytest.approx(110.0, rel=1e-12) and base.mass == pytest.approx(90.0, rel=1e-6)
+    assert heavy.parameters == base.parameters
+    assert heavy.static_loads == base.static_loads
+    assert heavy.weight == pytest.approx(110.0 * 9.80665, rel=1e-12)

@@ -132,12 +132,12 @@ def write_copy(
     where: Path,
     keep_bogeys: bool = False,
     earth_rotation: bool = True,
-    added_mass: tuple[float, tuple[float, float, float]] | None = None,
+    added_weight: tuple[float, tuple[float, float, float]] | None = None,
 ) -> Path:
     """A copy of the aircraft's folder under `where` (JSBSim's aircraft path) whose file has
     its BOGEY contacts removed (unless keep_bogeys) and the units' external reactions added;
     without earth_rotation a planet element stops the Earth (its Coriolis force on the sink
-    speed is the one force of a symmetric landing that is not symmetric). added_mass = (kg,
+    speed is the one force of a symmetric landing that is not symmetric). added_weight = (lbs,
     structural location in inches): a point mass there (negative: lighter), which at the
     centre of gravity changes neither it nor the inertias about it."""
     target = where / aircraft.name
@@ -159,14 +159,14 @@ def write_copy(
             # JSBSim reads the sections in any order; before the FCS like its own files.
             index = list(root).index(ground) + 1 if ground is not None else len(root)
             root.insert(index, ext)
-    if added_mass is not None:
+    if added_weight is not None:
         balance = root.find("mass_balance")
         if balance is None:
             raise LandingError(f"aircraft {aircraft.name} has no mass_balance to change the mass of")
         point = ET.SubElement(balance, "pointmass", name="fourbar landing mass")
-        ET.SubElement(point, "weight", unit="LBS").text = repr(added_mass[0] * STANDARD_GRAVITY / NEWTON_PER_POUND)
+        ET.SubElement(point, "weight", unit="LBS").text = repr(added_weight[0])
         loc = ET.SubElement(point, "location", unit="IN")
-        for axis, v in zip(("x", "y", "z"), added_mass[1]):
+        for axis, v in zip(("x", "y", "z"), added_weight[1]):
             ET.SubElement(loc, axis).text = repr(v)
     if not earth_rotation:
         planet = ET.Element("planet", name="Earth without rotation")

@@ -225,10 +225,10 @@ def prepare(aircraft_name: str, setup: Setup, folder: Path) -> Prepared:
     if setup.mass is not None:
         if not (setup.mass > 0.0 and math.isfinite(setup.mass)):
             raise LandingError(f"--mass {setup.mass:g}: must be a positive number of kg")
-        # the difference as a point mass at the file's centre of gravity (which stays there)
-        path = ac.write_copy(
-            plane, folder / "aircraft", earth_rotation=setup.earth_rotation, added_mass=(setup.mass - mass, cg)
-        )
+        # the difference as a point mass at the file's centre of gravity (which stays there),
+        # in JSBSim's own pounds per kilogram of this file (its conversions are its own)
+        added = (setup.mass - mass) * fdm["inertia/weight-lbs"] / mass
+        path = ac.write_copy(plane, folder / "aircraft", earth_rotation=setup.earth_rotation, added_weight=(added, cg))
         fdm = ac.load(path, plane.name, 1e-3)
         mass = fdm["inertia/mass-slugs"] * NEWTON_PER_POUND / METRE_PER_FOOT
         cg = (fdm["inertia/cg-x-in"], fdm["inertia/cg-y-in"], fdm["inertia/cg-z-in"])
