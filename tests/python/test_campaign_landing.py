@@ -233,6 +233,9 @@ def test_the_docs_example_spec_loads():
     s = spec.load_any(REPO / "docs" / "campaigns" / "uav-landings.toml", cli._variables)
     assert s.kind == "jsbsim-landing" and s.units == ["NOSE", "LEFT_MAIN", "RIGHT_MAIN"]
     assert s.conditions == ["level", "tail-down", "one-wheel"]
+    # docs/landing.md shows it as it is (without its two lines of how to run it)
+    body = "".join((REPO / "docs" / "campaigns" / "uav-landings.toml").read_text().splitlines(True)[2:])
+    assert f"```toml\n{body}```" in (REPO / "docs" / "landing.md").read_text()
 
 
 def test_a_landing_spec_path_is_resolved_from_the_spec_folder(tmp_path):

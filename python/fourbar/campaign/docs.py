@@ -91,6 +91,10 @@ def main() -> None:
         "nothing run), 3 when it ran but every landing failed, and 130 when interrupted (the batches "
         "written are kept).",
         "",
+        'Campaigns of JSBSim landings (a spec with `kind = "jsbsim-landing"`, for example '
+        "`docs/campaigns/uav-landings.toml`) land `fourbar land`'s landing per row, with each unit's "
+        'peaks: docs/landing.md, "Campaigns".',
+        "",
     ]
     for name, spec_text, _facts, text in parts:
         lines += [f"## `{name}`", "", f"`docs/campaigns/{name}.toml`:", "", "```toml", spec_text.rstrip(), "```", ""]
