@@ -396,8 +396,7 @@ impl RollingWheel {
             }
             trials += 1;
             let mid = 0.5 * (t + end);
-            let full = self.implicit(&x, end - t, &u_end);
-            let half = self.implicit(&x, mid - t, &at(mid));
+            let (full, half) = self.implicit_pair(&x, (end - t, &u_end), (mid - t, &at(mid)));
             let two = self.implicit(&half, end - mid, &u_end);
             let error = r * (full.omega - two.omega).abs();
             let scale =
@@ -419,6 +418,46 @@ impl RollingWheel {
     /// One backward-Euler sub-step of `dt` s from `x` with the inputs `u` at its end:
     /// `I_w (ω' − ω) = −dt (r_w F_x(ω') + c_b ω')`, `J' = J + dt F_x(ω')`.
     pub fn implicit(&self, x: &SpinState, dt: f64, u: &WheelInputs) -> SpinState {
+        match self.sub_step(x, dt, u) {
+            SubStep::Done(state) => state,
+            SubStep::Solve(mut solver) => {
+                while solver.iterate() {}
+                solver.finish()
+            }
+        }
+    }
+
+    /// Two independent sub-steps from `x` (of `dt_a` s to the inputs `u_a`, of `dt_b` s to `u_b`),
+    /// each exactly [`RollingWheel::implicit`]'s: their Newton iterations are interleaved, so that
+    /// the processor overlaps the two chains of divisions (each iteration waits on the last).
+    fn implicit_pair(
+        &self,
+        x: &SpinState,
+        (dt_a, u_a): (f64, &WheelInputs),
+        (dt_b, u_b): (f64, &WheelInputs),
+    ) -> (SpinState, SpinState) {
+        match (self.sub_step(x, dt_a, u_a), self.sub_step(x, dt_b, u_b)) {
+            (SubStep::Solve(mut a), SubStep::Solve(mut b)) => {
+                let (mut more_a, mut more_b) = (true, true);
+                while more_a && more_b {
+                    more_a = a.iterate();
+                    more_b = b.iterate();
+                }
+                while more_a {
+                    more_a = a.iterate();
+                }
+                while more_b {
+                    more_b = b.iterate();
+                }
+                (a.finish(), b.finish())
+            }
+            (a, b) => (a.complete(), b.complete()),
+        }
+    }
+
+    /// A sub-step set up: done where no friction counts (the bearing alone), else the solver of
+    /// its implicit equation.
+    fn sub_step<'w>(&'w self, x: &SpinState, dt: f64, u: &WheelInputs) -> SubStep<'w> {
         let p = &self.params;
         let load = u.vertical_load.max(0.0);
         let v = u.forward_speed;
@@ -429,94 +468,190 @@ impl RollingWheel {
         if !(load > 0.0 && theta.is_finite() && beta.is_finite()) {
             // No friction that counts beside the inertia or the bearing: the bearing alone.
             let omega = x.omega / (1.0 + dt * p.bearing_damping / p.inertia);
-            return SpinState {
+            return SubStep::Done(SpinState {
                 omega,
                 impulse: x.impulse + dt * load * self.drag_friction(self.slip(omega, v)),
-            };
+            });
         }
-        let omega = self.implicit_spin(x.omega, v, theta, beta);
-        let (mu, dmu) = curve(p.friction_max, p.slip_stiffness, self.slip(omega, v));
+        SubStep::Solve(SpinSolver::new(self, *x, dt, load, v, theta, beta))
+    }
+}
+
+/// A sub-step: its state, or the solver that finds it.
+enum SubStep<'w> {
+    Done(SpinState),
+    Solve(SpinSolver<'w>),
+}
+
+impl SubStep<'_> {
+    fn complete(self) -> SpinState {
+        match self {
+            SubStep::Done(state) => state,
+            SubStep::Solve(mut solver) => {
+                while solver.iterate() {}
+                solver.finish()
+            }
+        }
+    }
+}
+
+/// The root of `θ (w − ω) + μ_x(κ(w)) + β w`, by Newton's method kept inside the bracket that the
+/// signs give: between ω and the equilibrium, which lies between 0 and the lock v_x / r_w. Each
+/// point's curve is evaluated once: the residual's at ω starts the iteration, and the root's is
+/// the last iterate's where it stays the root.
+struct SpinSolver<'w> {
+    wheel: &'w RollingWheel,
+    x: SpinState,
+    dt: f64,
+    load: f64,
+    v: f64,
+    theta: f64,
+    beta: f64,
+    slip_speed: f64,
+    lo: f64,
+    hi: f64,
+    w: f64,
+    // μ_x and its slope at w, where `evaluated`
+    at_w: (f64, f64),
+    evaluated: bool,
+    iterations: usize,
+}
+
+impl<'w> SpinSolver<'w> {
+    fn new(
+        wheel: &'w RollingWheel,
+        x: SpinState,
+        dt: f64,
+        load: f64,
+        v: f64,
+        theta: f64,
+        beta: f64,
+    ) -> SpinSolver<'w> {
+        let r = wheel.params.rolling_radius;
+        let omega = x.omega;
+        let lock = v / r;
+        let mut s = SpinSolver {
+            wheel,
+            x,
+            dt,
+            load,
+            v,
+            theta,
+            beta,
+            slip_speed: wheel.slip_speed(v),
+            lo: omega,
+            hi: omega,
+            w: omega,
+            at_w: (0.0, 0.0),
+            evaluated: true,
+            iterations: 0,
+        };
+        s.at_w = s.friction(omega);
+        let (g0, _) = s.residual(omega, s.at_w);
+        if g0 == 0.0 {
+            s.iterations = MAX_NEWTON;
+        } else if g0 < 0.0 {
+            s.hi = lock.max(0.0).max(omega);
+        } else {
+            s.lo = lock.min(0.0).min(omega);
+        }
+        s
+    }
+
+    fn friction(&self, w: f64) -> (f64, f64) {
+        let p = &self.wheel.params;
+        curve(p.friction_max, p.slip_stiffness, self.wheel.slip(w, self.v))
+    }
+
+    fn residual(&self, w: f64, (mu, dmu): (f64, f64)) -> (f64, f64) {
+        let r = self.wheel.params.rolling_radius;
+        (
+            self.theta * (w - self.x.omega) + mu + self.beta * w,
+            self.theta + dmu * r / self.slip_speed + self.beta,
+        )
+    }
+
+    /// One iteration; false once the root is found (to the last double: Newton's steps where they
+    /// stay inside the bracket, halvings where not, so the bracket closes in on the root from
+    /// both sides).
+    fn iterate(&mut self) -> bool {
+        if self.iterations >= MAX_NEWTON {
+            return false;
+        }
+        self.iterations += 1;
+        let w = self.w;
+        if !self.evaluated {
+            self.at_w = self.friction(w);
+            self.evaluated = true;
+        }
+        let (g, dg) = self.residual(w, self.at_w);
+        if g == 0.0 {
+            return false;
+        }
+        if g < 0.0 {
+            self.lo = w;
+        } else {
+            self.hi = w;
+        }
+        let newton = w - g / dg;
+        if (newton - w).abs() <= f64::EPSILON * w.abs() {
+            // Newton's correction is below the last digit of w.
+            return false;
+        }
+        let middle = 0.5 * (self.lo + self.hi);
+        if middle <= self.lo || middle >= self.hi {
+            return false;
+        }
+        self.w = if newton > self.lo && newton < self.hi {
+            newton
+        } else {
+            middle
+        };
+        self.evaluated = false;
+        self.iterations < MAX_NEWTON
+    }
+
+    /// The sub-step's state from the root.
+    fn finish(self) -> SpinState {
+        let p = &self.wheel.params;
+        let r = p.rolling_radius;
+        let (omega0, v) = (self.x.omega, self.v);
+        let mut omega = self.w.clamp(self.lo, self.hi);
+        // v_x / r_w times r_w need not give v_x back: without a bearing, the root is not past the
+        // lock, so take the last double on ω's side of it.
+        let side = |w: f64| w * r - v;
+        if self.beta == 0.0 {
+            for _ in 0..64 {
+                if side(omega) * side(omega0) >= 0.0 {
+                    break;
+                }
+                omega = next_toward(omega, omega0);
+            }
+        }
+        let (mu, dmu) = if self.evaluated && omega.to_bits() == self.w.to_bits() {
+            self.at_w
+        } else {
+            self.friction(omega)
+        };
+        let (dt, load) = (self.dt, self.load);
         // dt F_x(ω') two ways, equal at the root: from the curve, or from the step's balance
         // −(I_w Δω + dt c_b ω') / r_w. The rounding of ω' moves the first by dt F_z μ' r_w / V and
         // the second by I_w / r_w per rad/s: take the one it moves less, so that the impulse is
         // accurate and the balance exact to rounding, in stiff and in gentle sub-steps alike.
-        let impulse = if theta >= dmu * r / self.slip_speed(v) {
+        let impulse = if self.theta >= dmu * r / self.wheel.slip_speed(v) {
             dt * load * mu
         } else {
-            -(p.inertia * (omega - x.omega) + dt * p.bearing_damping * omega) / r
+            -(p.inertia * (omega - omega0) + dt * p.bearing_damping * omega) / r
         };
         SpinState {
             omega,
-            impulse: x.impulse + impulse,
+            impulse: self.x.impulse + impulse,
         }
-    }
-
-    /// The root of `θ (w − ω) + μ_x(κ(w)) + β w`, by Newton's method kept inside the bracket that
-    /// the signs give: between ω and the equilibrium, which lies between 0 and the lock v_x / r_w.
-    fn implicit_spin(&self, omega: f64, v: f64, theta: f64, beta: f64) -> f64 {
-        let p = &self.params;
-        let r = p.rolling_radius;
-        let slip_speed = self.slip_speed(v);
-        let lock = v / r;
-        let residual = |w: f64| {
-            let (mu, dmu) = curve(p.friction_max, p.slip_stiffness, self.slip(w, v));
-            (
-                theta * (w - omega) + mu + beta * w,
-                theta + dmu * r / slip_speed + beta,
-            )
-        };
-        let (g0, _) = residual(omega);
-        if g0 == 0.0 {
-            return omega;
-        }
-        let (mut lo, mut hi) = if g0 < 0.0 {
-            (omega, lock.max(0.0).max(omega))
-        } else {
-            (lock.min(0.0).min(omega), omega)
-        };
-        let mut w = omega;
-        // To the last double: Newton's steps where they stay inside the bracket, halvings where
-        // not, so the bracket closes in on the root from both sides.
-        for _ in 0..300 {
-            let (g, dg) = residual(w);
-            if g == 0.0 {
-                break;
-            }
-            if g < 0.0 {
-                lo = w;
-            } else {
-                hi = w;
-            }
-            let newton = w - g / dg;
-            if (newton - w).abs() <= f64::EPSILON * w.abs() {
-                // Newton's correction is below the last digit of w.
-                break;
-            }
-            let middle = 0.5 * (lo + hi);
-            if middle <= lo || middle >= hi {
-                break;
-            }
-            w = if newton > lo && newton < hi {
-                newton
-            } else {
-                middle
-            };
-        }
-        let mut w = w.clamp(lo, hi);
-        // v_x / r_w times r_w need not give v_x back: without a bearing, the root is not past the
-        // lock, so take the last double on ω's side of it.
-        let side = |w: f64| w * r - v;
-        if beta == 0.0 {
-            for _ in 0..64 {
-                if side(w) * side(omega) >= 0.0 {
-                    break;
-                }
-                w = next_toward(w, omega);
-            }
-        }
-        w
     }
 }
+
+/// The Newton iterations one sub-step's root may take (it takes a few).
+const MAX_NEWTON: usize = 300;
 
 /// The magic formula with C = 1 and D = `level`, of slope `stiffness` at 0: the value and the
 /// derivative at `s`. B s is formed as stiffness s / level, so that no factor overflows alone.
