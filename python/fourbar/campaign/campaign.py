@@ -26,6 +26,7 @@ import signal
 import sys
 import threading
 import time
+import uuid
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
@@ -428,8 +429,10 @@ def run(
             )
             t_submit = time.monotonic()
             data = spec.aircraft_bytes if isinstance(spec, LandingSpec) else spec.ssp_bytes
-            payload = client.scatter(data, broadcast=True, hash=True)
-            tag = spec.digest()[:12]
+            # Keys unique to this run: a key shared with an earlier client on the same
+            # scheduler can be forgotten under this one when that client's release lands late.
+            payload = client.scatter(data, broadcast=True, hash=False)
+            tag = f"{spec.digest()[:12]}-{uuid.uuid4().hex[:8]}"
             futures = {}
             for b, lo, hi in todo:
                 f = client.submit(
