@@ -482,9 +482,9 @@ def test_the_master_fails_on_a_status_other_than_ok(session):
 @pytest.mark.parametrize(
     "params, message",
     [
-        ({"liftFactor": 1.5}, "liftFactor = 1.5 must be between 0 (no lift) and 1 (the wing carries the whole weight)"),
-        ({"liftFactor": -0.1}, "liftFactor = -0.1 must be between 0 (no lift) and 1"),
-        ({"sinkSpeed": -2.0}, "sinkSpeed = -2 m/s must not be negative"),
+        ({"liftFactor": 1.5}, "liftFactor = 1.5 is above its maximum 1"),
+        ({"liftFactor": -0.1}, "liftFactor = -0.1 is below its minimum 0"),
+        ({"sinkSpeed": -2.0}, "sinkSpeed = -2 m/s is below its minimum 0"),
     ],
 )
 def test_the_rig_refuses_lift_and_sink_speed_outside_their_bounds(session, params, message):

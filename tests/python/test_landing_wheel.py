@@ -352,9 +352,9 @@ def test_the_fmi3_fmu_gives_the_fmi2_results_bit_for_bit(fmi_type):
 @pytest.mark.parametrize(
     "name,value,words",
     [
-        ("inertia", 0.0, "inertia = 0 kg.m2 must be positive and finite"),
-        ("initialSpin", -1.0, "initialSpin = -1 rad/s must be zero or positive and finite"),
-        ("bearingDamping", -0.5, "bearingDamping = -0.5 N.m.s/rad must be zero or positive and finite"),
+        ("inertia", 0.0, "inertia = 0 kg.m2 is below its minimum 2.2250738585072014e-308: it must be positive"),
+        ("initialSpin", -1.0, "initialSpin = -1 rad/s is below its minimum 0"),
+        ("bearingDamping", -0.5, "bearingDamping = -0.5 N.m.s/rad is below its minimum 0"),
     ],
 )
 def test_a_value_past_a_bound_is_refused_with_its_message(version, name, value, words, fmu_log):

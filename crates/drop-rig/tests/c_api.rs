@@ -82,17 +82,25 @@ fn the_coupling_signals_start_right_in_initialization_mode_and_after() {
 #[test]
 fn invalid_parameters_are_refused_with_the_rule_and_change_nothing() {
     let cases: [(Var, f64, &str); 8] = [
-        (Var::Mass, 0.0, "mass = 0 kg must be positive and finite"),
+        (
+            Var::Mass,
+            0.0,
+            "mass = 0 kg is below its minimum 2.2250738585072014e-308: it must be positive",
+        ),
         (
             Var::Mass,
             -40.0,
-            "mass = -40 kg must be positive and finite",
+            "mass = -40 kg is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
-        (Var::G, 0.0, "g = 0 m/s2 must be positive and finite"),
+        (
+            Var::G,
+            0.0,
+            "g = 0 m/s2 is below its minimum 2.2250738585072014e-308: it must be positive",
+        ),
         (
             Var::DropHeight,
             -0.1,
-            "dropHeight = -0.1 m must not be negative",
+            "dropHeight = -0.1 m is below its minimum 0",
         ),
         (
             Var::SinkSpeed,

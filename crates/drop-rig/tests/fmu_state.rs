@@ -120,8 +120,8 @@ fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
     let same = forge(&bytes, 0, 40.0);
     assert_eq!(same, bytes);
     let cases = [
-        (0, -1.0, "mass = -1 kg must be positive and finite"),
-        (4, -0.5, "dropHeight = -0.5 m must not be negative"),
+        (0, -1.0, "mass = -1 kg is below its minimum 2.2250738585072014e-308: it must be positive"),
+        (4, -0.5, "dropHeight = -0.5 m is below its minimum 0"),
         (9, f64::NAN, "the serialized x[0] = NaN is not finite"),
         (
             13,
@@ -132,7 +132,7 @@ fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
         (
             6,
             -1.0,
-            "wheelMass = -1 kg must be zero (no wheel) or positive",
+            "wheelMass = -1 kg is below its minimum 0",
         ),
         (12, f64::NAN, "the serialized x[3] = NaN is not finite"),
     ];

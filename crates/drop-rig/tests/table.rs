@@ -35,3 +35,12 @@ fn the_start_values_are_the_nominal_drop() {
         assert_eq!(m.get_real(var), Some(value), "{var:?}");
     }
 }
+
+/// Every min and max of the modelDescription, refused just past it with the layer's one
+/// message, accepted at it.
+#[test]
+fn the_declared_bounds_are_enforced() {
+    fmi2::testing::check_bounds::<drop_rig::DropTestRig>(include_str!(
+        "../../../modelDescription/DropTestRig.xml"
+    ));
+}

@@ -224,10 +224,14 @@ fn read_model<M: Model>(r: &mut StateReader) -> Result<(M, InputRates), ModelErr
         match v.ty {
             VarType::Real => {
                 let x = r.f64();
-                crate::instance::finite(v.var, x).map_err(refused)?;
+                v.admit_real(x).map_err(refused)?;
                 m.set_real(v.var, x).map_err(refused)?
             }
-            VarType::Integer => m.set_integer(v.var, r.u32() as i32).map_err(refused)?,
+            VarType::Integer => {
+                let x = r.u32() as i32;
+                v.admit_integer(x).map_err(refused)?;
+                m.set_integer(v.var, x).map_err(refused)?
+            }
             _ => match r.u32() {
                 b @ (0 | 1) => m.set_boolean(v.var, b == 1).map_err(refused)?,
                 b => return Err(format!("the serialized {} = {b} is not a Boolean", v.name)),

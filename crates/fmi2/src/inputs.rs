@@ -99,9 +99,7 @@ impl InputRates {
                     num(x)
                 )
             };
-            if !x.is_finite() {
-                return Err(refused("not a finite number".into()));
-            }
+            v.admit_real(x).map_err(refused)?;
             model.check_real(v.var, x).map_err(refused)?;
         }
         let next: Vec<_> = moved().map(|(v, _, x)| (v.var, x)).collect();

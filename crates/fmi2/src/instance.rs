@@ -60,18 +60,6 @@ impl From<ModelError> for Failure {
     }
 }
 
-/// A Real the host sets must be finite: checked here, before the model's own checks.
-#[inline(always)]
-pub fn finite<V: Variable>(var: V, value: f64) -> std::result::Result<(), ModelError> {
-    if value.is_finite() {
-        return Ok(());
-    }
-    Err(crate::model::refusal(format_args!(
-        "{} = {value} is not a finite number",
-        var.name()
-    )))
-}
-
 /// Formats an error out of line, so that a check on the step path costs a compare.
 #[cold]
 #[inline(never)]
@@ -411,7 +399,7 @@ impl<M: Model> Instance<M> {
         if let ([r], [value]) = (vr, values) {
             let var = Self::variable(VarType::Real, *r)?;
             self.check_settable(var)?;
-            finite(var, *value)?;
+            var.info().admit_real(*value)?;
             self.model.set_real(var, *value)?;
             self.inputs.reset(var);
             return Ok(Outcome::Ok);
@@ -420,7 +408,7 @@ impl<M: Model> Instance<M> {
         for (&r, &value) in vr.iter().zip(values) {
             let var = Self::variable(VarType::Real, r)?;
             self.check_settable(var)?;
-            finite(var, value)?;
+            var.info().admit_real(value)?;
             self.model.check_real(var, value)?;
         }
         for (&r, &value) in vr.iter().zip(values) {
@@ -436,6 +424,7 @@ impl<M: Model> Instance<M> {
         for (&r, &value) in vr.iter().zip(values) {
             let var = Self::variable(VarType::Integer, r)?;
             self.check_settable(var)?;
+            var.info().admit_integer(value)?;
             staged.set_integer(var, value)?;
         }
         self.model = staged;

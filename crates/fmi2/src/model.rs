@@ -69,6 +69,54 @@ macro_rules! output_map {
     };
 }
 
+/// One map from variables to the fields of a struct that holds their values, of any
+/// `Copy` type: `fmi2::field_map!(pub mod states: f64 for RigState { Z => z, V => v })`
+/// gives the module `states` with `VARS` (in map order), `get(&s, var)` and
+/// `set(&mut s, var, value)` (`None`/`false` for a variable not in the map), so that an
+/// adapter declares once which variable is which field and routes get and set through
+/// the map. A field may be a path (`p.k_s`). `Var` must be in scope where it is invoked.
+#[macro_export]
+macro_rules! field_map {
+    ($vis:vis mod $name:ident: $t:ty, for $ty:ty { $($var:ident => $($field:ident).+),* $(,)? }) => {
+        /// Variables and their fields (`fmi2::field_map!`).
+        $vis mod $name {
+            #[allow(unused_imports)]
+            use super::*;
+
+            pub const VARS: &[Var] = &[$(Var::$var),*];
+
+            #[inline(always)]
+            pub fn get(s: &$ty, var: Var) -> Option<$t> {
+                match var {
+                    $(Var::$var => Some(s.$($field).+),)*
+                    #[allow(unreachable_patterns)]
+                    _ => None,
+                }
+            }
+
+            /// Stores `value` in the field of `var`; false if `var` is not in the map.
+            #[inline(always)]
+            pub fn set(s: &mut $ty, var: Var, value: $t) -> bool {
+                match var {
+                    $(Var::$var => s.$($field).+ = value,)*
+                    #[allow(unreachable_patterns)]
+                    _ => return false,
+                }
+                true
+            }
+        }
+    };
+}
+
+/// The parameter map beside the output map: [`field_map!`] for Real parameters and
+/// inputs, `fmi2::param_map!(pub mod params for GearLoad { A => p.a, Mass => mass })`.
+#[macro_export]
+macro_rules! param_map {
+    ($vis:vis mod $name:ident for $ty:ty { $($body:tt)* }) => {
+        $crate::field_map!($vis mod $name: f64, for $ty { $($body)* });
+    };
+}
+
 /// What an operation tells the host besides its values.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
@@ -119,8 +167,8 @@ pub trait Model: Clone + Send + Sized + 'static {
             .filter(|v| crate::fmustate::in_state(v))
         {
             let set = match v.start {
-                Start::Real(x) => m.set_real(v.var, x),
-                Start::Integer(x) => m.set_integer(v.var, x),
+                Start::Real(x) => v.admit_real(x).and_then(|()| m.set_real(v.var, x)),
+                Start::Integer(x) => v.admit_integer(x).and_then(|()| m.set_integer(v.var, x)),
                 Start::Boolean(x) => m.set_boolean(v.var, x),
                 Start::None | Start::String(_) => Ok(()),
             };

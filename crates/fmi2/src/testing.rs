@@ -240,6 +240,79 @@ pub fn check_calls<M: Model>() {
     assert!(!m.raw.replace("%%", "").contains('%'));
 }
 
+/// The layer enforces every `min` and `max` of the modelDescription `xml` (read here
+/// by the XML reader, not from the generated table): for each Real parameter and
+/// input that declares one, the nearest value below the minimum (above the maximum)
+/// is refused by fmi2SetReal with fmi2Error and the one message naming the bound, and
+/// the bounds themselves are accepted.
+pub fn check_bounds<M: Model>(xml: &str) {
+    use crate::model::num;
+    let md = landing_gear_md::ModelDescription::parse(xml).expect("the modelDescription parses");
+    let mut checked = 0;
+    for v in md.variables.iter().filter(|v| {
+        v.var_type == landing_gear_md::VarType::Real
+            && matches!(v.causality.as_str(), "parameter" | "input")
+            && (v.min.is_some() || v.max.is_some())
+    }) {
+        let var = M::Var::lookup(crate::vars::VarType::Real, v.value_reference)
+            .unwrap_or_else(|| panic!("{} is in the variable table", v.name));
+        let unit = match v.unit.as_deref() {
+            None | Some("1") => String::new(),
+            Some(u) => format!(" {u}"),
+        };
+        let sides = [
+            (v.min.as_deref(), "below its minimum", -1.0),
+            (v.max.as_deref(), "above its maximum", 1.0),
+        ];
+        for (bound, side, direction) in sides {
+            let Some(text) = bound else { continue };
+            let bound: f64 = text.parse().expect("a bound is a number");
+            let past = next_after(bound, direction);
+            let positive = if bound == f64::MIN_POSITIVE {
+                ": it must be positive"
+            } else {
+                ""
+            };
+            let expected = format!(
+                "fmi2SetReal: {} = {}{unit} is {side} {text}{positive}",
+                v.name,
+                num(past)
+            );
+            let f = Fmu::<M>::new();
+            assert_eq!(f.set(var, past), fmi2Error, "{expected}");
+            let m = f.last();
+            assert_eq!(m.raw, expected);
+            assert_eq!(m.category, "logStatusError");
+            // The bound itself passes the layer. A model may still refuse it for its
+            // physics, never for the bound: the least positive normal as an inertia
+            // makes der(omega) overflow, which is a refusal of its own.
+            let f = Fmu::<M>::new();
+            if f.set(var, bound) != fmi2OK {
+                let m = f.last().raw;
+                assert!(
+                    m.ends_with("not a finite number") && !m.contains(side),
+                    "{} = {text} (its bound) is refused: {m}",
+                    v.name
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 0, "the modelDescription declares no bound");
+}
+
+/// The next float from `x` toward the sign of `direction`.
+fn next_after(x: f64, direction: f64) -> f64 {
+    let bits = x.to_bits();
+    let next = match (x == 0.0, direction > 0.0, x > 0.0) {
+        (true, true, _) => 1,
+        (true, false, _) => (-0.0f64).to_bits() | 1,
+        (false, up, positive) if up == positive => bits + 1,
+        _ => bits - 1,
+    };
+    f64::from_bits(next)
+}
+
 /// Every Real unknown of a model's table (its Real outputs and calculated
 /// parameters), so that a test over them checks a new output without a list.
 pub fn real_unknowns<V: Variable>() -> Vec<V> {

@@ -66,6 +66,50 @@ pub enum Start {
     String(&'static str),
 }
 
+/// A variable's declared `min` and `max` (either may be infinite: not declared) and its
+/// unit, for the one message of a value outside them ([`Bounds::admit`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: f64,
+    pub max: f64,
+    /// The XML's `unit`, empty if none.
+    pub unit: &'static str,
+}
+
+impl Bounds {
+    /// `value` within `[min, max]`, or the one message of the layer naming the bound.
+    #[inline(always)]
+    pub fn admit(&self, name: &str, value: f64) -> Result<(), String> {
+        if value >= self.min && value <= self.max {
+            return Ok(());
+        }
+        Err(self.refusal(name, value))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, name: &str, value: f64) -> String {
+        let unit = if self.unit.is_empty() { "" } else { " " };
+        let (side, bound) = if value < self.min {
+            ("below its minimum", self.min)
+        } else {
+            ("above its maximum", self.max)
+        };
+        // FMI has no exclusive bound: a "> 0" is declared as the least positive normal.
+        let why = if bound == f64::MIN_POSITIVE {
+            ": it must be positive"
+        } else {
+            ""
+        };
+        format!(
+            "{name} = {}{unit}{} is {side} {}{why}",
+            crate::model::num(value),
+            self.unit,
+            crate::model::num(bound)
+        )
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 pub struct VarInfo<V: 'static> {
     pub var: V,
@@ -75,6 +119,36 @@ pub struct VarInfo<V: 'static> {
     pub causality: Causality,
     pub variability: Variability,
     pub start: Start,
+    /// The declared `min`/`max` of a Real or Integer, if it declares either: the layer
+    /// refuses a value outside them wherever one is set.
+    pub bounds: Option<&'static Bounds>,
+}
+
+impl<V: Variable> VarInfo<V> {
+    /// A Real the host (or a start value, an FMU state, an input's extrapolation) sets:
+    /// finite and within the declared bounds, checked before the model's own checks.
+    #[inline(always)]
+    pub fn admit_real(&self, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(crate::model::refusal(format_args!(
+                "{} = {value} is not a finite number",
+                self.name
+            )));
+        }
+        match self.bounds {
+            None => Ok(()),
+            Some(b) => b.admit(self.name, value),
+        }
+    }
+
+    /// An Integer within the declared bounds.
+    #[inline(always)]
+    pub fn admit_integer(&self, value: i32) -> Result<(), String> {
+        match self.bounds {
+            None => Ok(()),
+            Some(b) => b.admit(self.name, f64::from(value)),
+        }
+    }
 }
 
 /// The capability flags and counts of a modelDescription.

@@ -95,9 +95,8 @@ fn damper_law_is_an_enumeration_and_bad_values_are_refused() {
     assert_eq!(f.set(vr(Var::CQ), -2.0), fmi3Error);
     let m = f.last();
     assert!(
-        m.text.contains(
-            "fmi3SetFloat64: c_q = -2 N.s2/m2 must be zero (no orifice damper) or positive"
-        ),
+        m.text
+            .contains("fmi3SetFloat64: c_q = -2 N.s2/m2 is below its minimum 0"),
         "{}",
         m.text
     );

@@ -4,7 +4,6 @@
 
 use crate::vars::{Var, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
-use fmi2::model::refusal;
 use fmi2::{Model, ModelError};
 use landing_gear_model::{ForceLaw, Gear, Members, Params, Partial, Sensitivities, State, Warm};
 
@@ -278,29 +277,11 @@ impl Model for GearLoad {
         }
     }
 
-    /// Always inlined: on the input path the checks fold to compares, and
-    /// `refusal` formats out of line.
-    #[inline(always)]
-    fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {
-        match var {
-            Var::Mass if value < 0.0 => Err(refusal(format_args!(
-                "mass = {value} kg must not be negative"
-            ))),
-            Var::KS if value <= 0.0 => Err(refusal(format_args!(
-                "k_s = {value} N/m must be positive and finite"
-            ))),
-            Var::G if value < 0.0 => Err(refusal(format_args!(
-                "g = {value} m/s2 must not be negative"
-            ))),
-            _ => Ok(()),
-        }
-    }
-
     /// A new k_s rescales the gear at once (it is tunable); the geometry waits
-    /// for `initialize`. The layer passes only parameters and inputs.
+    /// for `initialize`. The layer passes only parameters and inputs, within their
+    /// declared bounds (mass, g >= 0, k_s > 0).
     #[inline(always)]
     fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
-        self.check_real(var, value)?;
         match var {
             Var::Mass => self.mass = value,
             Var::Load => self.load = value,
@@ -351,12 +332,6 @@ impl Model for GearLoad {
     /// Builds the gear from the parameters (fixed from here on) and computes
     /// the outputs for the current inputs.
     fn initialize(&mut self) -> Result<(), ModelError> {
-        if !(self.g.is_finite() && self.g >= 0.0) {
-            return Err(format!(
-                "g = {} m/s2 must be finite and not negative",
-                self.g
-            ));
-        }
         let gear = Gear::new(self.p).map_err(|e| e.to_string())?;
         self.gear = Some(gear);
         self.last_warm = None;

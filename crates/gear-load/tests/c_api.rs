@@ -138,8 +138,8 @@ fn non_finite_or_negative_inputs_are_errors_and_outputs_keep_their_values() {
     for (var, value, words) in [
         (Var::Mass, f64::NAN, "mass = NaN"),
         (Var::Load, f64::INFINITY, "load = inf"),
-        (Var::Mass, -1.0, "mass = -1 kg must not be negative"),
-        (Var::KS, 0.0, "k_s = 0 N/m must be positive"),
+        (Var::Mass, -1.0, "fmi2SetReal: mass = -1 kg is below its minimum 0"),
+        (Var::KS, 0.0, "fmi2SetReal: k_s = 0 N/m is below its minimum 2.2250738585072014e-308: it must be positive"),
     ] {
         let f = Fmu::initialized();
         let before = f.get(Var::Deflection);

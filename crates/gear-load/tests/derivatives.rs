@@ -221,7 +221,7 @@ fn input_derivatives_are_used_inside_the_step_and_give_output_derivatives() {
     assert_eq!(f.step(0.0, 1.0), fmi2Error);
     let message = f.last().raw;
     assert!(
-        message.contains("mass extrapolated over the step of 1 s with its derivative -100 becomes -60: mass = -60 kg must not be negative"),
+        message.contains("mass extrapolated over the step of 1 s with its derivative -100 becomes -60: mass = -60 kg is below its minimum 0"),
         "{message}"
     );
 }

@@ -96,7 +96,7 @@ fn a_forged_payload_with_a_valid_checksum_is_refused_with_the_reason() {
     // The layer's d(mass)/dt and d(load)/dt, then the hidden state: flags, cos^2, sin^2.
     let (d_mass, flags, cos2) = (hidden - 16, hidden, hidden + 4);
     let cases = [
-        (put(mass, -1.0), "mass = -1 kg must not be negative"),
+        (put(mass, -1.0), "the serialized mass is refused: mass = -1 kg is below its minimum 0"),
         (
             put(d_mass, f64::NAN),
             "the serialized d(mass)/dt is refused: the derivative of mass = NaN is not a finite number",

@@ -5,11 +5,11 @@
 
 use crate::vars::{Var, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
-use fmi2::model::{num, refusal};
+use fmi2::model::num;
 use fmi2::{Model, ModelError};
 use landing_gear_model::{
     DamperLaw, ForceLaw, MemberCache, StrokeGear, StrokeOutputs, StrokeParams, StrokePartial,
-    StrokePartials, MAX_REBOUND_FACTOR,
+    StrokePartials,
 };
 
 fmi2::output_map!(pub mod outputs for StrokeOutputs {
@@ -406,39 +406,12 @@ impl Model for GearStroke {
         }
     }
 
-    /// Checks a Real value for `var` without storing it (so that a vector of
-    /// values is applied all or nothing). Always inlined: on the input path the
-    /// checks fold to compares, and `refusal` formats out of line. The lengths
-    /// are checked together in `initialize`, where their bounds are known.
-    #[inline(always)]
-    fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {
-        match var {
-            Var::KS if value <= 0.0 => {
-                Err(refusal(format_args!("k_s = {value} N/m must be positive")))
-            }
-            Var::CD if value < 0.0 => Err(refusal(format_args!(
-                "c_d = {value} N.s/m must be zero (no damper) or positive"
-            ))),
-            Var::CQ if value < 0.0 => Err(refusal(format_args!(
-                "c_q = {value} N.s2/m2 must be zero (no orifice damper) or positive"
-            ))),
-            Var::ReboundFactor if !(0.0..=MAX_REBOUND_FACTOR).contains(&value) => {
-                Err(refusal(format_args!(
-                    "reboundFactor = {value} must be from 0 to {MAX_REBOUND_FACTOR}: the damper's coefficient in extension is this factor times the one in compression"
-                )))
-            }
-            Var::KStop if value <= 0.0 => Err(refusal(format_args!(
-                "k_stop = {value} N/m must be positive"
-            ))),
-            _ => Ok(()),
-        }
-    }
-
-    /// Stores a checked Real value. A new k_s or c_d retunes the gear at once
-    /// (they are tunable); the geometry waits for `initialize`.
+    /// Stores a Real value, which the layer has checked against its declared bounds
+    /// (k_s, k_stop > 0; c_d, c_q >= 0; reboundFactor in [0, 100]). A new k_s or c_d
+    /// retunes the gear at once (they are tunable); the geometry waits for `initialize`:
+    /// the lengths are checked together there, where their relations are known.
     #[inline(always)]
     fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
-        self.check_real(var, value)?;
         match var {
             Var::Stroke => self.stroke = value,
             Var::StrokeRate => self.stroke_rate = value,

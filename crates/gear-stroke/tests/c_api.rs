@@ -343,7 +343,6 @@ fn parameters_are_checked_at_initialization_with_the_variable_and_bound_named() 
         (Var::L0, 0.4, "L0 = 0.4 m must be less than b + a/2 = 0.4 m"),
         (Var::L0, 0.1, "L0 = 0.1 m must be at least b - a/2 = 0.2 m"),
         (Var::B, 0.1, "b = 0.1 m must be greater than a/2 = 0.1 m"),
-        (Var::A, -0.2, "a = -0.2 m must be positive"),
     ] {
         let f = Fmu::new();
         assert_eq!(
@@ -361,12 +360,12 @@ fn parameters_are_checked_at_initialization_with_the_variable_and_bound_named() 
         );
     }
     for (var, value, words) in [
-        (Var::KS, 0.0, "k_s = 0 N/m must be positive"),
         (
-            Var::CD,
-            -1.0,
-            "c_d = -1 N.s/m must be zero (no damper) or positive",
+            Var::KS,
+            0.0,
+            "k_s = 0 N/m is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
+        (Var::CD, -1.0, "c_d = -1 N.s/m is below its minimum 0"),
         (Var::Stroke, f64::NAN, "stroke = NaN is not a finite number"),
         (
             Var::StrokeRate,
@@ -383,9 +382,22 @@ fn parameters_are_checked_at_initialization_with_the_variable_and_bound_named() 
         assert_eq!(f.get(Var::Force), before, "outputs keep their values");
     }
     // Fixed parameters are checked when they are set, before initialization.
-    let f = Fmu::new();
-    assert_eq!(f.set(Var::KStop, -5.0), fmi2Error);
-    assert!(f.last().raw.contains("k_stop = -5 N/m must be positive"));
+    for (var, value, words) in [
+        (
+            Var::KStop,
+            -5.0,
+            "k_stop = -5 N/m is below its minimum 2.2250738585072014e-308: it must be positive",
+        ),
+        (
+            Var::A,
+            -0.2,
+            "a = -0.2 m is below its minimum 2.2250738585072014e-308: it must be positive",
+        ),
+    ] {
+        let f = Fmu::new();
+        assert_eq!(f.set(var, value), fmi2Error, "{words}");
+        assert!(f.last().raw.contains(words), "{words}");
+    }
     let f = Fmu::new();
     assert_eq!(f.set_int(Var::ForceLaw, 3), fmi2Error);
     assert!(f.last().raw.contains("forceLaw = 3 must be 1"));

@@ -130,7 +130,7 @@ fn a_forged_payload_with_a_valid_checksum_is_refused() {
     let (hidden, at) = (hidden_offset::<Var>(), state_offset::<Var>);
     let flag_bits = fmi2::testing::forged(&bytes, |b| b[hidden] |= 8);
     for (input, words) in [
-        (forged(&bytes, at(Var::KS), -1.0), "k_s = -1 N/m must be positive"),
+        (forged(&bytes, at(Var::KS), -1.0), "the serialized k_s is refused: k_s = -1 N/m is below its minimum 2.2250738585072014e-308: it must be positive"),
         (forged(&bytes, at(Var::CD), f64::NAN), "c_d = NaN is not a finite number"),
         (
             forged(&bytes, at(Var::Stroke), f64::INFINITY),

@@ -89,17 +89,17 @@ fn negative_or_absurd_damper_parameters_are_refused_with_their_bounds() {
         (
             Var::CQ,
             -1.0,
-            "fmi2SetReal: c_q = -1 N.s2/m2 must be zero (no orifice damper) or positive",
+            "fmi2SetReal: c_q = -1 N.s2/m2 is below its minimum 0",
         ),
         (
             Var::ReboundFactor,
             -0.5,
-            "fmi2SetReal: reboundFactor = -0.5 must be from 0 to 100",
+            "fmi2SetReal: reboundFactor = -0.5 is below its minimum 0",
         ),
         (
             Var::ReboundFactor,
             3000.0,
-            "fmi2SetReal: reboundFactor = 3000 must be from 0 to 100",
+            "fmi2SetReal: reboundFactor = 3000 is above its maximum 100",
         ),
         (
             Var::CQ,

@@ -75,3 +75,12 @@ fn the_interface_is_the_issues() {
     assert_eq!(vrs, [40, 41, 42]);
     assert_eq!(Var::DamperLaw.info().ty, VarType::Integer);
 }
+
+/// Every min and max of the modelDescription, refused just past it with the layer's one
+/// message, accepted at it.
+#[test]
+fn the_declared_bounds_are_enforced() {
+    fmi2::testing::check_bounds::<gear_stroke::GearStroke>(include_str!(
+        "../../../modelDescription/FourBarLandingGearStroke.xml"
+    ));
+}

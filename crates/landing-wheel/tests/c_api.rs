@@ -67,42 +67,42 @@ fn invalid_parameters_are_refused_with_the_rule_and_change_nothing() {
         (
             Var::Inertia,
             0.0,
-            "inertia = 0 kg.m2 must be positive and finite",
+            "inertia = 0 kg.m2 is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
         (
             Var::RollingRadius,
             -0.1,
-            "rollingRadius = -0.1 m must be positive and finite",
+            "rollingRadius = -0.1 m is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
         (
             Var::FrictionMax,
             0.0,
-            "frictionMax = 0 must be positive and finite",
+            "frictionMax = 0 is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
         (
             Var::SlipStiffness,
             -8.0,
-            "slipStiffness = -8 must be positive and finite",
+            "slipStiffness = -8 is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
         (
             Var::CorneringStiffness,
             0.0,
-            "corneringStiffness = 0 1/rad must be positive and finite",
+            "corneringStiffness = 0 1/rad is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
         (
             Var::SlipSpeedFloor,
             0.0,
-            "slipSpeedFloor = 0 m/s must be positive and finite",
+            "slipSpeedFloor = 0 m/s is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
         (
             Var::BearingDamping,
             -1e-3,
-            "bearingDamping = -0.001 N.m.s/rad must be zero or positive and finite: a bearing takes energy out, it cannot put it in",
+            "bearingDamping = -0.001 N.m.s/rad is below its minimum 0",
         ),
         (
             Var::InitialSpin,
             -10.0,
-            "initialSpin = -10 rad/s must be zero or positive and finite: the wheel spins forward or stands at the start",
+            "initialSpin = -10 rad/s is below its minimum 0",
         ),
         (
             Var::VerticalLoad,

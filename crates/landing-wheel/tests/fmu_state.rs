@@ -121,13 +121,13 @@ fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
     // The forge itself is sound: an untouched field gives back an accepted state.
     assert_eq!(forge(&bytes, 0, 4e-3), bytes);
     let cases = [
-        (0, -1.0, "inertia = -1 kg.m2 must be positive and finite"),
+        (0, -1.0, "inertia = -1 kg.m2 is below its minimum 2.2250738585072014e-308: it must be positive"),
         (
             6,
             -0.5,
-            "bearingDamping = -0.5 N.m.s/rad must be zero or positive and finite",
+            "bearingDamping = -0.5 N.m.s/rad is below its minimum 0",
         ),
-        (7, -3.0, "initialSpin = -3 rad/s must be zero or positive"),
+        (7, -3.0, "initialSpin = -3 rad/s is below its minimum 0"),
         (11, f64::NAN, "the serialized x[0] = NaN is not finite"),
         (12, f64::INFINITY, "the serialized x[1] = inf is not finite"),
         (

@@ -43,3 +43,12 @@ fn the_start_values_are_the_uav_main_wheel() {
         assert_eq!(m.get_real(var), Some(value), "{var:?}");
     }
 }
+
+/// Every min and max of the modelDescription, refused just past it with the layer's one
+/// message, accepted at it.
+#[test]
+fn the_declared_bounds_are_enforced() {
+    fmi2::testing::check_bounds::<landing_wheel::LandingWheel>(include_str!(
+        "../../../modelDescription/LandingWheel.xml"
+    ));
+}

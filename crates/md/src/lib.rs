@@ -718,14 +718,15 @@ pub fn generate_rust_with(md: &ModelDescription, fmi3: Option<&fmi3::Fmi3Interfa
             (Some(x), VarType::String) => format!("String({x:?})"),
         };
         s.push_str(&format!(
-            "    fmi2::vars::VarInfo {{ var: Var::{}, name: {:?}, vr: {}, ty: fmi2::vars::VarType::{}, causality: fmi2::vars::Causality::{}, variability: fmi2::vars::Variability::{}, start: fmi2::vars::Start::{} }},\n",
+            "    fmi2::vars::VarInfo {{ var: Var::{}, name: {:?}, vr: {}, ty: fmi2::vars::VarType::{}, causality: fmi2::vars::Causality::{}, variability: fmi2::vars::Variability::{}, start: fmi2::vars::Start::{}, bounds: {} }},\n",
             rust_ident(&v.name),
             v.name,
             v.value_reference,
             v.var_type.name(),
             rust_ident(&v.causality),
             rust_ident(&v.variability),
-            start
+            start,
+            bounds_literal(v)
         ));
     }
     s.push_str("];\n\n");
@@ -936,6 +937,27 @@ fn dependencies_table(md: &ModelDescription, i: &fmi3::Fmi3Interface) -> String 
     }
     s.push_str("    ];\n");
     s
+}
+
+/// The `bounds` of a variable's generated `VarInfo`: `Some` for a Real or Integer that
+/// declares `min` or `max` (the other side infinite), which the layer enforces on every set.
+fn bounds_literal(v: &Variable) -> String {
+    if !matches!(v.var_type, VarType::Real | VarType::Integer)
+        || (v.min.is_none() && v.max.is_none())
+    {
+        return "None".into();
+    }
+    let side = |x: &Option<String>, none: &str| {
+        x.as_deref()
+            .map_or_else(|| none.to_string(), |x| format!("{}", float_literal(x)))
+    };
+    format!(
+        "Some(&fmi2::vars::Bounds {{ min: {}, max: {}, unit: {:?} }})",
+        side(&v.min, "f64::NEG_INFINITY"),
+        side(&v.max, "f64::INFINITY"),
+        // A dimensionless unit "1" is no unit in a message ("liftFactor = 1.5").
+        v.unit.as_deref().filter(|&u| u != "1").unwrap_or("")
+    )
 }
 
 fn float_literal(x: &str) -> String {
