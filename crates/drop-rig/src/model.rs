@@ -12,7 +12,9 @@
 use crate::vars::{Causality, Var, Variable};
 use fmi2::model::num;
 use fmi2::{Model, ModelError};
-use landing_gear_model::{DropRig, RigParams, RigState, Wheel, WheelState};
+use landing_gear_model::{
+    DropRig, RigDerivatives, RigOutputs, RigParams, RigState, Wheel, WheelState,
+};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DropTestRig {
@@ -26,6 +28,56 @@ pub struct DropTestRig {
     /// gearForce, N (up positive).
     gear_force: f64,
 }
+
+fmi2::param_map!(mod rig_params for RigParams {
+    Mass => mass,
+    G => g,
+    LiftFactor => lift_factor,
+    SinkSpeed => sink_speed,
+    DropHeight => drop_height,
+});
+
+fmi2::param_map!(mod wheel_params for Wheel {
+    WheelMass => mass,
+    TyreStiffness => tyre_stiffness,
+    TyreDamping => tyre_damping,
+});
+
+fmi2::param_map!(mod inputs for DropTestRig {
+    GearForce => gear_force,
+});
+
+fmi2::field_map!(mod states: f64, for DropTestRig {
+    Z => state.z,
+    V => state.v,
+    ZWheel => wheel_state.z,
+    VWheel => wheel_state.v,
+});
+
+fmi2::output_map!(pub mod outputs for RigOutputs {
+    Stroke => stroke,
+    StrokeRate => stroke_rate,
+    LoadFactor => load_factor,
+    Energy => energy,
+    TyreForce => tyre_force,
+    TyreDeflection => tyre_deflection,
+    InertiaLoadFactor => inertia_load_factor,
+    GroundLoadFactor => ground_load_factor,
+});
+
+/// The state derivatives of the carriage and of the wheel.
+#[derive(Clone, Copy, Debug)]
+pub struct Derivatives {
+    pub body: RigDerivatives,
+    pub wheel: RigDerivatives,
+}
+
+fmi2::output_map!(pub mod derivatives for Derivatives {
+    DerZ => body.dz_dt,
+    DerV => body.dv_dt,
+    DerZWheel => wheel.dz_dt,
+    DerVWheel => wheel.dv_dt,
+});
 
 impl DropTestRig {
     fn params(&self) -> &RigParams {
@@ -42,71 +94,53 @@ impl DropTestRig {
         })
     }
 
-    /// Every Real value the host can read, with its name.
-    fn readable(&self) -> [(&'static str, f64); 12] {
-        let o = self
-            .rig
-            .outputs(&self.state, &self.wheel_state, self.gear_force);
-        let d = self.rig.derivatives(&self.state, self.gear_force);
-        let dw = self
-            .rig
-            .wheel_derivatives(&self.wheel_state, self.gear_force);
-        [
-            ("stroke", o.stroke),
-            ("strokeRate", o.stroke_rate),
-            ("loadFactor", o.load_factor),
-            ("energy", o.energy),
-            ("tyreForce", o.tyre_force),
-            ("tyreDeflection", o.tyre_deflection),
-            ("inertiaLoadFactor", o.inertia_load_factor),
-            ("groundLoadFactor", o.ground_load_factor),
-            ("der(z)", d.dz_dt),
-            ("der(v)", d.dv_dt),
-            ("der(zWheel)", dw.dz_dt),
-            ("der(vWheel)", dw.dv_dt),
-        ]
+    fn outputs(&self) -> RigOutputs {
+        self.rig
+            .outputs(&self.state, &self.wheel_state, self.gear_force)
     }
 
-    /// The invariant: the first value that is not finite, if any. Parameters,
-    /// states and the input are finite by their own checks.
+    fn derivatives(&self) -> Derivatives {
+        Derivatives {
+            body: self.rig.derivatives(&self.state, self.gear_force),
+            wheel: self
+                .rig
+                .wheel_derivatives(&self.wheel_state, self.gear_force),
+        }
+    }
+
+    /// The invariant: the first value the host can read that is not finite, if any.
+    /// Parameters, states and the input are finite by their own checks.
     fn out_of_range(&self) -> Option<(&'static str, f64)> {
-        self.readable().into_iter().find(|(_, x)| !x.is_finite())
+        let (o, d) = (self.outputs(), self.derivatives());
+        let named = |(var, x): (&Var, f64)| (var.name(), x);
+        (outputs::VARS.iter().zip(outputs::values(&o)).map(named))
+            .chain(
+                derivatives::VARS
+                    .iter()
+                    .zip(derivatives::values(&d))
+                    .map(named),
+            )
+            .find(|(_, x)| !x.is_finite())
     }
 
     /// `self` with a Real value stored, checked: the one place a set is decided,
     /// so that checking and storing cannot disagree.
     fn with_real(&self, var: Var, value: f64) -> Result<DropTestRig, ModelError> {
         let name = var.name();
-        let mut next = *self;
-        match var {
-            Var::Mass | Var::G | Var::LiftFactor | Var::SinkSpeed | Var::DropHeight => {
-                let mut p = *self.rig.params();
-                match var {
-                    Var::Mass => p.mass = value,
-                    Var::G => p.g = value,
-                    Var::LiftFactor => p.lift_factor = value,
-                    Var::SinkSpeed => p.sink_speed = value,
-                    _ => p.drop_height = value,
-                }
-                p.validate().map_err(|e| e.message)?;
-                next.rig = DropTestRig::build(p, self.wheel)?;
-                // The parameters are fixed: the layer takes them only before
-                // fmi2ExitInitializationMode, where the states are still the initial ones.
-                next.state = next.rig.initial_state();
-                next.wheel_state = next.rig.initial_wheel_state();
-            }
-            Var::WheelMass | Var::TyreStiffness | Var::TyreDamping => {
-                match var {
-                    Var::WheelMass => next.wheel.mass = value,
-                    Var::TyreStiffness => next.wheel.tyre_stiffness = value,
-                    _ => next.wheel.tyre_damping = value,
-                }
-                next.rig = DropTestRig::build(*self.rig.params(), next.wheel)?;
-                next.state = next.rig.initial_state();
-                next.wheel_state = next.rig.initial_wheel_state();
-            }
-            Var::GearForce => next.gear_force = value,
-            _ => return Err(format!("{name} cannot be set")),
+        let (mut next, mut p) = (*self, *self.params());
+        if rig_params::set(&mut p, var, value) {
+            p.validate().map_err(|e| e.message)?;
+            next.rig = DropTestRig::build(p, self.wheel)?;
+        } else if wheel_params::set(&mut next.wheel, var, value) {
+            next.rig = DropTestRig::build(p, next.wheel)?;
+        } else if !inputs::set(&mut next, var, value) {
+            return Err(format!("{name} cannot be set"));
+        }
+        if var.info().causality == Causality::Parameter {
+            // The parameters are fixed: the layer takes them only before
+            // fmi2ExitInitializationMode, where the states are still the initial ones.
+            next.state = next.rig.initial_state();
+            next.wheel_state = next.rig.initial_wheel_state();
         }
         if let Some((what, x)) = next.out_of_range() {
             return Err(format!(
@@ -256,42 +290,12 @@ impl Model for DropTestRig {
     /// The value of a Real variable at the current states and input.
     #[inline]
     fn get_real(&self, var: Var) -> Option<f64> {
-        let p = self.rig.params();
-        let o = self
-            .rig
-            .outputs(&self.state, &self.wheel_state, self.gear_force);
-        let d = || self.rig.derivatives(&self.state, self.gear_force);
-        let dw = || {
-            self.rig
-                .wheel_derivatives(&self.wheel_state, self.gear_force)
-        };
-        Some(match var {
-            Var::Mass => p.mass,
-            Var::G => p.g,
-            Var::LiftFactor => p.lift_factor,
-            Var::SinkSpeed => p.sink_speed,
-            Var::DropHeight => p.drop_height,
-            Var::GearForce => self.gear_force,
-            Var::Z => self.state.z,
-            Var::DerZ => d().dz_dt,
-            Var::V => self.state.v,
-            Var::DerV => d().dv_dt,
-            Var::Stroke => o.stroke,
-            Var::StrokeRate => o.stroke_rate,
-            Var::LoadFactor => o.load_factor,
-            Var::Energy => o.energy,
-            Var::WheelMass => self.wheel.mass,
-            Var::TyreStiffness => self.wheel.tyre_stiffness,
-            Var::TyreDamping => self.wheel.tyre_damping,
-            Var::ZWheel => self.wheel_state.z,
-            Var::DerZWheel => dw().dz_dt,
-            Var::VWheel => self.wheel_state.v,
-            Var::DerVWheel => dw().dv_dt,
-            Var::TyreForce => o.tyre_force,
-            Var::TyreDeflection => o.tyre_deflection,
-            Var::InertiaLoadFactor => o.inertia_load_factor,
-            Var::GroundLoadFactor => o.ground_load_factor,
-        })
+        rig_params::get(self.params(), var)
+            .or_else(|| wheel_params::get(&self.wheel, var))
+            .or_else(|| inputs::get(self, var))
+            .or_else(|| states::get(self, var))
+            .or_else(|| outputs::get(&self.outputs(), var))
+            .or_else(|| derivatives::get(&self.derivatives(), var))
     }
 
     fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {

@@ -40,9 +40,10 @@ pub fn num(x: f64) -> String {
 /// the outputs walk one list. `Var` must be in scope where it is invoked.
 #[macro_export]
 macro_rules! output_map {
-    ($vis:vis mod $name:ident for $ty:ty { $($var:ident => $field:ident),* $(,)? }) => {
+    ($vis:vis mod $name:ident for $ty:ty { $($var:ident => $($field:ident).+),* $(,)? }) => {
         /// The Real outputs and their fields (`fmi2::output_map!`).
         $vis mod $name {
+            #[allow(unused_imports)]
             use super::*;
 
             pub const VARS: &[Var] = &[$(Var::$var),*];
@@ -51,19 +52,20 @@ macro_rules! output_map {
             #[inline(always)]
             pub fn get(o: &$ty, var: Var) -> Option<f64> {
                 match var {
-                    $(Var::$var => Some(o.$field),)*
+                    $(Var::$var => Some(o.$($field).+),)*
+                    #[allow(unreachable_patterns)]
                     _ => None,
                 }
             }
 
             #[inline(always)]
             pub fn values(o: &$ty) -> [f64; N] {
-                [$(o.$field),*]
+                [$(o.$($field).+),*]
             }
 
             pub fn set_values(o: &mut $ty, values: [f64; N]) {
-                let [$($field),*] = values;
-                $(o.$field = $field;)*
+                let mut values = values.into_iter();
+                $(o.$($field).+ = values.next().unwrap_or(f64::NAN);)*
             }
         }
     };

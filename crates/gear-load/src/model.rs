@@ -2,23 +2,18 @@
 //! the cached outputs, and the equilibrium update. Safe code, no FFI: the
 //! layer (`fmi2`) turns its results into FMI statuses and log messages.
 
-use crate::vars::{Var, Variable};
+use crate::vars::{Var, Variability, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::{Model, ModelError};
 use landing_gear_model::{ForceLaw, Gear, Members, Params, Partial, Sensitivities, State, Warm};
 
+/// The outputs of the last update: the equilibrium the core solved (the held
+/// configuration in an overload) and what the FMU adds to it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
+    pub state: State,
+    /// W = mass g + load, N (in an overload not the state's load).
     pub vertical_load: f64,
-    pub deflection: f64,
-    pub height: f64,
-    pub alpha: f64,
-    pub beta: f64,
-    pub theta3: f64,
-    pub theta4: f64,
-    pub spring_length: f64,
-    pub spring_force: f64,
-    pub stiffness: f64,
     pub capacity: f64,
     /// W / capacity.
     pub load_ratio: f64,
@@ -28,17 +23,9 @@ pub struct Outputs {
 impl Outputs {
     pub fn from_state(s: &State, vertical_load: f64, capacity: f64, overloaded: bool) -> Outputs {
         Outputs {
+            state: *s,
             load_ratio: vertical_load / capacity,
             vertical_load,
-            deflection: s.deflection,
-            height: s.height,
-            alpha: s.alpha,
-            beta: s.beta,
-            theta3: s.theta3,
-            theta4: s.theta4,
-            spring_length: s.spring_length,
-            spring_force: s.spring_force,
-            stiffness: s.stiffness,
             capacity,
             overloaded,
         }
@@ -52,6 +39,54 @@ impl Outputs {
 
 fmi2::output_map!(pub mod outputs for Outputs {
     VerticalLoad => vertical_load,
+    Deflection => state.deflection,
+    Height => state.height,
+    Alpha => state.alpha,
+    Beta => state.beta,
+    Theta3 => state.theta3,
+    Theta4 => state.theta4,
+    SpringLength => state.spring_length,
+    SpringForce => state.spring_force,
+    Stiffness => state.stiffness,
+    Capacity => capacity,
+    LoadRatio => load_ratio,
+});
+
+fmi2::param_map!(pub mod params for GearLoad {
+    A => p.a,
+    B => p.b,
+    L0 => p.l0,
+    KS => p.k_s,
+    G => g,
+    Mass => mass,
+    Load => load,
+});
+
+fmi2::field_map!(pub mod booleans: bool, for GearLoad {
+    Overloaded => outputs.overloaded,
+    WarnOnOverload => warn_on_overload,
+});
+
+/// The member loads, in the order of `MemberLoads::to_array`: the outputs computed from
+/// the free bodies of the links when they are read, not in the step.
+pub const MEMBERS: [Var; 8] = [
+    Var::AxialForceBC,
+    Var::AxialForceAD,
+    Var::PinForceA,
+    Var::PinForceB,
+    Var::PinForceC,
+    Var::PinForceD,
+    Var::BendingMomentDE,
+    Var::BendingMomentBF,
+];
+
+/// Which member load a variable is (its index in [`MEMBERS`]).
+pub fn member_index(var: Var) -> Option<usize> {
+    MEMBERS.iter().position(|&m| m == var)
+}
+
+// The partials of the outputs the core's sensitivities hold.
+fmi2::field_map!(mod sensitivities: Partial, for Sensitivities {
     Deflection => deflection,
     Height => height,
     Alpha => alpha,
@@ -62,24 +97,7 @@ fmi2::output_map!(pub mod outputs for Outputs {
     SpringForce => spring_force,
     Stiffness => stiffness,
     Capacity => capacity,
-    LoadRatio => load_ratio,
 });
-
-/// Which member load a variable is, in the order of `MemberLoads::to_array`: the outputs
-/// computed from the free bodies of the links when they are read, not in the step.
-pub fn member_index(var: Var) -> Option<usize> {
-    Some(match var {
-        Var::AxialForceBC => 0,
-        Var::AxialForceAD => 1,
-        Var::PinForceA => 2,
-        Var::PinForceB => 3,
-        Var::PinForceC => 4,
-        Var::PinForceD => 5,
-        Var::BendingMomentDE => 6,
-        Var::BendingMomentBF => 7,
-        _ => return None,
-    })
-}
 
 #[derive(Clone, Debug, Default)]
 pub struct GearLoad {
@@ -135,7 +153,9 @@ impl GearLoad {
         // No cache: a static load case reads them now and then (the stroke-driven gear, read
         // at every step of a landing campaign, keeps one).
         let o = &self.outputs;
-        self.members().at(o.alpha, o.spring_force).to_array()[i]
+        self.members()
+            .at(o.state.alpha, o.state.spring_force)
+            .to_array()[i]
     }
 
     /// Why member load `var` cannot be read: it overflows (k_s near the largest float).
@@ -146,15 +166,15 @@ impl GearLoad {
             "{} is not finite at W = {} N (springForce = {} N, alpha = {} rad): the member loads overflow",
             var.name(),
             self.outputs.vertical_load,
-            self.outputs.spring_force,
-            self.outputs.alpha
+            self.outputs.state.spring_force,
+            self.outputs.state.alpha
         )
     }
 
     /// d(member load i)/dW and /dk_s, through the spring force and alpha.
     fn member_partial(&self, i: usize, s: &Sensitivities) -> Partial {
         let o = &self.outputs;
-        let (per_t, per_alpha) = self.members().partials(o.alpha, o.spring_force);
+        let (per_t, per_alpha) = self.members().partials(o.state.alpha, o.state.spring_force);
         let (t, a) = (per_t.to_array()[i], per_alpha.to_array()[i]);
         // A zero rate of alpha adds nothing, even where alpha's is unbounded elsewhere.
         let chain = |dt: f64, da: f64| t * dt + if da == 0.0 { 0.0 } else { a * da };
@@ -191,23 +211,16 @@ impl GearLoad {
     /// Real output or the capacity; `None` for any other variable.
     fn partials(&self, var: Var) -> Option<Partial> {
         let gear = self.gear.as_ref()?;
-        let state = gear.state_at(self.outputs.alpha);
+        let state = gear.state_at(self.outputs.state.alpha);
         let s = gear.sensitivities(&state, self.outputs.overloaded);
+        if let Some(p) = sensitivities::get(&s, var) {
+            return Some(p);
+        }
         Some(match var {
             Var::VerticalLoad => Partial {
                 load: 1.0,
                 k_s: 0.0,
             },
-            Var::Deflection => s.deflection,
-            Var::Height => s.height,
-            Var::Alpha => s.alpha,
-            Var::Beta => s.beta,
-            Var::Theta3 => s.theta3,
-            Var::Theta4 => s.theta4,
-            Var::SpringLength => s.spring_length,
-            Var::SpringForce => s.spring_force,
-            Var::Stiffness => s.stiffness,
-            Var::Capacity => s.capacity,
             // W / C(k_s): C is proportional to k_s.
             Var::LoadRatio => {
                 let (w, c) = (self.outputs.vertical_load, self.outputs.capacity);
@@ -216,10 +229,7 @@ impl GearLoad {
                     k_s: -w / (c * c) * s.capacity.k_s,
                 }
             }
-            _ => match member_index(var) {
-                Some(i) => self.member_partial(i, &s),
-                None => return None,
-            },
+            _ => self.member_partial(member_index(var)?, &s),
         })
     }
 }
@@ -243,24 +253,12 @@ impl Model for GearLoad {
         GearLoad::default()
     }
 
-    /// Outputs are the cached results of the last update.
+    /// Outputs are the cached results of the last update; the member loads come from
+    /// `computed_real`.
     #[inline(always)]
     fn get_real(&self, var: Var) -> Option<f64> {
         // The outputs first: they are what a step reads.
-        if let Some(x) = outputs::get(&self.outputs, var) {
-            return Some(x);
-        }
-        Some(match var {
-            Var::A => self.p.a,
-            Var::B => self.p.b,
-            Var::L0 => self.p.l0,
-            Var::KS => self.p.k_s,
-            Var::G => self.g,
-            Var::Mass => self.mass,
-            Var::Load => self.load,
-            // The member loads: `computed_real`.
-            _ => return None,
-        })
+        outputs::get(&self.outputs, var).or_else(|| params::get(self, var))
     }
 
     /// The member loads, computed when read from the cached configuration; an error naming
@@ -282,15 +280,14 @@ impl Model for GearLoad {
     /// declared bounds (mass, g >= 0, k_s > 0).
     #[inline(always)]
     fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
-        match var {
-            Var::Mass => self.mass = value,
-            Var::Load => self.load = value,
-            Var::KS => self.set_spring_constant(value)?,
-            Var::A => (self.p.a, self.gear) = (value, None),
-            Var::B => (self.p.b, self.gear) = (value, None),
-            Var::L0 => (self.p.l0, self.gear) = (value, None),
-            Var::G => (self.g, self.gear) = (value, None),
-            _ => return Err(format!("{} cannot be set", var.info().name)),
+        if var == Var::KS {
+            self.set_spring_constant(value)?;
+        } else if params::set(self, var, value) {
+            if var.info().variability == Variability::Fixed {
+                self.gear = None;
+            }
+        } else {
+            return Err(format!("{} cannot be set", var.name()));
         }
         self.dirty = true;
         Ok(())
@@ -307,16 +304,12 @@ impl Model for GearLoad {
     }
 
     fn get_boolean(&self, var: Var) -> Option<bool> {
-        match var {
-            Var::Overloaded => Some(self.outputs.overloaded),
-            Var::WarnOnOverload => Some(self.warn_on_overload),
-            _ => None,
-        }
+        booleans::get(self, var)
     }
 
-    /// warnOnOverload is the one settable Boolean.
-    fn set_boolean(&mut self, _var: Var, value: bool) -> Result<(), ModelError> {
-        self.warn_on_overload = value;
+    /// warnOnOverload is the one settable Boolean (the layer passes only parameters).
+    fn set_boolean(&mut self, var: Var, value: bool) -> Result<(), ModelError> {
+        booleans::set(self, var, value);
         Ok(())
     }
 
@@ -457,7 +450,7 @@ impl Model for GearLoad {
                 return Err(format!(
                     "the derivative of {} is unbounded here (alpha = {:.6} rad): the gear is at full extension or at the snap-through peak",
                     var.name(),
-                    self.outputs.alpha
+                    self.outputs.state.alpha
                 ));
             }
             *value = d;

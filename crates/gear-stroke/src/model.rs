@@ -3,7 +3,7 @@
 //! `StrokeGear`, no iteration). Safe code, no FFI: the layer (`fmi2`) turns its
 //! results into FMI statuses and log messages.
 
-use crate::vars::{Var, Variable};
+use crate::vars::{Var, Variability, Variable};
 use fmi2::fmustate::{StateReader, StateWriter};
 use fmi2::model::num;
 use fmi2::{Model, ModelError};
@@ -26,20 +26,60 @@ fmi2::output_map!(pub mod outputs for StrokeOutputs {
     DamperForce => damper_force,
 });
 
-/// Which member load a variable is, in the order of `MemberLoads::to_array`: the outputs
-/// computed from the free bodies of the links when they are read, not in the step.
+fmi2::param_map!(pub mod params for GearStroke {
+    A => p.a,
+    B => p.b,
+    L0 => p.l0,
+    KS => p.k_s,
+    CD => p.c_d,
+    CQ => p.c_q,
+    ReboundFactor => p.rebound_factor,
+    KStop => p.k_stop,
+    Stroke => stroke,
+    StrokeRate => stroke_rate,
+});
+
+fmi2::field_map!(pub mod booleans: bool, for GearStroke {
+    Contact => outputs.contact,
+    SnapThrough => outputs.snap_through,
+    Bottomed => outputs.bottomed,
+    StrutOnly => strut_only,
+});
+
+// The partials of the outputs and calculated parameters.
+fmi2::field_map!(mod partials: StrokePartial, for StrokePartials {
+    Force => force,
+    Stiffness => stiffness,
+    Damping => damping,
+    Alpha => alpha,
+    Beta => beta,
+    Theta3 => theta3,
+    Theta4 => theta4,
+    Height => height,
+    SpringLength => spring_length,
+    SpringForce => spring_force,
+    DamperForce => damper_force,
+    Capacity => capacity,
+    StrokeAtCapacity => stroke_at_capacity,
+    Travel => travel,
+});
+
+/// The member loads, in the order of `MemberLoads::to_array`: the outputs computed from
+/// the free bodies of the links when they are read, not in the step.
+const MEMBERS: [Var; 8] = [
+    Var::AxialForceBC,
+    Var::AxialForceAD,
+    Var::PinForceA,
+    Var::PinForceB,
+    Var::PinForceC,
+    Var::PinForceD,
+    Var::BendingMomentDE,
+    Var::BendingMomentBF,
+];
+
+/// Which member load a variable is (its index in [`MEMBERS`]).
 fn member_index(var: Var) -> Option<usize> {
-    Some(match var {
-        Var::AxialForceBC => 0,
-        Var::AxialForceAD => 1,
-        Var::PinForceA => 2,
-        Var::PinForceB => 3,
-        Var::PinForceC => 4,
-        Var::PinForceD => 5,
-        Var::BendingMomentDE => 6,
-        Var::BendingMomentBF => 7,
-        _ => return None,
-    })
+    MEMBERS.iter().position(|&m| m == var)
 }
 
 /// Every value finite, in one compare: `0 x` is 0 for a finite x and NaN for
@@ -290,7 +330,7 @@ impl GearStroke {
     ) -> Result<f64, ModelError> {
         let member = member_index(var).and_then(|i| members.map(|m| m[i]));
         let partial = member
-            .or_else(|| select(p, var))
+            .or_else(|| partials::get(p, var))
             .ok_or_else(|| format!("{} is not an output or calculated parameter", var.name()))?;
         along(&partial, seeds).map_err(|unbounded| match unbounded {
             Some(i) => {
@@ -326,27 +366,6 @@ fn not_built() -> ModelError {
     "the gear is not built yet: parameters are checked in fmi2ExitInitializationMode".into()
 }
 
-/// The partials of a Real output or calculated parameter.
-fn select(p: &StrokePartials, var: Var) -> Option<StrokePartial> {
-    Some(match var {
-        Var::Force => p.force,
-        Var::Stiffness => p.stiffness,
-        Var::Damping => p.damping,
-        Var::Alpha => p.alpha,
-        Var::Beta => p.beta,
-        Var::Theta3 => p.theta3,
-        Var::Theta4 => p.theta4,
-        Var::Height => p.height,
-        Var::SpringLength => p.spring_length,
-        Var::SpringForce => p.spring_force,
-        Var::DamperForce => p.damper_force,
-        Var::Capacity => p.capacity,
-        Var::StrokeAtCapacity => p.stroke_at_capacity,
-        Var::Travel => p.travel,
-        _ => return None,
-    })
-}
-
 impl Model for GearStroke {
     type Var = Var;
     /// Lift-off, snap-through and bottoming are physics, not failures: flags,
@@ -367,26 +386,14 @@ impl Model for GearStroke {
     #[inline(always)]
     fn get_real(&self, var: Var) -> Option<f64> {
         // The outputs first: they are what a step reads.
-        if let Some(x) = outputs::get(&self.outputs, var) {
+        if let Some(x) = outputs::get(&self.outputs, var).or_else(|| params::get(self, var)) {
             return Some(x);
         }
+        let gear = self.gear.as_ref();
         Some(match var {
-            Var::A => self.p.a,
-            Var::B => self.p.b,
-            Var::L0 => self.p.l0,
-            Var::KS => self.p.k_s,
-            Var::CD => self.p.c_d,
-            Var::CQ => self.p.c_q,
-            Var::ReboundFactor => self.p.rebound_factor,
-            Var::KStop => self.p.k_stop,
-            Var::Stroke => self.stroke,
-            Var::StrokeRate => self.stroke_rate,
-            Var::Capacity => self.gear.as_ref().map_or(0.0, StrokeGear::capacity),
-            Var::StrokeAtCapacity => self
-                .gear
-                .as_ref()
-                .map_or(0.0, StrokeGear::stroke_at_capacity),
-            Var::Travel => self.gear.as_ref().map_or(0.0, StrokeGear::travel),
+            Var::Capacity => gear.map_or(0.0, StrokeGear::capacity),
+            Var::StrokeAtCapacity => gear.map_or(0.0, StrokeGear::stroke_at_capacity),
+            Var::Travel => gear.map_or(0.0, StrokeGear::travel),
             // The member loads: `computed_real`.
             _ => return None,
         })
@@ -413,18 +420,17 @@ impl Model for GearStroke {
     #[inline(always)]
     fn set_real(&mut self, var: Var, value: f64) -> Result<(), ModelError> {
         match var {
-            Var::Stroke => self.stroke = value,
-            Var::StrokeRate => self.stroke_rate = value,
-            // The geometry and the stop are fixed: settable before initialization only.
-            Var::A => (self.p.a, self.gear) = (value, None),
-            Var::B => (self.p.b, self.gear) = (value, None),
-            Var::L0 => (self.p.l0, self.gear) = (value, None),
-            Var::KStop => (self.p.k_stop, self.gear) = (value, None),
             Var::KS => self.tune_spring(value)?,
             Var::CD => self.tune_damper(value)?,
             Var::CQ => self.tune_orifice(value)?,
             Var::ReboundFactor => self.tune_rebound(value)?,
-            _ => return Err(format!("{} cannot be set", var.info().name)),
+            _ if params::set(self, var, value) => {
+                // The geometry and the stop are fixed: settable before initialization only.
+                if var.info().variability == Variability::Fixed {
+                    self.gear = None;
+                }
+            }
+            _ => return Err(format!("{} cannot be set", var.name())),
         }
         self.dirty = true;
         Ok(())
@@ -451,22 +457,14 @@ impl Model for GearStroke {
     }
 
     fn get_boolean(&self, var: Var) -> Option<bool> {
-        let o = &self.outputs;
-        match var {
-            Var::Contact => Some(o.contact),
-            Var::SnapThrough => Some(o.snap_through),
-            Var::Bottomed => Some(o.bottomed),
-            Var::StrutOnly => Some(self.strut_only),
-            _ => None,
-        }
+        booleans::get(self, var)
     }
 
-    /// strutOnly is the only Boolean parameter; fixed, so the gear waits for `initialize`.
+    /// strutOnly is the only Boolean parameter (the layer passes only parameters); fixed,
+    /// so the gear waits for `initialize`.
     fn set_boolean(&mut self, var: Var, value: bool) -> Result<(), ModelError> {
-        if var != Var::StrutOnly {
-            return Err(format!("{} cannot be set", var.name()));
-        }
-        (self.strut_only, self.gear, self.dirty) = (value, None, true);
+        booleans::set(self, var, value);
+        (self.gear, self.dirty) = (None, true);
         Ok(())
     }
 

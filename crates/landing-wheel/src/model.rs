@@ -13,7 +13,7 @@ use crate::vars::{Causality, Var, Variable};
 use fmi2::model::num;
 use fmi2::{Model, ModelError};
 use landing_gear_model::{
-    RollingWheel, SpinState, WheelInputs, WheelKnown, WheelParams, WheelPartials,
+    RollingWheel, SpinDerivatives, SpinState, WheelInputs, WheelOutputs, WheelParams, WheelPartials,
 };
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,57 +27,96 @@ pub struct LandingWheel {
 /// The knowns of the derivatives: the inputs and the states.
 const KNOWNS: &str = "verticalLoad, forwardSpeed, sideSpeed and the states omega and impulse";
 
+/// The knowns as variables, in the order of `landing_gear_model::WheelKnown` (the columns of the partials).
+const KNOWN_VARS: [Var; 5] = [
+    Var::VerticalLoad,
+    Var::ForwardSpeed,
+    Var::SideSpeed,
+    Var::Omega,
+    Var::Impulse,
+];
+
+fmi2::param_map!(mod wheel_params for WheelParams {
+    Inertia => inertia,
+    RollingRadius => rolling_radius,
+    FrictionMax => friction_max,
+    SlipStiffness => slip_stiffness,
+    CorneringStiffness => cornering_stiffness,
+    SlipSpeedFloor => slip_speed_floor,
+    BearingDamping => bearing_damping,
+    InitialSpin => initial_spin,
+});
+
+fmi2::param_map!(mod inputs for WheelInputs {
+    VerticalLoad => vertical_load,
+    ForwardSpeed => forward_speed,
+    SideSpeed => side_speed,
+});
+
+fmi2::field_map!(mod states: f64, for SpinState {
+    Omega => omega,
+    Impulse => impulse,
+});
+
+fmi2::output_map!(pub mod outputs for WheelOutputs {
+    DragForce => drag_force,
+    SideForce => side_force,
+    Spin => spin,
+    Slip => slip,
+    SlipAngle => slip_angle,
+    DragImpulse => drag_impulse,
+});
+
+fmi2::output_map!(pub mod derivatives for SpinDerivatives {
+    DerOmega => d_omega,
+    DerImpulse => d_impulse,
+});
+
+// The rows of the core's partials: each output's and state derivative's.
+fmi2::field_map!(mod rows: [f64; 5], for WheelPartials {
+    DragForce => drag_force,
+    SideForce => side_force,
+    Spin => spin,
+    Slip => slip,
+    SlipAngle => slip_angle,
+    DragImpulse => drag_impulse,
+    DerOmega => d_omega,
+    DerImpulse => d_impulse,
+});
+
 impl LandingWheel {
     fn params(&self) -> &WheelParams {
         self.wheel.params()
     }
 
-    /// Every Real value the host can read besides the parameters, inputs and states, with
-    /// its name.
-    fn readable(&self) -> [(&'static str, f64); 6] {
+    /// The invariant: the first value the host can read that is not finite, if any.
+    /// Parameters, states and inputs are finite by their own checks.
+    fn out_of_range(&self) -> Option<(&'static str, f64)> {
         let o = self.wheel.outputs(&self.state, &self.inputs);
         let d = self.wheel.derivatives(&self.state, &self.inputs);
-        [
-            ("dragForce", o.drag_force),
-            ("sideForce", o.side_force),
-            ("slip", o.slip),
-            ("slipAngle", o.slip_angle),
-            ("der(omega)", d.d_omega),
-            ("der(impulse)", d.d_impulse),
-        ]
-    }
-
-    /// The invariant: the first value that is not finite, if any. Parameters,
-    /// states and inputs are finite by their own checks.
-    fn out_of_range(&self) -> Option<(&'static str, f64)> {
-        self.readable().into_iter().find(|(_, x)| !x.is_finite())
+        let named = |(var, x): (&Var, f64)| (var.name(), x);
+        (outputs::VARS.iter().zip(outputs::values(&o)).map(named))
+            .chain(
+                derivatives::VARS
+                    .iter()
+                    .zip(derivatives::values(&d))
+                    .map(named),
+            )
+            .find(|(_, x)| !x.is_finite())
     }
 
     /// `self` with a Real value stored, checked: the one place a set is decided,
     /// so that checking and storing cannot disagree.
     fn with_real(&self, var: Var, value: f64) -> Result<LandingWheel, ModelError> {
         let name = var.name();
-        let mut next = *self;
-        let mut p = *self.params();
-        match var {
-            Var::Inertia => p.inertia = value,
-            Var::RollingRadius => p.rolling_radius = value,
-            Var::FrictionMax => p.friction_max = value,
-            Var::SlipStiffness => p.slip_stiffness = value,
-            Var::CorneringStiffness => p.cornering_stiffness = value,
-            Var::SlipSpeedFloor => p.slip_speed_floor = value,
-            Var::BearingDamping => p.bearing_damping = value,
-            Var::InitialSpin => p.initial_spin = value,
-            Var::VerticalLoad => next.inputs.vertical_load = value,
-            Var::ForwardSpeed => next.inputs.forward_speed = value,
-            Var::SideSpeed => next.inputs.side_speed = value,
-            _ => return Err(format!("{name} cannot be set")),
-        }
-        if var.info().causality == Causality::Parameter {
+        let (mut next, mut p) = (*self, *self.params());
+        if wheel_params::set(&mut p, var, value) {
             next.wheel = RollingWheel::new(p).map_err(|e| e.message)?;
             // The parameters are fixed: the layer takes them only before
             // fmi2ExitInitializationMode, where the states are still the initial ones.
             next.state = next.wheel.initial_state();
+        } else if !inputs::set(&mut next.inputs, var, value) {
+            return Err(format!("{name} cannot be set"));
         }
         if let Some((what, x)) = next.out_of_range() {
             return Err(format!(
@@ -118,32 +157,6 @@ impl LandingWheel {
         }
     }
 
-    /// The row of the core's partials that belongs to `unknown`.
-    fn row(partials: &WheelPartials, unknown: Var) -> Option<[f64; 5]> {
-        Some(match unknown {
-            Var::DragForce => partials.drag_force,
-            Var::SideForce => partials.side_force,
-            Var::Spin => partials.spin,
-            Var::Slip => partials.slip,
-            Var::SlipAngle => partials.slip_angle,
-            Var::DragImpulse => partials.drag_impulse,
-            Var::DerOmega => partials.d_omega,
-            Var::DerImpulse => partials.d_impulse,
-            _ => return None,
-        })
-    }
-
-    fn known(known: Var) -> Option<WheelKnown> {
-        Some(match known {
-            Var::VerticalLoad => WheelKnown::VerticalLoad,
-            Var::ForwardSpeed => WheelKnown::ForwardSpeed,
-            Var::SideSpeed => WheelKnown::SideSpeed,
-            Var::Omega => WheelKnown::Omega,
-            Var::Impulse => WheelKnown::Impulse,
-            _ => return None,
-        })
-    }
-
     /// d(unknown)/d(known) at the current point, for the outputs and the state
     /// derivatives with respect to the inputs and the states.
     fn partial(
@@ -152,19 +165,19 @@ impl LandingWheel {
         unknown: Var,
         known: Var,
     ) -> Result<f64, ModelError> {
-        let Some(row) = LandingWheel::row(partials, unknown) else {
+        let Some(row) = rows::get(partials, unknown) else {
             return Err(format!(
                 "{} is not an output or a state derivative",
                 unknown.name()
             ));
         };
-        let Some(k) = LandingWheel::known(known) else {
+        let Some(k) = KNOWN_VARS.iter().position(|&v| v == known) else {
             return Err(format!(
                 "{} cannot be a known: derivatives are with respect to {KNOWNS}",
                 known.name()
             ));
         };
-        let d = row[k as usize];
+        let d = row[k];
         if d.is_finite() {
             Ok(d)
         } else {
@@ -199,32 +212,11 @@ impl Model for LandingWheel {
     /// The value of a Real variable at the current states and inputs.
     #[inline]
     fn get_real(&self, var: Var) -> Option<f64> {
-        let p = self.params();
-        let o = || self.wheel.outputs(&self.state, &self.inputs);
-        let d = || self.wheel.derivatives(&self.state, &self.inputs);
-        Some(match var {
-            Var::Inertia => p.inertia,
-            Var::RollingRadius => p.rolling_radius,
-            Var::FrictionMax => p.friction_max,
-            Var::SlipStiffness => p.slip_stiffness,
-            Var::CorneringStiffness => p.cornering_stiffness,
-            Var::SlipSpeedFloor => p.slip_speed_floor,
-            Var::BearingDamping => p.bearing_damping,
-            Var::InitialSpin => p.initial_spin,
-            Var::VerticalLoad => self.inputs.vertical_load,
-            Var::ForwardSpeed => self.inputs.forward_speed,
-            Var::SideSpeed => self.inputs.side_speed,
-            Var::Omega => self.state.omega,
-            Var::DerOmega => d().d_omega,
-            Var::Impulse => self.state.impulse,
-            Var::DerImpulse => d().d_impulse,
-            Var::DragForce => o().drag_force,
-            Var::SideForce => o().side_force,
-            Var::Spin => self.state.omega,
-            Var::Slip => o().slip,
-            Var::SlipAngle => o().slip_angle,
-            Var::DragImpulse => self.state.impulse,
-        })
+        wheel_params::get(self.params(), var)
+            .or_else(|| inputs::get(&self.inputs, var))
+            .or_else(|| states::get(&self.state, var))
+            .or_else(|| outputs::get(&self.wheel.outputs(&self.state, &self.inputs), var))
+            .or_else(|| derivatives::get(&self.wheel.derivatives(&self.state, &self.inputs), var))
     }
 
     fn check_real(&self, var: Var, value: f64) -> Result<(), ModelError> {

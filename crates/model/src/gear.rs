@@ -19,7 +19,7 @@ const RESIDUAL_TOLERANCE: f64 = 1e-10;
 const MAX_EVALUATIONS: u32 = 100;
 
 /// The gear in one configuration (an equilibrium, or any angle on the branch).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
     /// rad
     pub alpha: f64,
