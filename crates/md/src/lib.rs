@@ -949,7 +949,7 @@ fn bounds_literal(v: &Variable) -> String {
     }
     let side = |x: &Option<String>, none: &str| {
         x.as_deref()
-            .map_or_else(|| none.to_string(), |x| format!("{}", float_literal(x)))
+            .map_or_else(|| none.to_string(), float_literal)
     };
     format!(
         "Some(&fmi2::vars::Bounds {{ min: {}, max: {}, unit: {:?} }})",
