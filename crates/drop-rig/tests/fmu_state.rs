@@ -106,7 +106,7 @@ fn model_exchange_states_round_trip() {
 /// forger would.
 fn forge(bytes: &[u8], field: usize, value: f64) -> Vec<u8> {
     let at = fmi2::fmustate::HEADER + 8 * field;
-    fmi2::testing::forged(bytes, |b| {
+    fmi_testing::forged(bytes, |b| {
         b[at..at + 8].copy_from_slice(&value.to_le_bytes())
     })
 }
@@ -156,5 +156,5 @@ fn a_payload_that_breaks_a_rule_is_refused_with_the_rule() {
 /// Round trips in both interfaces; corrupt, truncated, foreign, empty and forged bytes.
 #[test]
 fn the_layers_fmu_state_checks_hold() {
-    fmi2::testing::check_fmu_states::<drop_rig::DropTestRig>();
+    fmi_testing::check_fmu_states::<drop_rig::DropTestRig>();
 }

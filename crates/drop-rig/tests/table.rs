@@ -3,7 +3,7 @@ use drop_rig::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::Integer, Var::Mass.info().vr).is_none());
 }
 
@@ -40,7 +40,7 @@ fn the_start_values_are_the_nominal_drop() {
 /// message, accepted at it.
 #[test]
 fn the_declared_bounds_are_enforced() {
-    fmi2::testing::check_bounds::<drop_rig::DropTestRig>(include_str!(
+    fmi_testing::check_bounds::<drop_rig::DropTestRig>(include_str!(
         "../../../modelDescription/DropTestRig.xml"
     ));
 }

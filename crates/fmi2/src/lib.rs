@@ -30,9 +30,4 @@ pub mod model;
 pub mod types;
 pub mod vars;
 
-/// For tests (feature `testing`): an in-process host and the checks every FMU runs.
-#[cfg(feature = "testing")]
-#[allow(unsafe_code)]
-pub mod testing;
-
 pub use model::{Model, ModelError, Outcome};

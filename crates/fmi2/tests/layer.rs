@@ -3,8 +3,8 @@
 //! FMU-state frame, the panic guard.
 mod mock;
 
-use fmi2::testing::Fmu;
 use fmi2::types::*;
+use fmi_testing::Fmu;
 use mock::export::*;
 use mock::{Mock, Var};
 use std::ptr;
@@ -18,7 +18,7 @@ fn vr(var: Var) -> u32 {
 
 #[test]
 fn the_generated_table_of_the_mock_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
 }
 
 #[test]
@@ -272,15 +272,15 @@ fn a_panic_is_caught_reported_as_fatal_and_the_instance_refuses_further_work() {
 
 #[test]
 fn instantiation_refuses_a_wrong_guid_type_or_name_with_the_reason() {
-    fmi2::testing::check_instantiation::<Mock>();
+    fmi_testing::check_instantiation::<Mock>();
 }
 
 #[test]
 fn fmu_states_round_trip_and_refuse_what_the_setters_refuse() {
-    fmi2::testing::check_fmu_states::<Mock>();
+    fmi_testing::check_fmu_states::<Mock>();
 }
 
 #[test]
 fn the_call_checks_hold() {
-    fmi2::testing::check_calls::<Mock>();
+    fmi_testing::check_calls::<Mock>();
 }

@@ -11,7 +11,7 @@ use landing_gear_model::{StrokeGear, StrokeParams};
 fmi3_tests!(gear_stroke::GearStroke);
 
 type Gear3 = Fmu3<GearStroke>;
-type Gear2 = fmi2::testing::Fmu<GearStroke>;
+type Gear2 = fmi_testing::Fmu<GearStroke>;
 
 fn vr(var: Var) -> u32 {
     var.info().vr

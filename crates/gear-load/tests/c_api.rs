@@ -25,7 +25,7 @@ fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
 
 #[test]
 fn instantiate_refuses_what_it_cannot_run_and_says_why() {
-    fmi2::testing::check_instantiation::<gear_load::GearLoad>();
+    fmi_testing::check_instantiation::<gear_load::GearLoad>();
     // No callbacks, or no logger: nobody to tell, so NULL and no crash.
     let name = c"x".as_ptr();
     let guid = std::ffi::CString::new(GUID).unwrap();
@@ -356,7 +356,7 @@ fn tunable_k_s_rescales_the_gear_during_the_run() {
 
 #[test]
 fn the_layers_call_checks_hold() {
-    fmi2::testing::check_calls::<gear_load::GearLoad>();
+    fmi_testing::check_calls::<gear_load::GearLoad>();
 }
 
 #[test]

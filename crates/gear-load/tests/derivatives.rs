@@ -11,7 +11,7 @@ use gear_load::vars::Var;
 /// Every Real unknown of the variable table (the outputs and the calculated parameters), so a
 /// new output is checked here without being listed.
 fn unknowns() -> Vec<Var> {
-    fmi2::testing::real_unknowns()
+    fmi_testing::real_unknowns()
 }
 
 #[test]

@@ -3,7 +3,7 @@
 mod common;
 
 use common::Fmu;
-use fmi2::testing::{forged, hidden_offset, state_offset};
+use fmi_testing::{forged, hidden_offset, state_offset};
 use gear_load::export::*;
 use gear_load::types::*;
 use gear_load::vars::Var;
@@ -77,7 +77,7 @@ fn serialized_states_restore_in_another_instance() {
 
 #[test]
 fn the_layers_fmu_state_checks_hold() {
-    fmi2::testing::check_fmu_states::<gear_load::GearLoad>();
+    fmi_testing::check_fmu_states::<gear_load::GearLoad>();
 }
 
 /// A payload with a valid frame and checksum but values the API would refuse:

@@ -1,13 +1,13 @@
-//! The layer's random call-sequence harness (`fmi2::testing::harness`) on this
+//! The layer's random call-sequence harness (`fmi_testing::harness`) on this
 //! FMU: `FMU_FUZZ_SEQUENCES` and `FMU_FUZZ_SEED` set the run, `-- --ignored` runs 10^6.
 
 #[test]
 fn random_call_sequences_never_crash_and_answer_per_the_standard() {
-    fmi2::testing::harness::run::<gear_load::GearLoad>(100_000);
+    fmi_testing::harness::run::<gear_load::GearLoad>(100_000);
 }
 
 #[test]
 #[ignore = "long: 10^6 sequences"]
 fn a_million_random_call_sequences() {
-    fmi2::testing::harness::run::<gear_load::GearLoad>(1_000_000);
+    fmi_testing::harness::run::<gear_load::GearLoad>(1_000_000);
 }

@@ -3,7 +3,7 @@ use gear_load::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::String, Var::A.info().vr).is_none());
     assert!(Var::lookup(VarType::Integer, Var::A.info().vr).is_none());
 }
@@ -12,7 +12,7 @@ fn the_table_is_sound() {
 /// message, accepted at it.
 #[test]
 fn the_declared_bounds_are_enforced() {
-    fmi2::testing::check_bounds::<gear_load::GearLoad>(include_str!(
+    fmi_testing::check_bounds::<gear_load::GearLoad>(include_str!(
         "../../../modelDescription/FourBarLandingGear.xml"
     ));
 }

@@ -72,7 +72,7 @@ fn run(path: &str, case: &str, n: usize) -> Result<(), String> {
     let set_real: SetReal = symbol(lib, "fmi2SetReal")?;
     let get_real: GetReal = symbol(lib, "fmi2GetReal")?;
     let do_step: DoStep = symbol(lib, "fmi2DoStep")?;
-    let callbacks = fmi2::testing::callbacks(None);
+    let callbacks = fmi_testing::callbacks(None);
     let guid = CString::new(GUID).map_err(|e| e.to_string())?;
     let c = unsafe {
         instantiate(

@@ -34,7 +34,7 @@ fn read_outputs(f: &Fmu) -> StrokeOutputs {
 
 #[test]
 fn instantiate_refuses_what_it_cannot_run_and_says_why() {
-    fmi2::testing::check_instantiation::<gear_stroke::GearStroke>();
+    fmi_testing::check_instantiation::<gear_stroke::GearStroke>();
 }
 
 #[test]
@@ -504,5 +504,5 @@ fn instances_are_independent_across_threads() {
 /// status queries, debug logging: the layer's, for this FMU.
 #[test]
 fn the_layers_call_checks_hold() {
-    fmi2::testing::check_calls::<gear_stroke::GearStroke>();
+    fmi_testing::check_calls::<gear_stroke::GearStroke>();
 }

@@ -12,7 +12,7 @@ use landing_gear_model::{DamperLaw, ForceLaw};
 /// Every Real unknown of the variable table (the outputs and the calculated parameters), so a
 /// new output is checked here without being listed.
 fn unknowns() -> Vec<Var> {
-    fmi2::testing::real_unknowns()
+    fmi_testing::real_unknowns()
 }
 
 #[test]

@@ -3,7 +3,7 @@
 mod common;
 
 use common::{flags, Fmu, Shape};
-use fmi2::testing::{hidden_offset, state_offset};
+use fmi_testing::{hidden_offset, state_offset};
 use gear_stroke::export::*;
 use gear_stroke::types::*;
 use gear_stroke::vars::Var;
@@ -25,7 +25,7 @@ const OUTPUTS: [Var; 11] = [
 /// `bytes` with the f64 at byte `at` replaced, and the checksum made valid again: bytes a
 /// master could not have produced through the API, but whose frame is sound.
 fn forged(bytes: &[u8], at: usize, value: f64) -> Vec<u8> {
-    fmi2::testing::forged(bytes, |b| {
+    fmi_testing::forged(bytes, |b| {
         b[at..at + 8].copy_from_slice(&value.to_le_bytes())
     })
 }
@@ -113,7 +113,7 @@ fn serialized_states_restore_in_another_instance_byte_for_byte() {
 /// Round trips in both interfaces; corrupt, truncated, foreign, empty and forged bytes.
 #[test]
 fn the_layers_fmu_state_checks_hold() {
-    fmi2::testing::check_fmu_states::<gear_stroke::GearStroke>();
+    fmi_testing::check_fmu_states::<gear_stroke::GearStroke>();
 }
 
 #[test]
@@ -128,7 +128,7 @@ fn a_forged_payload_with_a_valid_checksum_is_refused() {
     assert_eq!(same, bytes);
     // The layer's part (parameters, inputs, their derivatives), then the model's: flags.
     let (hidden, at) = (hidden_offset::<Var>(), state_offset::<Var>);
-    let flag_bits = fmi2::testing::forged(&bytes, |b| b[hidden] |= 8);
+    let flag_bits = fmi_testing::forged(&bytes, |b| b[hidden] |= 8);
     for (input, words) in [
         (forged(&bytes, at(Var::KS), -1.0), "the serialized k_s is refused: k_s = -1 N/m is below its minimum 2.2250738585072014e-308: it must be positive"),
         (forged(&bytes, at(Var::CD), f64::NAN), "c_d = NaN is not a finite number"),

@@ -3,7 +3,7 @@ use gear_stroke::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::String, Var::Stroke.info().vr).is_none());
     assert!(Var::lookup(VarType::Real, Var::Contact.info().vr).is_none());
 }
@@ -80,7 +80,7 @@ fn the_interface_is_the_issues() {
 /// message, accepted at it.
 #[test]
 fn the_declared_bounds_are_enforced() {
-    fmi2::testing::check_bounds::<gear_stroke::GearStroke>(include_str!(
+    fmi_testing::check_bounds::<gear_stroke::GearStroke>(include_str!(
         "../../../modelDescription/FourBarLandingGearStroke.xml"
     ));
 }

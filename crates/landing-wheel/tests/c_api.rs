@@ -10,7 +10,7 @@ use landing_wheel::vars::{Start, Var, GUID, VARIABLES};
 
 #[test]
 fn instantiate_refuses_what_it_cannot_run_and_says_why() {
-    fmi2::testing::check_instantiation::<landing_wheel::LandingWheel>();
+    fmi_testing::check_instantiation::<landing_wheel::LandingWheel>();
 }
 
 #[test]
@@ -246,5 +246,5 @@ fn a_step_that_overflows_is_refused_and_keeps_the_states() {
 /// value references, status queries, debug logging: the layer's, for this FMU.
 #[test]
 fn the_layers_call_checks_hold() {
-    fmi2::testing::check_calls::<landing_wheel::LandingWheel>();
+    fmi_testing::check_calls::<landing_wheel::LandingWheel>();
 }

@@ -3,7 +3,7 @@ use landing_wheel::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::Integer, Var::Inertia.info().vr).is_none());
 }
 
@@ -48,7 +48,7 @@ fn the_start_values_are_the_uav_main_wheel() {
 /// message, accepted at it.
 #[test]
 fn the_declared_bounds_are_enforced() {
-    fmi2::testing::check_bounds::<landing_wheel::LandingWheel>(include_str!(
+    fmi_testing::check_bounds::<landing_wheel::LandingWheel>(include_str!(
         "../../../modelDescription/LandingWheel.xml"
     ));
 }

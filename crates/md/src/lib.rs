@@ -948,8 +948,7 @@ fn bounds_literal(v: &Variable) -> String {
         return "None".into();
     }
     let side = |x: &Option<String>, none: &str| {
-        x.as_deref()
-            .map_or_else(|| none.to_string(), float_literal)
+        x.as_deref().map_or_else(|| none.to_string(), float_literal)
     };
     format!(
         "Some(&fmi2::vars::Bounds {{ min: {}, max: {}, unit: {:?} }})",

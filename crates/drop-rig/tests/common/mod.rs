@@ -1,4 +1,4 @@
-//! The in-process host of the layer (`fmi2::testing`) on this FMU, and what the
+//! The in-process host of the layer (`fmi_testing`) on this FMU, and what the
 //! rig's tests add to it.
 #![allow(dead_code)]
 
@@ -7,7 +7,7 @@ use drop_rig::types::*;
 use drop_rig::vars::{Var, Variable};
 use drop_rig::DropTestRig;
 
-pub type Fmu = fmi2::testing::Fmu<DropTestRig>;
+pub type Fmu = fmi_testing::Fmu<DropTestRig>;
 
 pub fn vr(var: Var) -> u32 {
     var.info().vr

@@ -3,17 +3,17 @@
 //! the state machine and its refusals, FMU states, directional and adjoint
 //! derivatives, output derivatives, the FMI 2.0 twin bit for bit, and the
 //! random call-sequence harness. Oracles: the FMI 2.0 API of the same model
-//! (`fmi2::testing::Fmu`), central finite differences, and the standard's
+//! (`fmi_testing::Fmu`), central finite differences, and the standard's
 //! state machine written down here, apart from the table.
 #![allow(dead_code)]
 
 pub mod harness;
 
 use fmi2::model::Model;
-use fmi2::testing::Fmu;
 use fmi2::vars::{Causality, Start, VarInfo, VarType, Variable};
 use fmi3::export::*;
 use fmi3::types::*;
+use fmi_testing::Fmu;
 // The renderer's value reference of `time`, which the layer must answer to.
 pub use landing_gear_md::fmi3::TIME_VALUE_REFERENCE as TIME;
 use std::cell::RefCell;

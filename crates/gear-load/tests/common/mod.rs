@@ -1,4 +1,4 @@
-//! The in-process host of the layer (`fmi2::testing`) on this FMU, and what the
+//! The in-process host of the layer (`fmi_testing`) on this FMU, and what the
 //! gear's tests add to it.
 #![allow(dead_code)]
 
@@ -6,9 +6,9 @@ use gear_load::vars::{Var, Variable};
 use gear_load::GearLoad;
 
 #[allow(unused_imports)]
-pub use fmi2::testing::{callbacks, Message};
+pub use fmi_testing::{callbacks, Message};
 
-pub type Fmu = fmi2::testing::Fmu<GearLoad>;
+pub type Fmu = fmi_testing::Fmu<GearLoad>;
 
 pub fn vr(var: Var) -> u32 {
     var.info().vr

@@ -1,4 +1,4 @@
-//! The in-process host of the layer (`fmi2::testing`) on this FMU, and what the
+//! The in-process host of the layer (`fmi_testing`) on this FMU, and what the
 //! stroke gear's tests add to it.
 #![allow(dead_code)]
 
@@ -9,9 +9,9 @@ use gear_stroke::GearStroke;
 use landing_gear_model::{DamperLaw, ForceLaw, StrokeGear, StrokeParams};
 
 #[allow(unused_imports)]
-pub use fmi2::testing::{callbacks, Message};
+pub use fmi_testing::{callbacks, Message};
 
-pub type Fmu = fmi2::testing::Fmu<GearStroke>;
+pub type Fmu = fmi_testing::Fmu<GearStroke>;
 
 pub fn vr(var: Var) -> u32 {
     var.info().vr

@@ -1,4 +1,4 @@
-//! The in-process host of the layer (`fmi2::testing`) on this FMU, and what the
+//! The in-process host of the layer (`fmi_testing`) on this FMU, and what the
 //! wheel's tests add to it.
 #![allow(dead_code)]
 
@@ -7,7 +7,7 @@ use landing_wheel::types::*;
 use landing_wheel::vars::{Var, Variable};
 use landing_wheel::LandingWheel;
 
-pub type Fmu = fmi2::testing::Fmu<LandingWheel>;
+pub type Fmu = fmi_testing::Fmu<LandingWheel>;
 
 pub fn vr(var: Var) -> u32 {
     var.info().vr

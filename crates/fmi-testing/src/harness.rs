@@ -10,10 +10,10 @@
 //! seed, the sequence number and its calls.
 
 use super::Fmu;
-use crate::export::*;
-use crate::model::Model;
-use crate::types::*;
-use crate::vars::{Start, VarInfo, VarType, Variable};
+use fmi2::export::*;
+use fmi2::model::Model;
+use fmi2::types::*;
+use fmi2::vars::{Start, VarInfo, VarType, Variable};
 use landing_gear_test_support::SplitMix64;
 use std::marker::PhantomData;
 use std::ptr;

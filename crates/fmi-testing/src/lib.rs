@@ -1,11 +1,11 @@
-//! For tests: an in-process host of any model through the
-//! layer's functions, with a logger that records what the FMU says, and the
+//! For tests (a dev-dependency only, never shipped): an in-process host of any model
+//! through the fmi2 layer's functions, with a logger that records what the FMU says, and the
 //! random call-sequence harness ([`harness`]) that every FMU's tests run.
 
-use crate::export::*;
-use crate::model::Model;
-use crate::types::*;
-use crate::vars::Variable;
+use fmi2::export::*;
+use fmi2::model::Model;
+use fmi2::types::*;
+use fmi2::vars::Variable;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::marker::PhantomData;
 use std::sync::Mutex;
@@ -72,7 +72,7 @@ pub fn check_instantiation<M: Model>() {
 /// instances, unknown value references and NULL arrays, status queries, the other
 /// interface's calls, and debug logging by category with '%' escaped.
 pub fn check_calls<M: Model>() {
-    use crate::vars::VarType;
+    use fmi2::vars::VarType;
     let refused = |f: &Fmu<M>, status: fmi2Status, words: &str| {
         assert_eq!(status, fmi2Error, "{words}");
         let m = f.last();
@@ -246,7 +246,7 @@ pub fn check_calls<M: Model>() {
 /// is refused by fmi2SetReal with fmi2Error and the one message naming the bound, and
 /// the bounds themselves are accepted.
 pub fn check_bounds<M: Model>(xml: &str) {
-    use crate::model::num;
+    use fmi2::model::num;
     let md = landing_gear_md::ModelDescription::parse(xml).expect("the modelDescription parses");
     let mut checked = 0;
     for v in md.variables.iter().filter(|v| {
@@ -254,7 +254,7 @@ pub fn check_bounds<M: Model>(xml: &str) {
             && matches!(v.causality.as_str(), "parameter" | "input")
             && (v.min.is_some() || v.max.is_some())
     }) {
-        let var = M::Var::lookup(crate::vars::VarType::Real, v.value_reference)
+        let var = M::Var::lookup(fmi2::vars::VarType::Real, v.value_reference)
             .unwrap_or_else(|| panic!("{} is in the variable table", v.name));
         let unit = match v.unit.as_deref() {
             None | Some("1") => String::new(),
@@ -316,7 +316,7 @@ fn next_after(x: f64, direction: f64) -> f64 {
 /// Every Real unknown of a model's table (its Real outputs and calculated
 /// parameters), so that a test over them checks a new output without a list.
 pub fn real_unknowns<V: Variable>() -> Vec<V> {
-    use crate::vars::{Causality, VarType};
+    use fmi2::vars::{Causality, VarType};
     V::TABLE
         .iter()
         .filter(|v| {
@@ -334,7 +334,7 @@ pub fn real_unknowns<V: Variable>() -> Vec<V> {
 /// the discriminants index the table, every variable is found by its type and value
 /// reference and by nothing else, and the log categories are the layer's.
 pub fn check_variable_table<V: Variable>() {
-    use crate::vars::VarType;
+    use fmi2::vars::VarType;
     let types = [
         VarType::Real,
         VarType::Integer,
@@ -360,7 +360,7 @@ pub fn check_variable_table<V: Variable>() {
         );
     }
     let mut declared = V::LOG_CATEGORIES.to_vec();
-    let mut layer = crate::logging::Category::names();
+    let mut layer = fmi2::logging::Category::names();
     declared.sort();
     layer.sort();
     assert_eq!(
@@ -371,12 +371,12 @@ pub fn check_variable_table<V: Variable>() {
 
 /// Where `var` sits in the payload of a serialized FMU state (see `fmustate`).
 pub fn state_offset<V: Variable>(var: V) -> usize {
-    let mut at = crate::fmustate::HEADER;
-    for v in V::TABLE.iter().filter(|v| crate::fmustate::in_state(v)) {
+    let mut at = fmi2::fmustate::HEADER;
+    for v in V::TABLE.iter().filter(|v| fmi2::fmustate::in_state(v)) {
         if v.var == var {
             return at;
         }
-        at += if v.ty == crate::vars::VarType::Real {
+        at += if v.ty == fmi2::vars::VarType::Real {
             8
         } else {
             4
@@ -387,10 +387,10 @@ pub fn state_offset<V: Variable>(var: V) -> usize {
 
 /// Where the continuous states begin in a serialized FMU state: after the values.
 pub fn states_offset<V: Variable>() -> usize {
-    let last = V::TABLE.iter().rev().find(|v| crate::fmustate::in_state(v));
-    last.map_or(crate::fmustate::HEADER, |v| {
+    let last = V::TABLE.iter().rev().find(|v| fmi2::fmustate::in_state(v));
+    last.map_or(fmi2::fmustate::HEADER, |v| {
         state_offset(v.var)
-            + if v.ty == crate::vars::VarType::Real {
+            + if v.ty == fmi2::vars::VarType::Real {
                 8
             } else {
                 4
@@ -401,7 +401,7 @@ pub fn states_offset<V: Variable>() -> usize {
 /// Where the model's hidden state begins in a serialized FMU state: after the
 /// layer's values, continuous states and input derivatives.
 pub fn hidden_offset<V: Variable>() -> usize {
-    let rates = crate::inputs::real_inputs::<V>().count();
+    let rates = fmi2::inputs::real_inputs::<V>().count();
     states_offset::<V>() + 8 * (V::CAPABILITIES.number_of_continuous_states + rates)
 }
 
@@ -410,7 +410,7 @@ pub fn hidden_offset<V: Variable>() -> usize {
 pub fn forged(bytes: &[u8], edit: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     let mut b = bytes.to_vec();
     edit(&mut b);
-    crate::fmustate::reseal(&mut b);
+    fmi2::fmustate::reseal(&mut b);
     b
 }
 
@@ -441,11 +441,8 @@ pub fn check_fmu_states<M: Model>() {
     let f = &instances[0];
     // Every parameter and input is readable, so that the layer can write it (a variable
     // added to the table but not to the model fails here).
-    for v in M::Var::TABLE
-        .iter()
-        .filter(|v| crate::fmustate::in_state(v))
-    {
-        if v.ty == crate::vars::VarType::Real {
+    for v in M::Var::TABLE.iter().filter(|v| fmi2::fmustate::in_state(v)) {
+        if v.ty == fmi2::vars::VarType::Real {
             assert!(f.get(v.var).is_finite(), "{} is not readable", v.name);
         }
     }
@@ -453,7 +450,7 @@ pub fn check_fmu_states<M: Model>() {
     let bytes = f.serialize_state(s);
     f.free_state(s);
     let mut flipped = bytes.clone();
-    flipped[crate::fmustate::HEADER] ^= 0x10;
+    flipped[fmi2::fmustate::HEADER] ^= 0x10;
     let mut refusals: Vec<(Vec<u8>, String)> = vec![
         (bytes[..bytes.len() - 1].to_vec(), "truncated".into()),
         (flipped, "checksum".into()),
@@ -463,11 +460,8 @@ pub fn check_fmu_states<M: Model>() {
         ),
         (Vec::new(), "empty".into()),
     ];
-    for v in M::Var::TABLE
-        .iter()
-        .filter(|v| crate::fmustate::in_state(v))
-    {
-        if v.ty == crate::vars::VarType::Real {
+    for v in M::Var::TABLE.iter().filter(|v| fmi2::fmustate::in_state(v)) {
+        if v.ty == fmi2::vars::VarType::Real {
             let at = state_offset(v.var);
             let nan = forged(&bytes, |b| {
                 b[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes())
@@ -485,7 +479,7 @@ pub fn check_fmu_states<M: Model>() {
         let inf = inf_at(states_offset::<M::Var>() + 8 * i);
         refusals.push((inf, format!("the serialized x[{i}] = inf is not finite")));
     }
-    for (j, v) in crate::inputs::real_inputs::<M::Var>().enumerate() {
+    for (j, v) in fmi2::inputs::real_inputs::<M::Var>().enumerate() {
         let inf = inf_at(states_offset::<M::Var>() + 8 * (nx + j));
         refusals.push((inf, format!("the serialized d({})/dt is refused", v.name)));
     }
