@@ -10,7 +10,7 @@ use drop_rig::vars::{Start, Var, GUID, VARIABLES};
 
 #[test]
 fn instantiate_refuses_what_it_cannot_run_and_says_why() {
-    fmi2::testing::check_instantiation::<drop_rig::DropTestRig>();
+    fmi_testing::check_instantiation::<drop_rig::DropTestRig>();
 }
 
 #[test]
@@ -82,17 +82,25 @@ fn the_coupling_signals_start_right_in_initialization_mode_and_after() {
 #[test]
 fn invalid_parameters_are_refused_with_the_rule_and_change_nothing() {
     let cases: [(Var, f64, &str); 8] = [
-        (Var::Mass, 0.0, "mass = 0 kg must be positive and finite"),
+        (
+            Var::Mass,
+            0.0,
+            "mass = 0 kg is below its minimum 2.2250738585072014e-308: it must be positive",
+        ),
         (
             Var::Mass,
             -40.0,
-            "mass = -40 kg must be positive and finite",
+            "mass = -40 kg is below its minimum 2.2250738585072014e-308: it must be positive",
         ),
-        (Var::G, 0.0, "g = 0 m/s2 must be positive and finite"),
+        (
+            Var::G,
+            0.0,
+            "g = 0 m/s2 is below its minimum 2.2250738585072014e-308: it must be positive",
+        ),
         (
             Var::DropHeight,
             -0.1,
-            "dropHeight = -0.1 m must not be negative",
+            "dropHeight = -0.1 m is below its minimum 0",
         ),
         (
             Var::SinkSpeed,
@@ -214,5 +222,5 @@ fn a_step_that_overflows_is_refused_and_keeps_the_states() {
 /// value references, status queries, debug logging: the layer's, for this FMU.
 #[test]
 fn the_layers_call_checks_hold() {
-    fmi2::testing::check_calls::<drop_rig::DropTestRig>();
+    fmi_testing::check_calls::<drop_rig::DropTestRig>();
 }

@@ -3,7 +3,7 @@ use drop_rig::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::Integer, Var::Mass.info().vr).is_none());
 }
 
@@ -34,4 +34,13 @@ fn the_start_values_are_the_nominal_drop() {
     ] {
         assert_eq!(m.get_real(var), Some(value), "{var:?}");
     }
+}
+
+/// Every min and max of the modelDescription, refused just past it with the layer's one
+/// message, accepted at it.
+#[test]
+fn the_declared_bounds_are_enforced() {
+    fmi_testing::check_bounds::<drop_rig::DropTestRig>(include_str!(
+        "../../../modelDescription/DropTestRig.xml"
+    ));
 }

@@ -40,9 +40,10 @@ pub fn num(x: f64) -> String {
 /// the outputs walk one list. `Var` must be in scope where it is invoked.
 #[macro_export]
 macro_rules! output_map {
-    ($vis:vis mod $name:ident for $ty:ty { $($var:ident => $field:ident),* $(,)? }) => {
+    ($vis:vis mod $name:ident for $ty:ty { $($var:ident => $($field:ident).+),* $(,)? }) => {
         /// The Real outputs and their fields (`fmi2::output_map!`).
         $vis mod $name {
+            #[allow(unused_imports)]
             use super::*;
 
             pub const VARS: &[Var] = &[$(Var::$var),*];
@@ -51,21 +52,70 @@ macro_rules! output_map {
             #[inline(always)]
             pub fn get(o: &$ty, var: Var) -> Option<f64> {
                 match var {
-                    $(Var::$var => Some(o.$field),)*
+                    $(Var::$var => Some(o.$($field).+),)*
+                    #[allow(unreachable_patterns)]
                     _ => None,
                 }
             }
 
             #[inline(always)]
             pub fn values(o: &$ty) -> [f64; N] {
-                [$(o.$field),*]
+                [$(o.$($field).+),*]
             }
 
             pub fn set_values(o: &mut $ty, values: [f64; N]) {
-                let [$($field),*] = values;
-                $(o.$field = $field;)*
+                let mut values = values.into_iter();
+                $(o.$($field).+ = values.next().unwrap_or(f64::NAN);)*
             }
         }
+    };
+}
+
+/// One map from variables to the fields of a struct that holds their values, of any
+/// `Copy` type: `fmi2::field_map!(pub mod states: f64 for RigState { Z => z, V => v })`
+/// gives the module `states` with `VARS` (in map order), `get(&s, var)` and
+/// `set(&mut s, var, value)` (`None`/`false` for a variable not in the map), so that an
+/// adapter declares once which variable is which field and routes get and set through
+/// the map. A field may be a path (`p.k_s`). `Var` must be in scope where it is invoked.
+#[macro_export]
+macro_rules! field_map {
+    ($vis:vis mod $name:ident: $t:ty, for $ty:ty { $($var:ident => $($field:ident).+),* $(,)? }) => {
+        /// Variables and their fields (`fmi2::field_map!`).
+        $vis mod $name {
+            #[allow(unused_imports)]
+            use super::*;
+
+            pub const VARS: &[Var] = &[$(Var::$var),*];
+
+            #[inline(always)]
+            pub fn get(s: &$ty, var: Var) -> Option<$t> {
+                match var {
+                    $(Var::$var => Some(s.$($field).+),)*
+                    #[allow(unreachable_patterns)]
+                    _ => None,
+                }
+            }
+
+            /// Stores `value` in the field of `var`; false if `var` is not in the map.
+            #[inline(always)]
+            pub fn set(s: &mut $ty, var: Var, value: $t) -> bool {
+                match var {
+                    $(Var::$var => s.$($field).+ = value,)*
+                    #[allow(unreachable_patterns)]
+                    _ => return false,
+                }
+                true
+            }
+        }
+    };
+}
+
+/// The parameter map beside the output map: [`field_map!`] for Real parameters and
+/// inputs, `fmi2::param_map!(pub mod params for GearLoad { A => p.a, Mass => mass })`.
+#[macro_export]
+macro_rules! param_map {
+    ($vis:vis mod $name:ident for $ty:ty { $($body:tt)* }) => {
+        $crate::field_map!($vis mod $name: f64, for $ty { $($body)* });
     };
 }
 
@@ -119,8 +169,8 @@ pub trait Model: Clone + Send + Sized + 'static {
             .filter(|v| crate::fmustate::in_state(v))
         {
             let set = match v.start {
-                Start::Real(x) => m.set_real(v.var, x),
-                Start::Integer(x) => m.set_integer(v.var, x),
+                Start::Real(x) => v.admit_real(x).and_then(|()| m.set_real(v.var, x)),
+                Start::Integer(x) => v.admit_integer(x).and_then(|()| m.set_integer(v.var, x)),
                 Start::Boolean(x) => m.set_boolean(v.var, x),
                 Start::None | Start::String(_) => Ok(()),
             };

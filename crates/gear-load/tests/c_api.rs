@@ -25,7 +25,7 @@ fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
 
 #[test]
 fn instantiate_refuses_what_it_cannot_run_and_says_why() {
-    fmi2::testing::check_instantiation::<gear_load::GearLoad>();
+    fmi_testing::check_instantiation::<gear_load::GearLoad>();
     // No callbacks, or no logger: nobody to tell, so NULL and no crash.
     let name = c"x".as_ptr();
     let guid = std::ffi::CString::new(GUID).unwrap();
@@ -138,8 +138,8 @@ fn non_finite_or_negative_inputs_are_errors_and_outputs_keep_their_values() {
     for (var, value, words) in [
         (Var::Mass, f64::NAN, "mass = NaN"),
         (Var::Load, f64::INFINITY, "load = inf"),
-        (Var::Mass, -1.0, "mass = -1 kg must not be negative"),
-        (Var::KS, 0.0, "k_s = 0 N/m must be positive"),
+        (Var::Mass, -1.0, "fmi2SetReal: mass = -1 kg is below its minimum 0"),
+        (Var::KS, 0.0, "fmi2SetReal: k_s = 0 N/m is below its minimum 2.2250738585072014e-308: it must be positive"),
     ] {
         let f = Fmu::initialized();
         let before = f.get(Var::Deflection);
@@ -356,7 +356,7 @@ fn tunable_k_s_rescales_the_gear_during_the_run() {
 
 #[test]
 fn the_layers_call_checks_hold() {
-    fmi2::testing::check_calls::<gear_load::GearLoad>();
+    fmi_testing::check_calls::<gear_load::GearLoad>();
 }
 
 #[test]

@@ -11,7 +11,7 @@ use gear_load::vars::Var;
 /// Every Real unknown of the variable table (the outputs and the calculated parameters), so a
 /// new output is checked here without being listed.
 fn unknowns() -> Vec<Var> {
-    fmi2::testing::real_unknowns()
+    fmi_testing::real_unknowns()
 }
 
 #[test]
@@ -221,7 +221,7 @@ fn input_derivatives_are_used_inside_the_step_and_give_output_derivatives() {
     assert_eq!(f.step(0.0, 1.0), fmi2Error);
     let message = f.last().raw;
     assert!(
-        message.contains("mass extrapolated over the step of 1 s with its derivative -100 becomes -60: mass = -60 kg must not be negative"),
+        message.contains("mass extrapolated over the step of 1 s with its derivative -100 becomes -60: mass = -60 kg is below its minimum 0"),
         "{message}"
     );
 }

@@ -3,7 +3,7 @@
 mod common;
 
 use common::Fmu;
-use fmi2::testing::{forged, hidden_offset, state_offset};
+use fmi_testing::{forged, hidden_offset, state_offset};
 use gear_load::export::*;
 use gear_load::types::*;
 use gear_load::vars::Var;
@@ -77,7 +77,7 @@ fn serialized_states_restore_in_another_instance() {
 
 #[test]
 fn the_layers_fmu_state_checks_hold() {
-    fmi2::testing::check_fmu_states::<gear_load::GearLoad>();
+    fmi_testing::check_fmu_states::<gear_load::GearLoad>();
 }
 
 /// A payload with a valid frame and checksum but values the API would refuse:
@@ -96,7 +96,7 @@ fn a_forged_payload_with_a_valid_checksum_is_refused_with_the_reason() {
     // The layer's d(mass)/dt and d(load)/dt, then the hidden state: flags, cos^2, sin^2.
     let (d_mass, flags, cos2) = (hidden - 16, hidden, hidden + 4);
     let cases = [
-        (put(mass, -1.0), "mass = -1 kg must not be negative"),
+        (put(mass, -1.0), "the serialized mass is refused: mass = -1 kg is below its minimum 0"),
         (
             put(d_mass, f64::NAN),
             "the serialized d(mass)/dt is refused: the derivative of mass = NaN is not a finite number",

@@ -3,7 +3,7 @@ use gear_stroke::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::String, Var::Stroke.info().vr).is_none());
     assert!(Var::lookup(VarType::Real, Var::Contact.info().vr).is_none());
 }
@@ -74,4 +74,13 @@ fn the_interface_is_the_issues() {
     let vrs = [Var::DamperLaw, Var::CQ, Var::ReboundFactor].map(|v| v.info().vr);
     assert_eq!(vrs, [40, 41, 42]);
     assert_eq!(Var::DamperLaw.info().ty, VarType::Integer);
+}
+
+/// Every min and max of the modelDescription, refused just past it with the layer's one
+/// message, accepted at it.
+#[test]
+fn the_declared_bounds_are_enforced() {
+    fmi_testing::check_bounds::<gear_stroke::GearStroke>(include_str!(
+        "../../../modelDescription/FourBarLandingGearStroke.xml"
+    ));
 }

@@ -3,7 +3,7 @@ use landing_wheel::vars::*;
 
 #[test]
 fn the_table_is_sound() {
-    fmi2::testing::check_variable_table::<Var>();
+    fmi_testing::check_variable_table::<Var>();
     assert!(Var::lookup(VarType::Integer, Var::Inertia.info().vr).is_none());
 }
 
@@ -42,4 +42,13 @@ fn the_start_values_are_the_uav_main_wheel() {
     ] {
         assert_eq!(m.get_real(var), Some(value), "{var:?}");
     }
+}
+
+/// Every min and max of the modelDescription, refused just past it with the layer's one
+/// message, accepted at it.
+#[test]
+fn the_declared_bounds_are_enforced() {
+    fmi_testing::check_bounds::<landing_wheel::LandingWheel>(include_str!(
+        "../../../modelDescription/LandingWheel.xml"
+    ));
 }
