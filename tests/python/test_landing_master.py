@@ -13,12 +13,13 @@ figures computed from its points in numpy (tests/python/oracle/figures.py):
   limits and static curve, and a refused stop rule."""
 
 import math
-import sys
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from oracle import figures as oracle
+from oracle.cosim import Session
 
 try:
     from fourbar import _engine as engine
@@ -27,9 +28,6 @@ except ImportError as error:
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
-sys.path.insert(0, str(HERE))
-from oracle import figures as oracle  # noqa: E402
-from oracle.cosim import Session  # noqa: E402
 
 SSP = REPO / "target" / "ssp" / "DropTest.ssp"
 STEP = 1e-5
