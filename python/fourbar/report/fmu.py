@@ -49,7 +49,11 @@ _LOGS: list[FmuLog] = []  # fmpy's logger proxy is process-global: its target mu
 
 
 class FmuLog:
-    """Collects the FMU's log messages: (instance, status, category, message)."""
+    """Collects the FMUs' log messages: (instance, status, category, message).
+
+    fmpy's native proxy formats the printf-style message and calls one
+    process-wide Python logger, the last registered: callbacks() (re)points it
+    here. The tests' oracle (tests/python/oracle/cosim.py) logs through it too."""
 
     def __init__(self) -> None:
         from fmpy.fmi2 import fmi2CallbackLoggerTYPE

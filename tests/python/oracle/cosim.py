@@ -49,6 +49,7 @@ from typing import Any, Self
 
 import numpy as np
 from fourbar import fmus
+from fourbar.report.fmu import FmuLog, LogRecord  # the log collector: no physics
 from numpy.typing import NDArray
 
 RIG_FMU = fmus.FMU_DIR / "DropTestRig.fmu"
@@ -61,8 +62,6 @@ LOG_CATEGORIES = ["logEvents", "logStatusWarning", "logStatusError", "logStatusF
 FLAGS = ("contact", "snapThrough", "bottomed")
 
 Array = NDArray[np.float64]
-LogRecord = tuple[str, int, str, str]  # (instance, status, category, message)
-_LOGS: list["FmuLog"] = []  # fmpy's logger proxy is process-global: its target must never be freed
 
 
 class FmiStatusError(RuntimeError):
@@ -77,42 +76,6 @@ class FmiStepError(FmiStatusError):
     def __init__(self, message: str, t: float) -> None:
         super().__init__(message)
         self.t = t
-
-
-class FmuLog:
-    """Collects the FMUs' log messages: (instance, status, category, message).
-
-    fmpy's native proxy formats the printf-style message and calls one
-    process-wide Python logger, the last registered: callbacks() (re)points it
-    here."""
-
-    def __init__(self) -> None:
-        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
-
-        self.records: list[LogRecord] = []
-        self._thunk = fmi2CallbackLoggerTYPE(self._log)
-        self._keep: list[Any] = []  # callback structs must outlive their instances
-        _LOGS.append(self)
-
-    def _log(self, env: object, name: bytes | None, status: int, category: bytes | None, message: bytes | None) -> None:
-        def text(b: bytes | None) -> str:
-            return b.decode("utf-8", "replace") if b is not None else ""
-
-        self.records.append((text(name), int(status), text(category), text(message)))
-
-    def callbacks(self) -> Any:
-        from fmpy import calloc, free
-        from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions
-        from fmpy.logging import addLoggerProxy
-
-        cb = fmi2CallbackFunctions()
-        cb.logger = self._thunk
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        cb.componentEnvironment = None
-        addLoggerProxy(ctypes.byref(cb))
-        self._keep.append(cb)
-        return cb
 
 
 def _empty() -> Array:
