@@ -6,6 +6,7 @@
 //! module (crates/campaign-py) wraps it.
 #![deny(unsafe_code)]
 
+pub mod component;
 pub mod fmi;
 pub mod master;
 pub mod metrics;

@@ -23,12 +23,12 @@
 //! certification drops, the drop tests and the reports (`System::run_one`)
 //! run on it, and its figures are metrics.rs's.
 
-use crate::fmi::{self, Instance, Library, Status};
+use crate::component::{set_parameter, take_texts, Fmu, LOG_CATEGORIES};
+use crate::fmi::{self, Instance, Status};
 use crate::metrics::{Accumulator, Figures, Point};
 use crate::ssp::{self, Bound};
-use fmi_importer::md::{ModelDescription, VarType, Variable};
+use fmi_importer::md::{VarType, Variable};
 use std::path::Path;
-use std::sync::Arc;
 
 /// The variables the figures read: component `rig` (the airframe: its stroke,
 /// rate and parameters) and component `gear` (its force, damping, spring and
@@ -77,7 +77,6 @@ pub const K_STOP: &str = "gear.k_stop";
 /// communication step too coarse for the stop is the usual cause.
 pub const STOP_REACH_CAPACITIES: f64 = 100.0;
 
-const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
 const EVENT_CATEGORIES: [&str; 4] = [
     "logEvents",
     "logStatusWarning",
@@ -87,9 +86,7 @@ const EVENT_CATEGORIES: [&str; 4] = [
 
 struct Node {
     name: String,
-    md: ModelDescription,
-    lib: Arc<Library>,
-    resource_uri: String,
+    fmu: Fmu,
     instance: Option<Instance>,
     needs_reset: bool,
     bindings: Vec<(String, Bound)>,
@@ -269,14 +266,10 @@ enum Column {
     Boolean(Slot),
 }
 
-fn resource_uri(dir: &Path) -> String {
-    fmi::file_uri(&dir.join("resources"))
-}
-
 /// The slot of a Real variable's value in its node's outputs read at every
 /// point (added there the first time).
 fn real_slot(nodes: &mut [Node], n: usize, i: usize) -> Result<usize, String> {
-    let v = &nodes[n].md.variables[i];
+    let v = &nodes[n].fmu.md.variables[i];
     if v.var_type != VarType::Real {
         return Err(format!(
             "{}.{} is a {}, not a Real",
@@ -348,18 +341,25 @@ fn in_roles(roles: &(String, String), name: &str) -> String {
 /// A variable the master can read at every point: an output or a local.
 fn readable(nodes: &[Node], name: &str) -> Result<(usize, usize), String> {
     let (comp, var) = split(name)?;
+    let (n, i) = lookup(nodes, comp, var)?;
+    let causality = &nodes[n].fmu.md.variables[i].causality;
+    if causality != "output" && causality != "local" {
+        return Err(format!("{name} is a {causality}, not an output or a local"));
+    }
+    Ok((n, i))
+}
+
+/// The node of the component `comp` and the index of its variable `var`.
+fn lookup(nodes: &[Node], comp: &str, var: &str) -> Result<(usize, usize), String> {
     let n = nodes
         .iter()
         .position(|n| n.name == comp)
         .ok_or_else(|| format!("no component {comp} in the SSP"))?;
     let i = nodes[n]
+        .fmu
         .md
         .index(var)
         .ok_or_else(|| format!("{comp} has no variable {var}"))?;
-    let causality = &nodes[n].md.variables[i].causality;
-    if causality != "output" && causality != "local" {
-        return Err(format!("{name} is a {causality}, not an output or a local"));
-    }
     Ok((n, i))
 }
 
@@ -375,15 +375,10 @@ fn failure(node: &mut Node, function: &str, status: Status, t: Option<f64>) -> S
     }
     m.push_str(&format!(" returned {}", fmi::status_name(status)));
     if let Some(i) = node.instance.as_mut() {
-        let texts: Vec<String> = i
-            .take_messages()
-            .into_iter()
-            .filter(|r| r.0 >= fmi::WARNING)
-            .map(|r| r.2)
-            .collect();
+        let texts = take_texts(i, fmi::WARNING);
         if !texts.is_empty() {
             m.push_str(": ");
-            m.push_str(&texts.join("; "));
+            m.push_str(&texts);
         }
     }
     if status >= fmi::FATAL {
@@ -410,7 +405,6 @@ impl System {
         let role = |name: &str| in_roles(&roles, name);
         let mut nodes = Vec::new();
         for (c, u) in structure.components.iter().zip(unpacked) {
-            let lib = Arc::new(Library::open(&fmi::binary(&u.dir, &u.md.model_identifier))?);
             for (name, _) in &c.parameters {
                 match u.md.variable(name) {
                     Some(v) if v.causality == "parameter" => {}
@@ -424,9 +418,7 @@ impl System {
             }
             nodes.push(Node {
                 name: c.name.clone(),
-                resource_uri: resource_uri(&u.dir),
-                md: u.md,
-                lib,
+                fmu: Fmu::load(&u.dir, u.md)?,
                 instance: None,
                 needs_reset: false,
                 bindings: c.parameters.clone(),
@@ -451,15 +443,8 @@ impl System {
                     var: &str,
                     causality: &str|
          -> Result<(usize, usize), String> {
-            let n = nodes
-                .iter()
-                .position(|n| n.name == comp)
-                .ok_or_else(|| format!("no component {comp} in the SSP"))?;
-            let i = nodes[n]
-                .md
-                .index(var)
-                .ok_or_else(|| format!("{comp} has no variable {var}"))?;
-            let v = &nodes[n].md.variables[i];
+            let (n, i) = lookup(nodes, comp, var)?;
+            let v = &nodes[n].fmu.md.variables[i];
             if v.causality != causality {
                 return Err(format!(
                     "{comp}.{var} is {}, not an {causality}",
@@ -483,7 +468,7 @@ impl System {
                     ins.push(find(&nodes, &c.to.0, &c.to.1, "input")?.1);
                 }
             }
-            if outs.iter().any(|&o| node.md.feeds_through(o, &ins)) {
+            if outs.iter().any(|&o| node.fmu.md.feeds_through(o, &ins)) {
                 rest.push(k);
             } else {
                 leads.push(k);
@@ -502,7 +487,7 @@ impl System {
             let (sn, si) = find(&nodes, &c.from.0, &c.from.1, "output")?;
             let (tn, ti) = find(&nodes, &c.to.0, &c.to.1, "input")?;
             let slot = real_slot(&mut nodes, sn, si)?;
-            let tv = &nodes[tn].md.variables[ti];
+            let tv = &nodes[tn].fmu.md.variables[ti];
             if tv.var_type != VarType::Real {
                 return Err(format!(
                     "{}.{}: only Real connections are supported",
@@ -541,7 +526,7 @@ impl System {
             let (comp, var) = split(name)?;
             let (n, i) = find(&nodes, comp, var, "output")
                 .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
-            let v = &nodes[n].md.variables[i];
+            let v = &nodes[n].fmu.md.variables[i];
             if v.var_type != VarType::Boolean {
                 return Err(format!("{name} is not a Boolean"));
             }
@@ -589,13 +574,7 @@ impl System {
 
     fn instantiate(&mut self, k: usize) -> Result<(), String> {
         let node = &mut self.nodes[k];
-        let mut i = Instance::new(
-            node.lib.clone(),
-            &node.name,
-            &node.md.guid,
-            &node.resource_uri,
-        )?;
-        let st = i.set_debug_logging(&LOG_CATEGORIES);
+        let (i, st) = node.fmu.instantiate(&node.name)?;
         node.instance = Some(i);
         node.needs_reset = false;
         node.logs_events = false;
@@ -607,7 +586,7 @@ impl System {
     pub fn variables(&self) -> Vec<VariableInfo> {
         let mut out = Vec::new();
         for n in &self.nodes {
-            for v in &n.md.variables {
+            for v in &n.fmu.md.variables {
                 out.push(VariableInfo {
                     component: n.name.clone(),
                     name: v.name.clone(),
@@ -646,7 +625,13 @@ impl System {
     pub fn components(&self) -> Vec<(String, String, String)> {
         self.nodes
             .iter()
-            .map(|n| (n.name.clone(), n.md.model_name.clone(), n.md.guid.clone()))
+            .map(|n| {
+                (
+                    n.name.clone(),
+                    n.fmu.md.model_name.clone(),
+                    n.fmu.md.guid.clone(),
+                )
+            })
             .collect()
     }
 
@@ -744,7 +729,8 @@ impl System {
                 names
                     .iter()
                     .map(|name| {
-                        node.md
+                        node.fmu
+                            .md
                             .variable(name)
                             .filter(|v| v.var_type == VarType::Real)
                             .map(|v| v.value_reference)
@@ -802,7 +788,7 @@ impl System {
             .iter()
             .map(|name| {
                 let (n, i) = readable(&self.nodes, name)?;
-                let v = &self.nodes[n].md.variables[i];
+                let v = &self.nodes[n].fmu.md.variables[i];
                 match v.var_type {
                     VarType::Real => Ok(Column::Real((n, real_slot(&mut self.nodes, n, i)?))),
                     VarType::Boolean => {
@@ -838,10 +824,11 @@ impl System {
                 .position(|n| n.name == comp)
                 .ok_or_else(|| format!("{name}: no component {comp}"))?;
             let i = self.nodes[n]
+                .fmu
                 .md
                 .index(var)
                 .ok_or_else(|| format!("{name}: {comp} has no variable {var}"))?;
-            if self.nodes[n].md.variables[i].causality != "parameter" {
+            if self.nodes[n].fmu.md.variables[i].causality != "parameter" {
                 return Err(format!("{name} is not a parameter"));
             }
             per_node[n].push((i, value));
@@ -880,31 +867,13 @@ impl System {
             let bound: Vec<(usize, f64)> = node
                 .bindings
                 .iter()
-                .filter_map(|(name, b)| node.md.index(name).map(|i| (i, b.as_f64())))
+                .filter_map(|(name, b)| node.fmu.md.index(name).map(|i| (i, b.as_f64())))
                 .collect();
             for (i, value) in bound.into_iter().chain(sets) {
-                let v = &node.md.variables[i];
-                let vr = [v.value_reference];
+                let v = &node.fmu.md.variables[i];
                 let what = format!("{}.{} = {value}", node.name, v.name);
                 let inst = node.instance.as_mut().expect("instance");
-                let st = match v.var_type {
-                    VarType::Real => inst.set_real(&vr, &[value]),
-                    VarType::Integer => {
-                        if value.fract() != 0.0 || value.abs() > i32::MAX as f64 {
-                            return Err(format!("{what}: not an integer"));
-                        }
-                        inst.set_integer(&vr, &[value as i32])
-                    }
-                    VarType::Boolean => {
-                        if value != 0.0 && value != 1.0 {
-                            return Err(format!("{what}: a Boolean is 0 or 1"));
-                        }
-                        inst.set_boolean(&vr, &[value as i32])
-                    }
-                    VarType::String => {
-                        return Err(format!("{what}: String parameters are not supported"))
-                    }
-                };
+                let st = set_parameter(inst, v, value, &what)?;
                 check!(
                     node,
                     st,
@@ -944,7 +913,7 @@ impl System {
             return Ok(1.0);
         };
         let node = &mut self.nodes[n];
-        let Some(v) = node.md.variable(var) else {
+        let Some(v) = node.fmu.md.variable(var) else {
             return Ok(1.0);
         };
         let vr = [v.value_reference];
@@ -971,7 +940,7 @@ impl System {
             return Ok(None);
         };
         let node = &mut self.nodes[n];
-        let Some(v) = node.md.variable(var) else {
+        let Some(v) = node.fmu.md.variable(var) else {
             return Ok(None);
         };
         let vr = [v.value_reference];
@@ -1038,7 +1007,7 @@ impl System {
                 .back_vr
                 .iter()
                 .filter_map(|&vr| {
-                    node.md.variables.iter().position(|v| {
+                    node.fmu.md.variables.iter().position(|v| {
                         v.value_reference == vr
                             && v.var_type == VarType::Real
                             && v.causality == "input"
@@ -1048,8 +1017,8 @@ impl System {
             let (mut step, mut after) = (Reads::default(), Reads::default());
             for (slot, &i) in node.out_idx.iter().enumerate() {
                 let depends = !back.is_empty()
-                    && (node.md.variables[i].causality != "output"
-                        || node.md.feeds_through(i, &back));
+                    && (node.fmu.md.variables[i].causality != "output"
+                        || node.fmu.md.feeds_through(i, &back));
                 let r = if depends { &mut after } else { &mut step };
                 r.slots.push(slot);
                 r.vr.push(node.out_vr[slot]);

@@ -24,110 +24,73 @@
 //! lies the stroke below its zero-stroke location along the strut) are what
 //! the airframe model takes: one force and one moment per step.
 
-use crate::fmi::{self, Instance, Library};
+use crate::component::{set_parameter, take_texts, Fmu};
+use crate::fmi::{self, Instance};
 use crate::master::STOP_REACH_CAPACITIES;
-use fmi_importer::md::{ModelDescription, VarType};
-use std::fs;
-use std::io::Cursor;
+use fmi_importer::md::Variable;
 use std::path::Path;
-use std::sync::Arc;
 
-const LOG_CATEGORIES: [&str; 3] = ["logStatusWarning", "logStatusError", "logStatusFatal"];
-
-/// One unpacked FMU: its modelDescription and its loaded binary.
-pub struct Fmu {
-    pub md: ModelDescription,
-    lib: Arc<Library>,
-    resource_uri: String,
+/// The variable `name` of `fmu`, of `causality`.
+fn variable<'a>(fmu: &'a Fmu, name: &str, causality: &str) -> Result<&'a Variable, String> {
+    let v = fmu
+        .md
+        .variable(name)
+        .ok_or_else(|| format!("{} has no variable {name}", fmu.md.model_name))?;
+    if v.causality != causality {
+        return Err(format!(
+            "{}.{name} is {}, not {causality}",
+            fmu.md.model_name, v.causality
+        ));
+    }
+    Ok(v)
 }
 
-impl Fmu {
-    /// Unpacks the .fmu at `path` into `dir` (a fresh folder per process) and
-    /// loads its binary.
-    pub fn open(path: &Path, dir: &Path) -> Result<Fmu, String> {
-        let bytes = fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let _ = fs::remove_dir_all(dir);
-        fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        fmi_importer::unpack::extract(Cursor::new(bytes), dir).map_err(|e| {
-            format!(
-                "cannot extract {} into {}: {e}",
-                path.display(),
-                dir.display()
-            )
-        })?;
-        let text = fmi_importer::unpack::model_description(dir)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        let md = ModelDescription::read(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let lib = Arc::new(Library::open(&fmi::binary(dir, &md.model_identifier))?);
-        Ok(Fmu {
-            resource_uri: fmi::file_uri(&dir.join("resources")),
-            md,
-            lib,
-        })
+/// The value references of the variables `names` of `fmu`, each of `causality`.
+fn value_references<const N: usize>(
+    fmu: &Fmu,
+    names: [&str; N],
+    causality: &str,
+) -> Result<[u32; N], String> {
+    let mut out = [0; N];
+    for (r, name) in out.iter_mut().zip(names) {
+        *r = variable(fmu, name, causality)?.value_reference;
     }
-
-    fn vr(&self, name: &str, causality: &[&str]) -> Result<(u32, VarType), String> {
-        let v = self
-            .md
-            .variable(name)
-            .ok_or_else(|| format!("{} has no variable {name}", self.md.model_name))?;
-        if !causality.contains(&v.causality.as_str()) {
-            return Err(format!(
-                "{}.{name} is {}, not {}",
-                self.md.model_name,
-                v.causality,
-                causality.join(" or ")
-            ));
-        }
-        Ok((v.value_reference, v.var_type))
-    }
-
-    /// A Co-Simulation instance with `parameters` set in initialization mode.
-    fn instantiate(&self, name: &str, parameters: &[(String, f64)]) -> Result<Instance, String> {
-        let mut inst = Instance::new(
-            Arc::clone(&self.lib),
-            name,
-            &self.md.guid,
-            &self.resource_uri,
-        )?;
-        let fail = |inst: &mut Instance, what: &str, status: fmi::Status| {
-            let texts: Vec<String> = inst.take_messages().into_iter().map(|m| m.2).collect();
-            format!(
-                "{name}: {what} returned {}: {}",
-                fmi::status_name(status),
-                texts.join("; ")
-            )
-        };
-        inst.set_debug_logging(&LOG_CATEGORIES);
-        let s = inst.setup_experiment();
-        if s > fmi::WARNING {
-            return Err(fail(&mut inst, "fmi2SetupExperiment", s));
-        }
-        let s = inst.enter_initialization_mode();
-        if s > fmi::WARNING {
-            return Err(fail(&mut inst, "fmi2EnterInitializationMode", s));
-        }
-        for (p, value) in parameters {
-            let (vr, ty) = self.vr(p, &["parameter"])?;
-            let s = match ty {
-                VarType::Real => inst.set_real(&[vr], &[*value]),
-                VarType::Integer => inst.set_integer(&[vr], &[*value as i32]),
-                VarType::Boolean => inst.set_boolean(&[vr], &[(*value != 0.0) as i32]),
-                VarType::String => return Err(format!("{name}: {p} is a String parameter")),
-            };
-            if s > fmi::WARNING {
-                return Err(fail(&mut inst, &format!("setting {p} = {value}"), s));
-            }
-        }
-        let s = inst.exit_initialization_mode();
-        if s > fmi::WARNING {
-            return Err(fail(&mut inst, "fmi2ExitInitializationMode", s));
-        }
-        inst.take_messages();
-        Ok(inst)
-    }
+    Ok(out)
 }
 
+/// A Co-Simulation instance of `fmu` with `parameters` set in initialization mode.
+fn instantiate(fmu: &Fmu, name: &str, parameters: &[(String, f64)]) -> Result<Instance, String> {
+    let (mut inst, _) = fmu.instantiate(name)?;
+    let fail = |inst: &mut Instance, what: &str, status: fmi::Status| {
+        format!(
+            "{name}: {what} returned {}: {}",
+            fmi::status_name(status),
+            take_texts(inst, fmi::OK)
+        )
+    };
+    let s = inst.setup_experiment();
+    if s > fmi::WARNING {
+        return Err(fail(&mut inst, "fmi2SetupExperiment", s));
+    }
+    let s = inst.enter_initialization_mode();
+    if s > fmi::WARNING {
+        return Err(fail(&mut inst, "fmi2EnterInitializationMode", s));
+    }
+    for (p, value) in parameters {
+        let v = variable(fmu, p, "parameter")?;
+        let what = format!("setting {p} = {value}");
+        let s = set_parameter(&mut inst, v, *value, &format!("{name}: {what}"))?;
+        if s > fmi::WARNING {
+            return Err(fail(&mut inst, &what, s));
+        }
+    }
+    let s = inst.exit_initialization_mode();
+    if s > fmi::WARNING {
+        return Err(fail(&mut inst, "fmi2ExitInitializationMode", s));
+    }
+    inst.take_messages();
+    Ok(inst)
+}
 /// A unit as the caller describes it.
 #[derive(Clone, Debug)]
 pub struct UnitConfig {
@@ -302,37 +265,29 @@ impl Units {
     ) -> Result<Units, String> {
         let gear = Fmu::open(gear_fmu, &workdir.join("gear"))?;
         let wheel = Fmu::open(wheel_fmu, &workdir.join("wheel"))?;
-        let g = |n: &str, c: &[&str]| gear.vr(n, c).map(|v| v.0);
-        let w = |n: &str, c: &[&str]| wheel.vr(n, c).map(|v| v.0);
+        let [capacity, travel] =
+            value_references(&gear, ["capacity", "travel"], "calculatedParameter")?;
+        let [k_stop] = value_references(&gear, ["k_stop"], "parameter")?;
         let refs = Refs {
-            gear_in: [g("stroke", &["input"])?, g("strokeRate", &["input"])?],
-            gear_out: [g("force", &["output"])?],
-            gear_flags: [
-                g("contact", &["output"])?,
-                g("snapThrough", &["output"])?,
-                g("bottomed", &["output"])?,
-            ],
-            gear_range: [
-                g("capacity", &["calculatedParameter"])?,
-                g("travel", &["calculatedParameter"])?,
-                g("k_stop", &["parameter"])?,
-            ],
-            wheel_in: [
-                w("verticalLoad", &["input"])?,
-                w("forwardSpeed", &["input"])?,
-                w("sideSpeed", &["input"])?,
-            ],
-            wheel_out: [
-                w("dragImpulse", &["output"])?,
-                w("sideForce", &["output"])?,
-                w("spin", &["output"])?,
-                w("slip", &["output"])?,
-            ],
+            gear_in: value_references(&gear, ["stroke", "strokeRate"], "input")?,
+            gear_out: value_references(&gear, ["force"], "output")?,
+            gear_flags: value_references(&gear, ["contact", "snapThrough", "bottomed"], "output")?,
+            gear_range: [capacity, travel, k_stop],
+            wheel_in: value_references(
+                &wheel,
+                ["verticalLoad", "forwardSpeed", "sideSpeed"],
+                "input",
+            )?,
+            wheel_out: value_references(
+                &wheel,
+                ["dragImpulse", "sideForce", "spin", "slip"],
+                "output",
+            )?,
         };
         let mut units = Vec::new();
         for c in configs {
-            let mut g_inst = gear.instantiate(&format!("{}.gear", c.name), &c.gear)?;
-            let w_inst = wheel.instantiate(&format!("{}.wheel", c.name), &c.wheel)?;
+            let mut g_inst = instantiate(&gear, &format!("{}.gear", c.name), &c.gear)?;
+            let w_inst = instantiate(&wheel, &format!("{}.wheel", c.name), &c.wheel)?;
             let mut range = [0.0; 3];
             let s = g_inst.get_real(&refs.gear_range, &mut range);
             if s > fmi::WARNING {
@@ -551,11 +506,10 @@ fn step_failure(
     status: fmi::Status,
     t: f64,
 ) -> String {
-    let texts: Vec<String> = inst.take_messages().into_iter().map(|m| m.2).collect();
     format!(
         "{unit}.{what}: step at t = {t} s returned {}: {}",
         fmi::status_name(status),
-        texts.join("; ")
+        take_texts(inst, fmi::OK)
     )
 }
 
