@@ -110,6 +110,13 @@ struct Node {
     bool_buf: Vec<i32>,
 }
 
+impl Node {
+    /// The instance, there outside a run's setup.
+    fn inst(&mut self) -> &mut Instance {
+        self.instance.as_mut().expect("instance")
+    }
+}
+
 /// One variable of the system, for a campaign's checks.
 #[derive(Clone, Debug)]
 pub struct VariableInfo {
@@ -505,10 +512,13 @@ impl System {
                 nodes[tn].back_buf.push(0.0);
             }
         }
-        let mut real = |name: &str| -> Result<Slot, String> {
+        let figure = |nodes: &[Node], name: &str| -> Result<(usize, usize), String> {
             let (comp, var) = split(name)?;
-            let (n, i) = find(&nodes, comp, var, "output")
-                .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
+            find(nodes, comp, var, "output")
+                .map_err(|e| format!("the landing's figures need {name}: {e}"))
+        };
+        let mut real = |name: &str| -> Result<Slot, String> {
+            let (n, i) = figure(&nodes, name)?;
             Ok((n, real_slot(&mut nodes, n, i)?))
         };
         let stroke = real(&role(STROKE))?;
@@ -523,9 +533,7 @@ impl System {
             real(&role(PIN_FORCES[3]))?,
         ];
         let mut boolean = |name: &str| -> Result<Slot, String> {
-            let (comp, var) = split(name)?;
-            let (n, i) = find(&nodes, comp, var, "output")
-                .map_err(|e| format!("the landing's figures need {name}: {e}"))?;
+            let (n, i) = figure(&nodes, name)?;
             let v = &nodes[n].fmu.md.variables[i];
             if v.var_type != VarType::Boolean {
                 return Err(format!("{name} is not a Boolean"));
@@ -838,7 +846,7 @@ impl System {
                 self.instantiate(k)?;
             } else if self.nodes[k].needs_reset {
                 let node = &mut self.nodes[k];
-                let st = node.instance.as_mut().expect("instance").reset();
+                let st = node.inst().reset();
                 node.needs_reset = false;
                 if st > fmi::WARNING {
                     // A reset refused: start over with a new instance.
@@ -854,15 +862,11 @@ impl System {
                 } else {
                     &LOG_CATEGORIES
                 };
-                let st = node
-                    .instance
-                    .as_mut()
-                    .expect("instance")
-                    .set_debug_logging(categories);
+                let st = node.inst().set_debug_logging(categories);
                 check!(node, st, "fmi2SetDebugLogging", None);
                 node.logs_events = log_events;
             }
-            let st = node.instance.as_mut().expect("instance").setup_experiment();
+            let st = node.inst().setup_experiment();
             check!(node, st, "fmi2SetupExperiment", None);
             let bound: Vec<(usize, f64)> = node
                 .bindings
@@ -888,17 +892,9 @@ impl System {
                     return Err(out_of_bounds(&node.name, v, value));
                 }
             }
-            let st = node
-                .instance
-                .as_mut()
-                .expect("instance")
-                .enter_initialization_mode();
+            let st = node.inst().enter_initialization_mode();
             check!(node, st, "fmi2EnterInitializationMode", None);
-            let st = node
-                .instance
-                .as_mut()
-                .expect("instance")
-                .exit_initialization_mode();
+            let st = node.inst().exit_initialization_mode();
             check!(node, st, "fmi2ExitInitializationMode", None);
         }
         Ok(())
@@ -907,22 +903,12 @@ impl System {
     /// The degree of the gear's damper force in the stroke rate, from
     /// [`DAMPER_LAW`]: 1 (linear, or no such parameter) or 2 (orifice).
     fn damper_degree(&mut self) -> Result<f64, String> {
-        let name = in_roles(&self.roles, DAMPER_LAW);
-        let (comp, var) = split(&name)?;
-        let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
+        let Some((n, vr, var)) = self.in_system(DAMPER_LAW)? else {
             return Ok(1.0);
         };
         let node = &mut self.nodes[n];
-        let Some(v) = node.fmu.md.variable(var) else {
-            return Ok(1.0);
-        };
-        let vr = [v.value_reference];
         let mut out = [0];
-        let st = node
-            .instance
-            .as_mut()
-            .expect("instance")
-            .get_integer(&vr, &mut out);
+        let st = node.inst().get_integer(&[vr], &mut out);
         check!(node, st, &format!("fmi2GetInteger of {var}"), None);
         match out[0] {
             1 => Ok(1.0),
@@ -934,24 +920,29 @@ impl System {
     }
 
     fn parameter(&mut self, name: &str) -> Result<Option<f64>, String> {
+        let Some((n, vr, var)) = self.in_system(name)? else {
+            return Ok(None);
+        };
+        let node = &mut self.nodes[n];
+        let mut out = [0.0];
+        let st = node.inst().get_real(&[vr], &mut out);
+        check!(node, st, &format!("fmi2GetReal of {var}"), None);
+        Ok(Some(out[0]))
+    }
+
+    /// The node, value reference and variable name of `name` ("rig.x",
+    /// "gear.x": in the roles), None where the system has no such variable.
+    fn in_system(&self, name: &str) -> Result<Option<(usize, u32, String)>, String> {
         let name = in_roles(&self.roles, name);
         let (comp, var) = split(&name)?;
         let Some(n) = self.nodes.iter().position(|n| n.name == comp) else {
             return Ok(None);
         };
-        let node = &mut self.nodes[n];
-        let Some(v) = node.fmu.md.variable(var) else {
-            return Ok(None);
-        };
-        let vr = [v.value_reference];
-        let mut out = [0.0];
-        let st = node
-            .instance
-            .as_mut()
-            .expect("instance")
-            .get_real(&vr, &mut out);
-        check!(node, st, &format!("fmi2GetReal of {var}"), None);
-        Ok(Some(out[0]))
+        Ok(self.nodes[n]
+            .fmu
+            .md
+            .variable(var)
+            .map(|v| (n, v.value_reference, var.to_string())))
     }
 
     #[inline]
