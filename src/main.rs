@@ -52,7 +52,7 @@ fn main() -> ExitCode {
 
 fn main_job(path: &Path) -> Result<(), String> {
     let fmu = Fmu::load(path)?;
-    println!("FMU: {}  (GUID {})", path.display(), fmu.guid);
+    println!("FMU: {}  (GUID {})", path.display(), fmu.md.guid);
     let mut slave = fmu
         .instantiate("gear", false)
         .map_err(|log| format!("fmi2Instantiate failed: {log:?}"))?;

@@ -73,7 +73,7 @@ impl<'a> Trace<'a> {
 
     fn instantiate(&self, name: &str, fmu_type: u32) -> Slave<'a> {
         self.fmu
-            .instantiate_with(name, &self.fmu.guid, fmu_type, false)
+            .instantiate_with(name, &self.fmu.md.guid, fmu_type, false)
             .unwrap_or_else(|log| panic!("fmi2Instantiate {name} failed: {log:?}"))
     }
 

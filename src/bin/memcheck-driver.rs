@@ -68,7 +68,7 @@ fn main() {
     }
     // Model Exchange instance.
     let mut me = fmu
-        .instantiate_with("me", &fmu.guid, 0, false)
+        .instantiate_with("me", &fmu.md.guid, 0, false)
         .expect("Model Exchange instance");
     assert!(me.initialize() <= WARNING);
     unsafe {

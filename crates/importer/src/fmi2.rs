@@ -4,9 +4,10 @@
 #![allow(non_snake_case)]
 
 use crate::library::{functions, text};
+use crate::loaded::Loaded;
 use crate::log::{Log, LogMessage};
 use crate::platform::Platform;
-use crate::unpack::{file_uri, Unpacked};
+use crate::unpack::file_uri;
 use fmi2::types::*;
 use landing_gear_md::{ModelDescription, VarType};
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
@@ -49,53 +50,19 @@ pub fn binary(dir: &Path, model_identifier: &str) -> std::path::PathBuf {
 }
 
 /// A loaded FMU: its unpacked folder, modelDescription and binary.
-pub struct Fmu {
-    pub library: Arc<Library>,
-    pub md: ModelDescription,
-    pub guid: String,
-    // Removed after the library is closed (fields drop in order).
-    unpacked: Unpacked,
-}
-
-impl std::ops::Deref for Fmu {
-    type Target = Library;
-    fn deref(&self) -> &Library {
-        &self.library
-    }
-}
+pub type Fmu = Loaded<Library>;
 
 impl Fmu {
     /// Unpacks `path` into a fresh temporary folder and loads its binary.
     pub fn load(path: &Path) -> Result<Fmu, String> {
-        let unpacked = Unpacked::fmu(path)?;
-        let md = read(&unpacked.model_description)?;
-        let library = Library::open(&binary(&unpacked.dir, &md.model_identifier))?;
-        Ok(Fmu {
-            library: Arc::new(library),
-            guid: md.guid.clone(),
-            md,
-            unpacked,
+        Loaded::unpack_and_open(path, read, |dir, md| {
+            Library::open(&binary(dir, &md.model_identifier))
         })
-    }
-
-    /// The folder the FMU is unpacked in.
-    pub fn dir(&self) -> &Path {
-        &self.unpacked.dir
-    }
-
-    /// The value reference of the variable `name` in the modelDescription.
-    pub fn value_reference(&self, name: &str) -> Option<u32> {
-        self.md.variable(name).map(|v| v.value_reference)
-    }
-
-    pub fn vr(&self, name: &str) -> u32 {
-        self.value_reference(name)
-            .unwrap_or_else(|| panic!("the FMU has no variable {name}"))
     }
 
     /// A Co-Simulation instance.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Slave<'_>, Vec<LogMessage>> {
-        self.instantiate_with(name, &self.guid, CO_SIMULATION, logging_on)
+        self.instantiate_with(name, &self.md.guid, CO_SIMULATION, logging_on)
     }
 
     /// fmi2Instantiate with any GUID and fmuType, for tests of its checks.

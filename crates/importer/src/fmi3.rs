@@ -5,9 +5,9 @@
 #![allow(non_snake_case)]
 
 use crate::library::{functions, text};
+use crate::loaded::Loaded;
 use crate::log::{Log, LogMessage};
 use crate::platform::Platform3;
-use crate::unpack::Unpacked;
 use fmi3::types::*;
 use landing_gear_md::ModelDescription;
 use std::ffi::{c_char, c_void, CString};
@@ -32,55 +32,37 @@ pub fn binary(dir: &Path, model_identifier: &str) -> std::path::PathBuf {
 }
 
 /// A loaded FMI 3.0 FMU: its unpacked folder, modelDescription and binary.
-pub struct Fmu {
-    pub library: Arc<Library>,
-    pub md: ModelDescription,
-    unpacked: Unpacked,
-}
+pub type Fmu = Loaded<Library>;
 
-impl std::ops::Deref for Fmu {
-    type Target = Library;
-    fn deref(&self) -> &Library {
-        &self.library
+/// Reads an FMI 3.0 modelDescription.xml: what the loader needs.
+fn read(xml: &str) -> Result<ModelDescription, String> {
+    let md = ModelDescription::read(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    if md.fmi_version != "3.0" {
+        return Err(format!(
+            "modelDescription.xml: fmiVersion is {:?}, not 3.0",
+            md.fmi_version
+        ));
     }
+    if md.model_identifier.is_empty() {
+        return Err(
+            "modelDescription.xml declares neither <CoSimulation> nor <ModelExchange>".into(),
+        );
+    }
+    Ok(md)
 }
 
 impl Fmu {
     /// Unpacks `path` into a fresh temporary folder and loads the binary of
     /// this platform ([`Platform3::HOST`]).
     pub fn load(path: &Path) -> Result<Fmu, String> {
-        let unpacked = Unpacked::fmu(path)?;
-        let md = ModelDescription::read(&unpacked.model_description)
-            .map_err(|e| format!("modelDescription.xml: {e}"))?;
-        if md.fmi_version != "3.0" {
-            return Err(format!(
-                "modelDescription.xml: fmiVersion is {:?}, not 3.0",
-                md.fmi_version
-            ));
-        }
-        if md.model_identifier.is_empty() {
-            return Err(
-                "modelDescription.xml declares neither <CoSimulation> nor <ModelExchange>".into(),
-            );
-        }
-        let library = Library::open(&binary(&unpacked.dir, &md.model_identifier))?;
-        Ok(Fmu {
-            library: Arc::new(library),
-            md,
-            unpacked,
+        Loaded::unpack_and_open(path, read, |dir, md| {
+            Library::open(&binary(dir, &md.model_identifier))
         })
     }
 
     /// The instantiationToken.
     pub fn token(&self) -> &str {
         &self.md.guid
-    }
-
-    pub fn vr(&self, name: &str) -> u32 {
-        self.md
-            .variable(name)
-            .unwrap_or_else(|| panic!("the FMU has no variable {name}"))
-            .value_reference
     }
 
     /// fmi3InstantiateCoSimulation (no event mode, no early return, no
@@ -144,7 +126,7 @@ impl Fmu {
         let c_name = CString::new(name).map_err(|_| refused("NUL in the instance name"))?;
         let c_token = CString::new(token).map_err(|_| refused("NUL in the token"))?;
         // FMI 3.0's resourcePath: a native path with a trailing separator.
-        let mut resources = self.unpacked.dir.join("resources").into_os_string();
+        let mut resources = self.dir().join("resources").into_os_string();
         resources.push(std::path::MAIN_SEPARATOR_STR);
         let resources = CString::new(resources.to_string_lossy().into_owned())
             .map_err(|_| refused("NUL in the resource path"))?;

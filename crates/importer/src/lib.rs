@@ -11,6 +11,7 @@ pub mod fmi2;
 pub mod fmi3;
 #[allow(unsafe_code)]
 pub mod library;
+pub mod loaded;
 pub mod log;
 pub mod platform;
 pub mod ssp;
