@@ -3,9 +3,9 @@
 //! FMU to look variables up by name) whose logger keeps every message.
 #![allow(non_snake_case)]
 
-use crate::library::{functions, text};
+use crate::library::functions;
 use crate::loaded::Loaded;
-use crate::log::{Log, LogMessage};
+use crate::log::{self, Log, LogMessage};
 use crate::platform::Platform;
 use crate::unpack::file_uri;
 use fmi2::types::*;
@@ -127,21 +127,9 @@ unsafe extern "C" fn record_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    // No panic may cross back into the FMU.
-    let _ = std::panic::catch_unwind(|| {
-        // SAFETY: env is the Log that Instance owns until after fmi2FreeInstance;
-        // the FMU passes NUL-terminated strings.
-        let log = unsafe { &*(env as *const Log) };
-        log.push(LogMessage {
-            instance: unsafe { text(instance) },
-            status,
-            category: unsafe { text(category) },
-            raw: unsafe { text(message) },
-        });
-    });
+    // SAFETY: env is the Log that Instance owns until after fmi2FreeInstance;
+    // the FMU passes NUL-terminated strings.
+    unsafe { log::record(env, Some(instance), status, category, message) }
 }
 
 unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
@@ -190,18 +178,9 @@ impl Instance {
             stepFinished: None,
             componentEnvironment: &*log as *const Log as *mut c_void,
         });
-        let refused = |why: &str| {
-            vec![LogMessage {
-                instance: name.to_string(),
-                status: ERROR,
-                category: "importer".into(),
-                raw: why.to_string(),
-            }]
-        };
-        let c_name = CString::new(name).map_err(|_| refused("NUL in the instance name"))?;
-        let c_guid = CString::new(guid).map_err(|_| refused("NUL in the GUID"))?;
-        let c_uri =
-            CString::new(resource_uri).map_err(|_| refused("NUL in the resource location"))?;
+        let c_name = log::c_string(name, ERROR, name, "the instance name")?;
+        let c_guid = log::c_string(name, ERROR, guid, "the GUID")?;
+        let c_uri = log::c_string(name, ERROR, resource_uri, "the resource location")?;
         // SAFETY: NUL-terminated strings and callbacks that outlive the
         // instance (the FMU may keep the pointers).
         let c = unsafe {

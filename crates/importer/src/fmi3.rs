@@ -4,13 +4,13 @@
 //! 2.0's (landing_gear_md's; `guid` holds the instantiationToken).
 #![allow(non_snake_case)]
 
-use crate::library::{functions, text};
+use crate::library::functions;
 use crate::loaded::Loaded;
-use crate::log::{Log, LogMessage};
+use crate::log::{self, Log, LogMessage};
 use crate::platform::Platform3;
 use fmi3::types::*;
 use landing_gear_md::ModelDescription;
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::{c_char, c_void};
 use std::path::Path;
 use std::ptr;
 use std::sync::Arc;
@@ -115,21 +115,17 @@ impl Fmu {
         call: impl FnOnce(&Functions, fmi3String, fmi3String, fmi3String, *mut c_void) -> fmi3Instance,
     ) -> Result<Instance, Vec<LogMessage>> {
         let log = Box::new(Log::named(name));
-        let refused = |why: &str| {
-            vec![LogMessage {
-                instance: name.to_string(),
-                status: ERROR,
-                category: "importer".into(),
-                raw: why.to_string(),
-            }]
-        };
-        let c_name = CString::new(name).map_err(|_| refused("NUL in the instance name"))?;
-        let c_token = CString::new(token).map_err(|_| refused("NUL in the token"))?;
+        let c_name = log::c_string(name, ERROR, name, "the instance name")?;
+        let c_token = log::c_string(name, ERROR, token, "the token")?;
         // FMI 3.0's resourcePath: a native path with a trailing separator.
         let mut resources = self.dir().join("resources").into_os_string();
         resources.push(std::path::MAIN_SEPARATOR_STR);
-        let resources = CString::new(resources.to_string_lossy().into_owned())
-            .map_err(|_| refused("NUL in the resource path"))?;
+        let resources = log::c_string(
+            name,
+            ERROR,
+            &resources.to_string_lossy(),
+            "the resource path",
+        )?;
         let env = &*log as *const Log as *mut c_void;
         let c = call(
             &self.library.functions,
@@ -155,21 +151,9 @@ unsafe extern "C" fn record_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    // No panic may cross back into the FMU.
-    let _ = std::panic::catch_unwind(|| {
-        // SAFETY: env is the Log that Instance owns until after
-        // fmi3FreeInstance; the FMU passes NUL-terminated strings.
-        let log = unsafe { &*(env as *const Log) };
-        log.push(LogMessage {
-            instance: log.instance.clone(),
-            status,
-            category: unsafe { text(category) },
-            raw: unsafe { text(message) },
-        });
-    });
+    // SAFETY: env is the Log that Instance owns until after
+    // fmi3FreeInstance; the FMU passes NUL-terminated strings.
+    unsafe { log::record(env, None, status, category, message) }
 }
 
 /// One instance of the FMU, freed on drop.

@@ -12,6 +12,7 @@ pub mod fmi3;
 #[allow(unsafe_code)]
 pub mod library;
 pub mod loaded;
+#[allow(unsafe_code)]
 pub mod log;
 pub mod platform;
 pub mod ssp;

@@ -1,6 +1,7 @@
 //! What the logger callbacks of both versions collect: every message the FMU
 //! sent, kept with its instance until the host takes them.
-use std::ffi::c_uint;
+use crate::library::text;
+use std::ffi::{c_char, c_uint, c_void, CString};
 use std::sync::Mutex;
 
 /// One message the FMU sent to the logger.
@@ -22,6 +23,25 @@ impl LogMessage {
     pub fn text(&self) -> String {
         self.raw.replace("%%", "%")
     }
+}
+
+/// `text` as a C string for instantiating `instance`; with a NUL in it, the
+/// importer's own message (status `status`, category "importer") that NUL in
+/// `what` stops it, as the instantiation's log.
+pub(crate) fn c_string(
+    instance: &str,
+    status: c_uint,
+    text: &str,
+    what: &str,
+) -> Result<CString, Vec<LogMessage>> {
+    CString::new(text).map_err(|_| {
+        vec![LogMessage {
+            instance: instance.to_string(),
+            status,
+            category: "importer".into(),
+            raw: format!("NUL in {what}"),
+        }]
+    })
 }
 
 /// The messages of one instance; boxed by the instance so that its address,
@@ -69,4 +89,37 @@ impl Log {
     pub fn copy(&self) -> Vec<LogMessage> {
         self.records.lock().map(|r| r.clone()).unwrap_or_default()
     }
+}
+
+/// What the logger callbacks of both versions do with a message: kept in the
+/// [`Log`] `env` (none: dropped), under `instance` or, where that is `None`
+/// (FMI 3.0 passes no name), the Log's own name. Never unwinds into the FMU.
+///
+/// # Safety
+/// `env` is NULL or the Log an instance owns, alive; the strings are NULL or
+/// NUL-terminated.
+pub(crate) unsafe fn record(
+    env: *mut c_void,
+    instance: Option<*const c_char>,
+    status: c_uint,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    if env.is_null() {
+        return;
+    }
+    // No panic may cross back into the FMU.
+    let _ = std::panic::catch_unwind(|| {
+        // SAFETY: as the caller promises.
+        let log = unsafe { &*(env as *const Log) };
+        log.push(LogMessage {
+            instance: match instance {
+                Some(name) => unsafe { text(name) },
+                None => log.instance.clone(),
+            },
+            status,
+            category: unsafe { text(category) },
+            raw: unsafe { text(message) },
+        });
+    });
 }
