@@ -4,7 +4,7 @@
 #![allow(non_snake_case)]
 
 use crate::library::functions;
-use crate::loaded::Loaded;
+use crate::loaded::{self, Loaded};
 use crate::log::{self, Log, LogMessage};
 use crate::platform::Platform;
 use crate::unpack::file_uri;
@@ -91,16 +91,11 @@ impl Fmu {
 
 /// Reads an FMI 2.0 modelDescription.xml: what the loader needs.
 pub fn read(xml: &str) -> Result<ModelDescription, String> {
-    let md = ModelDescription::read(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
-    if md.fmi_version != "2.0" {
-        return Err(format!(
-            "modelDescription.xml: fmiVersion is {:?}, not 2.0",
-            md.fmi_version
-        ));
-    }
-    if md.model_identifier.is_empty() {
-        return Err("modelDescription.xml: the FMU does not implement Co-Simulation".into());
-    }
+    let md = loaded::read(
+        xml,
+        "2.0",
+        "modelDescription.xml: the FMU does not implement Co-Simulation",
+    )?;
     for v in md
         .variables
         .iter()

@@ -5,7 +5,7 @@
 #![allow(non_snake_case)]
 
 use crate::library::functions;
-use crate::loaded::Loaded;
+use crate::loaded::{self, Loaded};
 use crate::log::{self, Log, LogMessage};
 use crate::platform::Platform3;
 use fmi3::types::*;
@@ -36,19 +36,11 @@ pub type Fmu = Loaded<Library>;
 
 /// Reads an FMI 3.0 modelDescription.xml: what the loader needs.
 fn read(xml: &str) -> Result<ModelDescription, String> {
-    let md = ModelDescription::read(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
-    if md.fmi_version != "3.0" {
-        return Err(format!(
-            "modelDescription.xml: fmiVersion is {:?}, not 3.0",
-            md.fmi_version
-        ));
-    }
-    if md.model_identifier.is_empty() {
-        return Err(
-            "modelDescription.xml declares neither <CoSimulation> nor <ModelExchange>".into(),
-        );
-    }
-    Ok(md)
+    loaded::read(
+        xml,
+        "3.0",
+        "modelDescription.xml declares neither <CoSimulation> nor <ModelExchange>",
+    )
 }
 
 impl Fmu {

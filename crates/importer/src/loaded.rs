@@ -5,6 +5,26 @@ use landing_gear_md::ModelDescription;
 use std::path::Path;
 use std::sync::Arc;
 
+/// Reads a modelDescription.xml of FMI version `version` (the interfaces'
+/// modelIdentifier given; else the error `no_interface`).
+pub(crate) fn read(
+    xml: &str,
+    version: &str,
+    no_interface: &str,
+) -> Result<ModelDescription, String> {
+    let md = ModelDescription::read(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    if md.fmi_version != version {
+        return Err(format!(
+            "modelDescription.xml: fmiVersion is {:?}, not {version}",
+            md.fmi_version
+        ));
+    }
+    if md.model_identifier.is_empty() {
+        return Err(no_interface.to_string());
+    }
+    Ok(md)
+}
+
 pub struct Loaded<L> {
     pub library: Arc<L>,
     pub md: ModelDescription,
