@@ -3,10 +3,11 @@
 //! FMU to look variables up by name) whose logger keeps every message.
 #![allow(non_snake_case)]
 
-use crate::library::{functions, text};
-use crate::log::{Log, LogMessage};
+use crate::library::functions;
+use crate::loaded::{self, Loaded};
+use crate::log::{self, Log, LogMessage};
 use crate::platform::Platform;
-use crate::unpack::{file_uri, Unpacked};
+use crate::unpack::file_uri;
 use fmi2::types::*;
 use landing_gear_md::{ModelDescription, VarType};
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
@@ -49,53 +50,19 @@ pub fn binary(dir: &Path, model_identifier: &str) -> std::path::PathBuf {
 }
 
 /// A loaded FMU: its unpacked folder, modelDescription and binary.
-pub struct Fmu {
-    pub library: Arc<Library>,
-    pub md: ModelDescription,
-    pub guid: String,
-    // Removed after the library is closed (fields drop in order).
-    unpacked: Unpacked,
-}
-
-impl std::ops::Deref for Fmu {
-    type Target = Library;
-    fn deref(&self) -> &Library {
-        &self.library
-    }
-}
+pub type Fmu = Loaded<Library>;
 
 impl Fmu {
     /// Unpacks `path` into a fresh temporary folder and loads its binary.
     pub fn load(path: &Path) -> Result<Fmu, String> {
-        let unpacked = Unpacked::fmu(path)?;
-        let md = read(&unpacked.model_description)?;
-        let library = Library::open(&binary(&unpacked.dir, &md.model_identifier))?;
-        Ok(Fmu {
-            library: Arc::new(library),
-            guid: md.guid.clone(),
-            md,
-            unpacked,
+        Loaded::unpack_and_open(path, read, |dir, md| {
+            Library::open(&binary(dir, &md.model_identifier))
         })
-    }
-
-    /// The folder the FMU is unpacked in.
-    pub fn dir(&self) -> &Path {
-        &self.unpacked.dir
-    }
-
-    /// The value reference of the variable `name` in the modelDescription.
-    pub fn value_reference(&self, name: &str) -> Option<u32> {
-        self.md.variable(name).map(|v| v.value_reference)
-    }
-
-    pub fn vr(&self, name: &str) -> u32 {
-        self.value_reference(name)
-            .unwrap_or_else(|| panic!("the FMU has no variable {name}"))
     }
 
     /// A Co-Simulation instance.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Slave<'_>, Vec<LogMessage>> {
-        self.instantiate_with(name, &self.guid, CO_SIMULATION, logging_on)
+        self.instantiate_with(name, &self.md.guid, CO_SIMULATION, logging_on)
     }
 
     /// fmi2Instantiate with any GUID and fmuType, for tests of its checks.
@@ -124,16 +91,11 @@ impl Fmu {
 
 /// Reads an FMI 2.0 modelDescription.xml: what the loader needs.
 pub fn read(xml: &str) -> Result<ModelDescription, String> {
-    let md = ModelDescription::read(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
-    if md.fmi_version != "2.0" {
-        return Err(format!(
-            "modelDescription.xml: fmiVersion is {:?}, not 2.0",
-            md.fmi_version
-        ));
-    }
-    if md.model_identifier.is_empty() {
-        return Err("modelDescription.xml: the FMU does not implement Co-Simulation".into());
-    }
+    let md = loaded::read(
+        xml,
+        "2.0",
+        "modelDescription.xml: the FMU does not implement Co-Simulation",
+    )?;
     for v in md
         .variables
         .iter()
@@ -160,21 +122,9 @@ unsafe extern "C" fn record_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    // No panic may cross back into the FMU.
-    let _ = std::panic::catch_unwind(|| {
-        // SAFETY: env is the Log that Instance owns until after fmi2FreeInstance;
-        // the FMU passes NUL-terminated strings.
-        let log = unsafe { &*(env as *const Log) };
-        log.push(LogMessage {
-            instance: unsafe { text(instance) },
-            status,
-            category: unsafe { text(category) },
-            raw: unsafe { text(message) },
-        });
-    });
+    // SAFETY: env is the Log that Instance owns until after fmi2FreeInstance;
+    // the FMU passes NUL-terminated strings.
+    unsafe { log::record(env, Some(instance), status, category, message) }
 }
 
 unsafe extern "C" fn allocate(n: usize, size: usize) -> *mut c_void {
@@ -223,18 +173,9 @@ impl Instance {
             stepFinished: None,
             componentEnvironment: &*log as *const Log as *mut c_void,
         });
-        let refused = |why: &str| {
-            vec![LogMessage {
-                instance: name.to_string(),
-                status: ERROR,
-                category: "importer".into(),
-                raw: why.to_string(),
-            }]
-        };
-        let c_name = CString::new(name).map_err(|_| refused("NUL in the instance name"))?;
-        let c_guid = CString::new(guid).map_err(|_| refused("NUL in the GUID"))?;
-        let c_uri =
-            CString::new(resource_uri).map_err(|_| refused("NUL in the resource location"))?;
+        let c_name = log::c_string(name, ERROR, name, "the instance name")?;
+        let c_guid = log::c_string(name, ERROR, guid, "the GUID")?;
+        let c_uri = log::c_string(name, ERROR, resource_uri, "the resource location")?;
         // SAFETY: NUL-terminated strings and callbacks that outlive the
         // instance (the FMU may keep the pointers).
         let c = unsafe {

@@ -4,13 +4,13 @@
 //! 2.0's (landing_gear_md's; `guid` holds the instantiationToken).
 #![allow(non_snake_case)]
 
-use crate::library::{functions, text};
-use crate::log::{Log, LogMessage};
+use crate::library::functions;
+use crate::loaded::{self, Loaded};
+use crate::log::{self, Log, LogMessage};
 use crate::platform::Platform3;
-use crate::unpack::Unpacked;
 use fmi3::types::*;
 use landing_gear_md::ModelDescription;
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::{c_char, c_void};
 use std::path::Path;
 use std::ptr;
 use std::sync::Arc;
@@ -32,55 +32,29 @@ pub fn binary(dir: &Path, model_identifier: &str) -> std::path::PathBuf {
 }
 
 /// A loaded FMI 3.0 FMU: its unpacked folder, modelDescription and binary.
-pub struct Fmu {
-    pub library: Arc<Library>,
-    pub md: ModelDescription,
-    unpacked: Unpacked,
-}
+pub type Fmu = Loaded<Library>;
 
-impl std::ops::Deref for Fmu {
-    type Target = Library;
-    fn deref(&self) -> &Library {
-        &self.library
-    }
+/// Reads an FMI 3.0 modelDescription.xml: what the loader needs.
+fn read(xml: &str) -> Result<ModelDescription, String> {
+    loaded::read(
+        xml,
+        "3.0",
+        "modelDescription.xml declares neither <CoSimulation> nor <ModelExchange>",
+    )
 }
 
 impl Fmu {
     /// Unpacks `path` into a fresh temporary folder and loads the binary of
     /// this platform ([`Platform3::HOST`]).
     pub fn load(path: &Path) -> Result<Fmu, String> {
-        let unpacked = Unpacked::fmu(path)?;
-        let md = ModelDescription::read(&unpacked.model_description)
-            .map_err(|e| format!("modelDescription.xml: {e}"))?;
-        if md.fmi_version != "3.0" {
-            return Err(format!(
-                "modelDescription.xml: fmiVersion is {:?}, not 3.0",
-                md.fmi_version
-            ));
-        }
-        if md.model_identifier.is_empty() {
-            return Err(
-                "modelDescription.xml declares neither <CoSimulation> nor <ModelExchange>".into(),
-            );
-        }
-        let library = Library::open(&binary(&unpacked.dir, &md.model_identifier))?;
-        Ok(Fmu {
-            library: Arc::new(library),
-            md,
-            unpacked,
+        Loaded::unpack_and_open(path, read, |dir, md| {
+            Library::open(&binary(dir, &md.model_identifier))
         })
     }
 
     /// The instantiationToken.
     pub fn token(&self) -> &str {
         &self.md.guid
-    }
-
-    pub fn vr(&self, name: &str) -> u32 {
-        self.md
-            .variable(name)
-            .unwrap_or_else(|| panic!("the FMU has no variable {name}"))
-            .value_reference
     }
 
     /// fmi3InstantiateCoSimulation (no event mode, no early return, no
@@ -133,21 +107,17 @@ impl Fmu {
         call: impl FnOnce(&Functions, fmi3String, fmi3String, fmi3String, *mut c_void) -> fmi3Instance,
     ) -> Result<Instance, Vec<LogMessage>> {
         let log = Box::new(Log::named(name));
-        let refused = |why: &str| {
-            vec![LogMessage {
-                instance: name.to_string(),
-                status: ERROR,
-                category: "importer".into(),
-                raw: why.to_string(),
-            }]
-        };
-        let c_name = CString::new(name).map_err(|_| refused("NUL in the instance name"))?;
-        let c_token = CString::new(token).map_err(|_| refused("NUL in the token"))?;
+        let c_name = log::c_string(name, ERROR, name, "the instance name")?;
+        let c_token = log::c_string(name, ERROR, token, "the token")?;
         // FMI 3.0's resourcePath: a native path with a trailing separator.
-        let mut resources = self.unpacked.dir.join("resources").into_os_string();
+        let mut resources = self.dir().join("resources").into_os_string();
         resources.push(std::path::MAIN_SEPARATOR_STR);
-        let resources = CString::new(resources.to_string_lossy().into_owned())
-            .map_err(|_| refused("NUL in the resource path"))?;
+        let resources = log::c_string(
+            name,
+            ERROR,
+            &resources.to_string_lossy(),
+            "the resource path",
+        )?;
         let env = &*log as *const Log as *mut c_void;
         let c = call(
             &self.library.functions,
@@ -173,21 +143,9 @@ unsafe extern "C" fn record_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    if env.is_null() {
-        return;
-    }
-    // No panic may cross back into the FMU.
-    let _ = std::panic::catch_unwind(|| {
-        // SAFETY: env is the Log that Instance owns until after
-        // fmi3FreeInstance; the FMU passes NUL-terminated strings.
-        let log = unsafe { &*(env as *const Log) };
-        log.push(LogMessage {
-            instance: log.instance.clone(),
-            status,
-            category: unsafe { text(category) },
-            raw: unsafe { text(message) },
-        });
-    });
+    // SAFETY: env is the Log that Instance owns until after
+    // fmi3FreeInstance; the FMU passes NUL-terminated strings.
+    unsafe { log::record(env, None, status, category, message) }
 }
 
 /// One instance of the FMU, freed on drop.

@@ -11,6 +11,8 @@ pub mod fmi2;
 pub mod fmi3;
 #[allow(unsafe_code)]
 pub mod library;
+pub mod loaded;
+#[allow(unsafe_code)]
 pub mod log;
 pub mod platform;
 pub mod ssp;
