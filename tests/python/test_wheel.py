@@ -122,14 +122,21 @@ def test_fourbar_help_lists_the_subcommands(installed):
     assert r.returncode == 2 and len(r.stderr.splitlines()) == 1 and "unknown subcommand" in r.stderr
 
 
-def test_fourbar_land_says_where_this_build_has_none(installed, wheel):
-    """`land` is a slot: a build without python/fourbar/land says so in one line, exit 2."""
+def test_land_from_the_wheel_is_the_checkouts_bit_for_bit(installed, wheel, tmp_path):
+    """The wheel carries fourbar land and the project's UAV (package data): the same
+    landing from outside the repository, every number of its summary the same float."""
+    assert "fourbar/land/aircraft/fourbar_uav/fourbar_uav.xml" in zipfile.ZipFile(wheel).namelist()
     bin_dir, work = installed
-    r = run([bin_dir / "fourbar", "land", "--help"], work)
-    if "fourbar/land/cli.py" in zipfile.ZipFile(wheel).namelist():
-        assert r.returncode == 0, r.stderr
-    else:
-        assert (r.returncode, r.stderr) == (2, "fourbar land: not available in this build\n")
+    land = ["land", "--stop-time", "0.2", "--no-report"]
+    r = run([bin_dir / "fourbar", *land, "--out", "landed"], work)
+    assert r.returncode == 0, r.stderr
+    r = run([CHECKOUT_PYTHON, "-m", "fourbar", *land, "--out", "landed"], tmp_path)
+    assert r.returncode == 0, r.stderr
+    from_wheel = json.loads((work / "landed" / "summary.json").read_text())
+    in_repo = json.loads((tmp_path / "landed" / "summary.json").read_text())
+    assert [u["name"] for u in from_wheel["units"]] == ["NOSE", "LEFT_MAIN", "RIGHT_MAIN"]
+    assert all(u["peakVerticalForce"] > 0 for u in from_wheel["units"])
+    assert from_wheel == in_repo
 
 
 def comparable(result):
