@@ -1,164 +1,43 @@
-//! The standard's state machine: each state once, and [`Call`], generated from
-//! the one table of FMI 2.0 functions (`fmi2_functions!` in `export.rs`), where
-//! each call is listed once with its C name, the states it may be called in and
-//! its interface (FMI 2.0, sections 3.2.3 and 4.2.4), as Reference-FMUs'
-//! `MASK_fmi2*` lines do.
+//! FMI 2.0's [`Call`], generated from the one table of FMI 2.0 functions
+//! (`fmi2_functions!` in `export.rs`), and the state check of every call; the
+//! states and masks are the core's.
 
-/// Declares the states once: the enum, its names and the exhaustive list that
-/// decoding (FMU states) walks.
-macro_rules! states {
-    ($($state:ident = $bit:literal,)*) => {
-        /// States of the FMI 2.0 state machines, as bits so that each call can
-        /// name the set of states it is allowed in.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum State {
-            $($state = 1 << $bit,)*
-        }
+pub use fmi_core::calls::*;
+use fmi_core::instance::{error, Instance, Result};
+use fmi_core::model::Model;
 
-        impl State {
-            /// Every state, in bit order.
-            pub const ALL: &'static [State] = &[$(State::$state,)*];
+crate::fmi2_functions!(fmi_core::declare_calls);
 
-            pub fn name(self) -> &'static str {
-                match self {
-                    $(State::$state => stringify!($state),)*
-                }
-            }
-        }
-    };
-}
-
-states! {
-    Instantiated = 0,
-    InitializationMode = 1,
-    StepComplete = 2,
-    StepInProgress = 3,
-    StepFailed = 4,
-    StepCanceled = 5,
-    Terminated = 6,
-    Error = 7,
-    Fatal = 8,
-    EventMode = 9,
-    ContinuousTimeMode = 10,
-}
-
-impl State {
-    /// The state whose bit is `code`, if any.
-    pub fn from_code(code: u32) -> Option<State> {
-        State::ALL.iter().copied().find(|&s| s as u32 == code)
+/// The one place the state machine is checked. Inlined so that, with `call` a
+/// constant at every export, the check folds to a compare and a bit test
+/// (`error` formats its message out of line).
+#[inline(always)]
+pub fn check_state<M: Model>(inst: &Instance<M>, call: Call) -> Result<()> {
+    if !call.interface().admits(inst.kind) {
+        return error(format_args!(
+            "illegal call sequence in state {}: {} belongs to the other interface than this instance's ({:?})",
+            inst.state.name(),
+            call.name(),
+            inst.kind
+        ));
     }
-}
-
-pub(crate) const INSTANTIATED: u32 = State::Instantiated as u32;
-pub(crate) const INIT: u32 = State::InitializationMode as u32;
-pub(crate) const STEP_COMPLETE: u32 = State::StepComplete as u32;
-pub(crate) const STEP_IN_PROGRESS: u32 = State::StepInProgress as u32;
-pub(crate) const STEP_FAILED: u32 = State::StepFailed as u32;
-pub(crate) const STEP_CANCELED: u32 = State::StepCanceled as u32;
-pub(crate) const TERMINATED: u32 = State::Terminated as u32;
-pub(crate) const ERROR: u32 = State::Error as u32;
-pub(crate) const EVENT: u32 = State::EventMode as u32;
-pub(crate) const CONTINUOUS: u32 = State::ContinuousTimeMode as u32;
-
-pub(crate) const ANY_BUT_FATAL: u32 = INSTANTIATED
-    | INIT
-    | EVENT
-    | CONTINUOUS
-    | STEP_COMPLETE
-    | STEP_IN_PROGRESS
-    | STEP_FAILED
-    | STEP_CANCELED
-    | TERMINATED
-    | ERROR;
-pub(crate) const AFTER_INIT: u32 =
-    INIT | EVENT | CONTINUOUS | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-pub(crate) const SETTABLE: u32 = INSTANTIATED | INIT | EVENT | CONTINUOUS | STEP_COMPLETE;
-pub(crate) const FMU_STATE: u32 = ANY_BUT_FATAL & !STEP_IN_PROGRESS;
-pub(crate) const ME_READ: u32 = INIT | EVENT | CONTINUOUS | TERMINATED | ERROR;
-pub(crate) const CS_STATUS: u32 =
-    STEP_COMPLETE | STEP_IN_PROGRESS | STEP_FAILED | STEP_CANCELED | TERMINATED;
-pub(crate) const CS_AFTER_STEP: u32 =
-    STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
-
-/// Which interface a call belongs to (the same in FMI 2.0 and 3.0).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Interface {
-    Both,
-    ModelExchange,
-    CoSimulation,
-}
-
-impl Interface {
-    /// An instance of `kind` may make the call.
-    #[inline(always)]
-    pub fn admits(self, kind: crate::instance::Kind) -> bool {
-        use crate::instance::Kind;
-        !matches!(
-            (self, kind),
-            (Interface::ModelExchange, Kind::CoSimulation)
-                | (Interface::CoSimulation, Kind::ModelExchange)
-        )
+    if call.allowed() & inst.state as u32 != 0 {
+        return Ok(());
     }
-}
-
-/// Generates `Call` from a version's table (`fmi2_functions!`, `fmi3_functions!`):
-/// one variant per function that takes an instance, with its C name, allowed
-/// states (a mask of the invoking module's `State` bits) and [`Interface`].
-#[doc(hidden)]
-#[macro_export]
-macro_rules! declare_calls {
-    (
-        free { $($free:tt)* }
-        calls { $(
-            $call:ident [$allowed:expr, $interface:ident]
-            fn $c_name:ident ($($sig:tt)*) => |$inst:pat_param| $body:block
-        )* }
-    ) => {
-        /// The functions of the table that take an instance.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum Call {
-            $($call,)*
-        }
-
-        impl Call {
-            pub const ALL: &'static [Call] = &[$(Call::$call,)*];
-
-            pub const fn name(self) -> &'static str {
-                match self {
-                    $(Call::$call => stringify!($c_name),)*
-                }
-            }
-
-            /// The states the call is allowed in, as a mask of [`State`] bits.
-            pub const fn allowed(self) -> u32 {
-                match self {
-                    $(Call::$call => $allowed,)*
-                }
-            }
-
-            pub const fn interface(self) -> $crate::calls::Interface {
-                match self {
-                    $(Call::$call => $crate::calls::Interface::$interface,)*
-                }
-            }
-        }
+    let why = match call {
+        // fmi2DoStep finishes its work before it returns, so a step is never pending.
+        Call::CancelStep => ": no step is in progress to cancel (fmi2DoStep is synchronous)",
+        _ => "",
     };
+    error(format_args!(
+        "illegal call sequence in state {}{why}",
+        inst.state.name()
+    ))
 }
-
-crate::fmi2_functions!(crate::declare_calls);
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn every_state_decodes_from_its_code() {
-        assert_eq!(State::ALL.len(), 11);
-        for &s in State::ALL {
-            assert_eq!(State::from_code(s as u32), Some(s), "{}", s.name());
-        }
-        assert_eq!(State::from_code(3), None);
-    }
 
     #[test]
     fn every_call_that_takes_an_instance_is_declared_once() {

@@ -12,32 +12,17 @@
 #![allow(non_snake_case, non_upper_case_globals)]
 
 use crate::calls::*;
-use crate::fmustate::Snapshot;
-use crate::instance::{Failure, Instance, Kind, Result};
-use crate::logging::Logger;
-use crate::model::{Model, Outcome};
 use crate::types::*;
-use crate::vars::Variable;
-use std::ffi::CStr;
+pub use fmi_core::boundary::{
+    enabled, finish, instance, out, panic_message, slice, slice_mut, snapshot, store, string,
+};
+use fmi_core::fmustate::Snapshot;
+use fmi_core::instance::{Failure, Instance, Kind, Result};
+use fmi_core::logging::Logger;
+use fmi_core::model::{Model, Outcome};
+use fmi_core::vars::Variable;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
-
-/// The instance behind `c`, if `c` is one of ours and still alive.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by `fmi2Instantiate`.
-pub unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    let instance = unsafe { c.cast::<Instance<M>>().as_mut()? };
-    (instance.magic == Instance::<M>::MAGIC).then_some(instance)
-}
-
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("unknown panic")
-}
 
 /// Runs `op` on the instance after the state check, and reports the result.
 #[inline(always)]
@@ -55,7 +40,7 @@ fn run<M: Model>(
         inst.logger.log_call(|| call.name().to_string());
     }
     let result = catch_unwind(AssertUnwindSafe(|| {
-        inst.check_state(call)?;
+        check_state(inst, call)?;
         op(inst)
     }));
     let status = finish(inst, call.name(), result);
@@ -63,143 +48,6 @@ fn run<M: Model>(
         inst.last_step_status = status;
     }
     status
-}
-
-/// The status of a call's result (of either FMI version: the status codes are
-/// the same), with its message to the logger; an error moves the instance to
-/// the Error state, a panic to Fatal.
-#[inline(always)]
-pub fn finish<M: Model>(
-    inst: &mut Instance<M>,
-    name: &str,
-    result: std::thread::Result<Result>,
-) -> fmi2Status {
-    match result {
-        Ok(Ok(Outcome::Ok)) => fmi2OK,
-        Ok(Ok(Outcome::Event(message))) => {
-            inst.logger.log_event(fmi2OK, &format!("{name}: {message}"));
-            fmi2OK
-        }
-        Ok(Ok(Outcome::Alert(message))) => {
-            inst.logger
-                .log_event(fmi2Warning, &format!("{name}: {message}"));
-            fmi2OK
-        }
-        Ok(Ok(Outcome::Warning(message))) => {
-            inst.logger
-                .log_status(fmi2Warning, &format!("{name}: {message}"));
-            fmi2Warning
-        }
-        Ok(Err(Failure::Discard(message))) => {
-            inst.logger
-                .log_status(fmi2Discard, &format!("{name}: {message}"));
-            fmi2Discard
-        }
-        Ok(Err(Failure::Error(message))) => {
-            inst.logger
-                .log_status(fmi2Error, &format!("{name}: {message}"));
-            if inst.state != State::Fatal {
-                inst.state = State::Error;
-            }
-            fmi2Error
-        }
-        Err(payload) => {
-            inst.state = State::Fatal;
-            let message = panic_message(payload.as_ref());
-            inst.logger.log_status(
-                fmi2Fatal,
-                &format!(
-                    "{name}: internal error, the instance is unusable (please report): {message}"
-                ),
-            );
-            fmi2Fatal
-        }
-    }
-}
-
-/// `n` values at `p`, or an error naming the argument when `p` is null.
-///
-/// # Safety
-/// If `p` is not null it must point to `n` valid values.
-pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T]> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if p.is_null() {
-        return Err(Failure::Error(format!(
-            "argument {what} is NULL but {n} values were passed"
-        )));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::Error(format!(
-            "{n} values for argument {what} cannot be addressed"
-        )));
-    }
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-/// # Safety
-/// As [`slice`], for writing.
-pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T]> {
-    unsafe { slice(p as *const T, n, what)? };
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-/// # Safety
-/// `p` must be null or a NUL-terminated string.
-pub unsafe fn string<'a>(p: fmi2String, what: &str) -> Result<&'a str> {
-    if p.is_null() {
-        return Err(Failure::Error(format!("argument {what} is NULL")));
-    }
-    unsafe { CStr::from_ptr(p) }
-        .to_str()
-        .map_err(|_| Failure::Error(format!("argument {what} is not valid UTF-8")))
-}
-
-/// # Safety
-/// `p` must be null or point to a writable value.
-pub unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T> {
-    unsafe { p.as_mut() }.ok_or_else(|| Failure::Error(format!("argument {what} is NULL")))
-}
-
-/// Refuses a call whose capability flag is false.
-pub fn enabled(on: bool, flag: &str) -> Result<()> {
-    if on {
-        return Ok(());
-    }
-    Err(Failure::Error(format!(
-        "{flag} is false in modelDescription.xml: this FMU does not support the call"
-    )))
-}
-
-/// The snapshot behind an `fmi2FMUstate`, if it is one of ours and alive.
-///
-/// # Safety
-/// `p` must be null or a pointer this FMU returned as an FMU state.
-pub unsafe fn snapshot<'a, M: Model>(p: fmi2FMUstate) -> Result<&'a mut Snapshot<M>> {
-    match unsafe { p.cast::<Snapshot<M>>().as_mut() } {
-        None => Err(Failure::Error("argument FMUstate is NULL".into())),
-        Some(s) if s.magic == Snapshot::<M>::MAGIC => Ok(s),
-        Some(_) => Err(Failure::Error(
-            "FMUstate is not a live state of this FMU (freed, or from another FMU)".into(),
-        )),
-    }
-}
-
-/// Stores `s` at `*slot`: over the state already there, or as a new one.
-///
-/// # Safety
-/// `*slot` must be null or a live FMU state of this FMU.
-pub unsafe fn store<M: Model>(slot: &mut fmi2FMUstate, s: Snapshot<M>) -> Result {
-    if slot.is_null() {
-        *slot = Box::into_raw(Box::new(s)).cast();
-    } else {
-        *unsafe { snapshot::<M>(*slot)? } = s;
-    }
-    Ok(Outcome::Ok)
 }
 
 /// Booleans to and from `fmi2Boolean`, in chunks, so that no nvr allocates.
@@ -456,13 +304,13 @@ calls {
 
     GetStatus [CS_STATUS, CoSimulation]
     fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) => |inst| {
-        *unsafe { out(value, "value")? } = inst.get_status(s)?;
+        *unsafe { out(value, "value")? } = crate::status::get_status(inst, s)?;
         Ok(Outcome::Ok)
     }
 
     GetRealStatus [CS_STATUS, CoSimulation]
     fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) => |inst| {
-        *unsafe { out(value, "value")? } = inst.get_real_status(s)?;
+        *unsafe { out(value, "value")? } = crate::status::get_real_status(inst, s)?;
         Ok(Outcome::Ok)
     }
 
@@ -475,9 +323,9 @@ calls {
 
     GetBooleanStatus [CS_STATUS, CoSimulation]
     fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind,
-        value: *mut fmi2Boolean) => |inst| {
+        value: *mut fmi2Boolean) => |_| {
         let value = unsafe { out(value, "value")? };
-        *value = if inst.get_boolean_status(s)? { fmi2True } else { fmi2False };
+        *value = if crate::status::get_boolean_status(s)? { fmi2True } else { fmi2False };
         Ok(Outcome::Ok)
     }
 

@@ -82,3 +82,10 @@ pub struct fmi2EventInfo {
 pub const TYPES_PLATFORM: &[u8] = b"default\0";
 /// `fmi2Version` of the standard header.
 pub const VERSION: &[u8] = b"2.0\0";
+
+// The core reports its own status codes; they are fmi2Status's, passed on unchanged.
+const _: () = {
+    use fmi_core::status as core;
+    assert!(fmi2OK == core::OK && fmi2Warning == core::WARNING && fmi2Discard == core::DISCARD);
+    assert!(fmi2Error == core::ERROR && fmi2Fatal == core::FATAL);
+};

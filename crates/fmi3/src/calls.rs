@@ -9,9 +9,9 @@
 //! ClockActivation Mode are never entered (no structural parameters, no
 //! intermediate update, no Scheduled Execution); they are in the masks so that
 //! the table says what the standard says.
-use fmi2::calls::State as Core;
-use fmi2::instance::{error, Instance, Result};
-use fmi2::model::Model;
+use fmi_core::calls::State as Core;
+use fmi_core::instance::{error, Instance, Result};
+use fmi_core::model::Model;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum State {
@@ -126,7 +126,7 @@ pub(crate) const DERIVATIVES: u32 = INIT | EVENT | CONTINUOUS | STEP | DISCARDED
 /// The Model Exchange reads of states, derivatives and event indicators.
 pub(crate) const ME_READ: u32 = INIT | EVENT | CONTINUOUS | TERMINATED;
 
-pub use fmi2::calls::Interface;
+pub use fmi_core::calls::Interface;
 
 /// The state check of FMI 3.0, on the state read from the core.
 #[inline(always)]
@@ -149,7 +149,7 @@ pub fn check<M: Model>(inst: &Instance<M>, call: Call) -> Result<()> {
     ))
 }
 
-crate::fmi3_functions!(fmi2::declare_calls);
+crate::fmi3_functions!(fmi_core::declare_calls);
 
 #[cfg(test)]
 mod tests {

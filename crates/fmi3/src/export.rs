@@ -5,8 +5,8 @@
 //! state machine's [`Call`] and the ABI test against fmi-sys (`tests/abi.rs`).
 //!
 //! The bodies run on the core's [`Instance`] with the core's pointer checks
-//! (`fmi2::export::{slice, out, ...}`) and its status mapping
-//! (`fmi2::export::finish`); only the state check, the C types and what
+//! (`fmi_core::boundary::{slice, out, ...}`) and its status mapping
+//! (`fmi_core::boundary::finish`); only the state check, the C types and what
 //! FMI 3.0 adds (time and event indicators as variables, Int64 enumerations,
 //! the adjoint) are here.
 #![allow(non_snake_case, non_upper_case_globals)]
@@ -14,12 +14,14 @@
 use crate::calls::*;
 use crate::types::*;
 use crate::values::*;
-use fmi2::export::{enabled, finish, instance, out, slice, slice_mut, snapshot, store, string};
-use fmi2::fmustate::Snapshot;
-use fmi2::instance::{error, Instance, Kind, Result};
-use fmi2::logging::Logger;
-use fmi2::model::{Model, Outcome};
-use fmi2::vars::Variable;
+use fmi_core::boundary::{
+    enabled, finish, instance, out, slice, slice_mut, snapshot, store, string,
+};
+use fmi_core::fmustate::Snapshot;
+use fmi_core::instance::{error, Instance, Kind, Result};
+use fmi_core::logging::Logger;
+use fmi_core::model::{Model, Outcome};
+use fmi_core::vars::Variable;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
@@ -568,7 +570,7 @@ calls {
     // Only after Event Mode, which Co-Simulation never enters here (hasEventMode = false).
     EnterStepMode [EVENT, CoSimulation]
     fn fmi3EnterStepMode(c: fmi3Instance) => |inst| {
-        inst.state = fmi2::calls::State::StepComplete;
+        inst.state = fmi_core::calls::State::StepComplete;
         Ok(Outcome::Ok)
     }
 

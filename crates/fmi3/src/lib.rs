@@ -1,5 +1,5 @@
-//! The FMI 3.0 C API for the models of the `fmi2` crate's core: the core's
-//! [`fmi2::instance::Instance`] (variable table, operations, FMU-state frame,
+//! The FMI 3.0 C API for the models of the `fmi-core` crate's version-neutral core: the core's
+//! [`fmi_core::instance::Instance`] (variable table, operations, FMU-state frame,
 //! logger) behind FMI 3.0's functions, state machine and C types. A model
 //! crate invokes [`export_fmu3!`] instead of `fmi2::export_fmu!` in its FMI 3.0
 //! build (one binary exports one version).

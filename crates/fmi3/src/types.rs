@@ -37,8 +37,8 @@ pub const fmi3Fatal: fmi3Status = 4;
 pub type fmi3DependencyKind = c_uint;
 pub type fmi3IntervalQualifier = c_uint;
 
-/// The core's logger takes this callback type (`fmi2::logging::LogMessage3`).
-pub type fmi3LogMessageCallback = fmi2::logging::LogMessage3;
+/// The core's logger takes this callback type (`fmi_core::logging::LogMessage3`).
+pub type fmi3LogMessageCallback = fmi_core::logging::LogMessage3;
 pub type fmi3ClockUpdateCallback =
     Option<unsafe extern "C" fn(instanceEnvironment: fmi3InstanceEnvironment)>;
 pub type fmi3IntermediateUpdateCallback = Option<
@@ -58,3 +58,10 @@ pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 
 /// `fmi3Version` of the standard header.
 pub const VERSION: &[u8] = b"3.0\0";
+
+// The core reports its own status codes; they are fmi3Status's, passed on unchanged.
+const _: () = {
+    use fmi_core::status as core;
+    assert!(fmi3OK == core::OK && fmi3Warning == core::WARNING && fmi3Discard == core::DISCARD);
+    assert!(fmi3Error == core::ERROR && fmi3Fatal == core::FATAL);
+};

@@ -3,9 +3,9 @@
 //! Int64, the types no variable here has, the adjoint as the transpose of the
 //! directional derivatives, and the scalar checks of FMI 3.0's array arguments.
 
-use fmi2::instance::{error, Failure, Instance, Result};
-use fmi2::model::{Model, Outcome};
-use fmi2::vars::{VarType, Variable};
+use fmi_core::instance::{error, Failure, Instance, Result};
+use fmi_core::model::{Model, Outcome};
+use fmi_core::vars::{VarType, Variable};
 
 /// The value reference of `time`, the independent variable the FMI 3.0
 /// modelDescription adds (`landing_gear_md::fmi3::TIME_VALUE_REFERENCE`).
@@ -51,7 +51,7 @@ pub fn no_clocks() -> Result {
 /// ContinuousStateDerivative or EventIndicator.
 pub fn dependencies_of<M: Model>(inst: &Instance<M>, vr: u32) -> Result<&'static [(u32, u32)]> {
     let declared = || M::Var::DEPENDENCIES.iter().filter(move |d| d.vr == vr);
-    let initializing = inst.state == fmi2::calls::State::InitializationMode;
+    let initializing = inst.state == fmi_core::calls::State::InitializationMode;
     let entry = declared()
         .find(|d| d.initial == initializing)
         .or_else(|| declared().next());

@@ -68,7 +68,7 @@ fn the_orifice_gear_equals_its_fmi2_twin_bit_for_bit() {
         let three = f3.get(&outputs).1;
         let two: Vec<f64> = outputs
             .iter()
-            .map(|&r| f2.get(Var::lookup(fmi2::vars::VarType::Real, r).unwrap()))
+            .map(|&r| f2.get(Var::lookup(fmi_core::vars::VarType::Real, r).unwrap()))
             .collect();
         assert_eq!(
             three.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),

@@ -9,10 +9,10 @@
 
 pub mod harness;
 
-use fmi2::model::Model;
-use fmi2::vars::{Causality, Start, VarInfo, VarType, Variable};
 use fmi3::export::*;
 use fmi3::types::*;
+use fmi_core::model::Model;
+use fmi_core::vars::{Causality, Start, VarInfo, VarType, Variable};
 use fmi_testing::Fmu;
 // The renderer's value reference of `time`, which the layer must answer to.
 pub use landing_gear_md::fmi3::TIME_VALUE_REFERENCE as TIME;
@@ -496,7 +496,7 @@ pub fn check_fmu_states<M: Model>() {
     assert_eq!(f.get(&vrs), before);
     assert_eq!(f.serialize(), bytes, "the round trip keeps every byte");
     let mut flipped = bytes.clone();
-    flipped[fmi2::fmustate::HEADER] ^= 0x10;
+    flipped[fmi_core::fmustate::HEADER] ^= 0x10;
     // The FMI 2.0 twin's bytes carry the GUID, not this interface's token.
     let twin = Fmu::<M>::initialized();
     let s = twin.get_state();

@@ -5,12 +5,12 @@
 // Matches on the header's constants, which keep the header's names.
 #![allow(non_upper_case_globals)]
 
-use crate::calls::{Call, State};
+use crate::calls::State;
 use crate::fmustate::{fnv1a64, Snapshot};
 use crate::inputs::InputRates;
 use crate::logging::Logger;
 use crate::model::{Model, ModelError, Outcome};
-use crate::types::*;
+use crate::status::{Status, OK};
 use crate::vars::{Causality, VarType, Variability, Variable};
 
 /// The interface an instance was created for (fmuType of fmi2Instantiate).
@@ -77,7 +77,7 @@ pub struct Instance<M: Model> {
     pub inputs: InputRates,
     pub time: f64,
     pub stop_time: Option<f64>,
-    pub last_step_status: fmi2Status,
+    pub last_step_status: Status,
     /// The model's conditions as the host last heard of them: at the last
     /// fmi2DoStep or initialization (Co-Simulation), at the last event (Model
     /// Exchange, where they are also the values the host reads).
@@ -99,36 +99,9 @@ impl<M: Model> Instance<M> {
             inputs: InputRates::held::<M::Var>(),
             time: 0.0,
             stop_time: None,
-            last_step_status: fmi2OK,
+            last_step_status: OK,
             reported: 0,
         }
-    }
-
-    /// The one place the state machine is checked. Inlined so that, with `call` a
-    /// constant at every export, the check folds to a compare and a bit test
-    /// (`error` formats its message out of line).
-    #[inline(always)]
-    pub fn check_state(&self, call: Call) -> Result<()> {
-        if !call.interface().admits(self.kind) {
-            return error(format_args!(
-                "illegal call sequence in state {}: {} belongs to the other interface than this instance's ({:?})",
-                self.state.name(),
-                call.name(),
-                self.kind
-            ));
-        }
-        if call.allowed() & self.state as u32 != 0 {
-            return Ok(());
-        }
-        let why = match call {
-            // fmi2DoStep finishes its work before it returns, so a step is never pending.
-            Call::CancelStep => ": no step is in progress to cancel (fmi2DoStep is synchronous)",
-            _ => "",
-        };
-        error(format_args!(
-            "illegal call sequence in state {}{why}",
-            self.state.name()
-        ))
     }
 
     pub fn setup_experiment(
@@ -196,7 +169,7 @@ impl<M: Model> Instance<M> {
         self.inputs = InputRates::held::<M::Var>();
         self.time = 0.0;
         self.stop_time = None;
-        self.last_step_status = fmi2OK;
+        self.last_step_status = OK;
         self.reported = 0;
         self.state = State::Instantiated;
         Ok(Outcome::Ok)
@@ -667,48 +640,5 @@ impl<M: Model> Instance<M> {
             *value = self.model.output_derivative(var, n, self.inputs.rates())?;
         }
         Ok(outcome)
-    }
-
-    pub fn get_status(&self, kind: fmi2StatusKind) -> Result<fmi2Status> {
-        match kind {
-            fmi2DoStepStatus => Ok(self.last_step_status),
-            _ => Err(Failure::Discard(format!(
-                "status kind {} is not available from fmi2GetStatus",
-                kind_name(kind)
-            ))),
-        }
-    }
-
-    pub fn get_real_status(&self, kind: fmi2StatusKind) -> Result<f64> {
-        match kind {
-            fmi2LastSuccessfulTime => Ok(self.time),
-            _ => Err(Failure::Discard(format!(
-                "status kind {} is not available from fmi2GetRealStatus",
-                kind_name(kind)
-            ))),
-        }
-    }
-
-    pub fn get_boolean_status(&self, kind: fmi2StatusKind) -> Result<bool> {
-        match kind {
-            // No model here asks the master to end the simulation.
-            fmi2Terminated => Ok(false),
-            _ => Err(Failure::Discard(format!(
-                "status kind {} is not available from fmi2GetBooleanStatus",
-                kind_name(kind)
-            ))),
-        }
-    }
-}
-
-fn kind_name(kind: fmi2StatusKind) -> String {
-    match kind {
-        fmi2DoStepStatus => "fmi2DoStepStatus".into(),
-        fmi2PendingStatus => {
-            "fmi2PendingStatus (no step is ever pending: fmi2DoStep is synchronous)".into()
-        }
-        fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime".into(),
-        fmi2Terminated => "fmi2Terminated".into(),
-        other => format!("{other} (not an fmi2StatusKind)"),
     }
 }

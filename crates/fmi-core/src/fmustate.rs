@@ -31,7 +31,7 @@ use crate::calls::State;
 use crate::inputs::{real_inputs, InputRates};
 use crate::instance::Kind;
 use crate::model::{Model, ModelError};
-use crate::types::fmi2Status;
+use crate::status::Status;
 use crate::vars::{Causality, VarInfo, VarType, Variability, Variable};
 
 const MAGIC: &[u8; 8] = b"FMI2STAT";
@@ -67,7 +67,7 @@ pub struct Snapshot<M: Model> {
     /// The interface of the instance it was taken from: a state machine state of
     /// one interface means nothing in the other.
     pub kind: Kind,
-    pub last_step_status: fmi2Status,
+    pub last_step_status: Status,
     /// The conditions as the host last heard of them.
     pub reported: u32,
 }

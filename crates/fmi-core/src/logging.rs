@@ -5,8 +5,9 @@
 // Matches on the header's constants, which keep the header's names.
 #![allow(non_upper_case_globals)]
 
-use crate::types::*;
+use crate::status::*;
 use std::ffi::CString;
+use std::os::raw::{c_char, c_void};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
@@ -45,10 +46,10 @@ impl Category {
         }
     }
 
-    fn for_status(status: fmi2Status) -> Category {
+    fn for_status(status: Status) -> Category {
         match status {
-            fmi2Error => Category::StatusError,
-            fmi2Fatal => Category::StatusFatal,
+            ERROR => Category::StatusError,
+            FATAL => Category::StatusFatal,
             _ => Category::StatusWarning,
         }
     }
@@ -58,26 +59,38 @@ impl Category {
     }
 }
 
+/// FMI 2.0's `LogMessage2`: variadic (printf rules), with the instance name.
+pub type LogMessage2 = Option<
+    unsafe extern "C" fn(
+        component_environment: *mut c_void,
+        instance_name: *const c_char,
+        status: Status,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    ),
+>;
+
 /// FMI 3.0's `fmi3LogMessageCallback`: not variadic, no instance name.
 pub type LogMessage3 = Option<
     unsafe extern "C" fn(
-        instance_environment: *mut std::os::raw::c_void,
-        status: fmi2Status,
-        category: fmi2String,
-        message: fmi2String,
+        instance_environment: *mut c_void,
+        status: Status,
+        category: *const c_char,
+        message: *const c_char,
     ),
 >;
 
 /// The host's callback, of either version.
 #[derive(Clone, Copy)]
 enum Sink {
-    Fmi2(fmi2CallbackLogger),
+    Fmi2(LogMessage2),
     Fmi3(LogMessage3),
 }
 
 pub struct Logger {
     callback: Sink,
-    environment: fmi2ComponentEnvironment,
+    environment: *mut c_void,
     instance_name: CString,
     enabled: [bool; Category::ALL.len()],
 }
@@ -88,8 +101,8 @@ unsafe impl Send for Logger {}
 
 impl Logger {
     pub fn new(
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
+        callback: LogMessage2,
+        environment: *mut c_void,
         instance_name: &str,
         logging_on: bool,
     ) -> Logger {
@@ -99,7 +112,7 @@ impl Logger {
     /// A logger for an FMI 3.0 host (the callback may be NULL: then nothing is sent).
     pub fn new_fmi3(
         callback: LogMessage3,
-        environment: *mut std::os::raw::c_void,
+        environment: *mut c_void,
         instance_name: &str,
         logging_on: bool,
     ) -> Logger {
@@ -108,7 +121,7 @@ impl Logger {
 
     fn with(
         callback: Sink,
-        environment: fmi2ComponentEnvironment,
+        environment: *mut c_void,
         instance_name: &str,
         logging_on: bool,
     ) -> Logger {
@@ -174,16 +187,16 @@ impl Logger {
     }
 
     /// Sends `message` under the category of `status`.
-    pub fn log_status(&self, status: fmi2Status, message: &str) {
+    pub fn log_status(&self, status: Status, message: &str) {
         let category = Category::for_status(status);
-        if status >= fmi2Error || self.is_enabled(category) {
+        if status >= ERROR || self.is_enabled(category) {
             self.send(status, category, message);
         }
     }
 
     /// Sends news of the model (a condition beginning or ending) under logEvents,
     /// with the severity of the news (the call itself returns fmi2OK).
-    pub fn log_event(&self, status: fmi2Status, message: &str) {
+    pub fn log_event(&self, status: Status, message: &str) {
         if self.is_enabled(Category::Events) {
             self.send(status, Category::Events, message);
         }
@@ -192,11 +205,11 @@ impl Logger {
     /// Sends a call trace, built only when logCalls is on.
     pub fn log_call(&self, message: impl FnOnce() -> String) {
         if self.is_enabled(Category::Calls) {
-            self.send(fmi2OK, Category::Calls, &message());
+            self.send(OK, Category::Calls, &message());
         }
     }
 
-    fn send(&self, status: fmi2Status, category: Category, message: &str) {
+    fn send(&self, status: Status, category: Category, message: &str) {
         let category = to_c_string(category.name());
         match self.callback {
             Sink::Fmi2(Some(callback)) => {
