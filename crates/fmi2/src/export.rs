@@ -304,13 +304,13 @@ calls {
 
     GetStatus [CS_STATUS, CoSimulation]
     fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) => |inst| {
-        *unsafe { out(value, "value")? } = crate::status::get_status(inst, s)?;
+        *unsafe { out(value, "value")? } = $crate::status::get_status(inst, s)?;
         Ok(Outcome::Ok)
     }
 
     GetRealStatus [CS_STATUS, CoSimulation]
     fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) => |inst| {
-        *unsafe { out(value, "value")? } = crate::status::get_real_status(inst, s)?;
+        *unsafe { out(value, "value")? } = $crate::status::get_real_status(inst, s)?;
         Ok(Outcome::Ok)
     }
 
@@ -325,7 +325,7 @@ calls {
     fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind,
         value: *mut fmi2Boolean) => |_| {
         let value = unsafe { out(value, "value")? };
-        *value = if crate::status::get_boolean_status(s)? { fmi2True } else { fmi2False };
+        *value = if $crate::status::get_boolean_status(s)? { fmi2True } else { fmi2False };
         Ok(Outcome::Ok)
     }
 
