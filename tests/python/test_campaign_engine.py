@@ -212,12 +212,16 @@ def test_a_refused_landing_is_a_failed_row(system):
     assert bad["status"] == "failed" and "nothing" in bad["message"]
 
 
-def test_a_value_past_a_declared_bound_fails_the_landing_even_where_the_fmu_takes_it(system):
-    """rig.tyreStiffness is unused on the single-mass rig, so the FMU takes
-    -1 N/m; the modelDescription declares min = 0: the row fails, saying so."""
+def test_a_value_past_a_declared_bound_fails_the_landing_with_the_layers_message(system):
+    """rig.tyreStiffness is unused on the single-mass rig, but the modelDescription
+    declares min = 0 and the FMI layer enforces every declared bound: the FMU
+    refuses -1 N/m with the layer's one message, and the row fails, saying so."""
     r = system.run([("rig.tyreStiffness", -1.0)], 0.01, STEP)
     assert r["status"] == "failed"
-    assert r["message"] == "rig.tyreStiffness = -1 N/m is below its declared min 0 N/m (modelDescription)"
+    assert r["message"] == (
+        "rig: fmi2SetReal of tyreStiffness returned fmi2Error: "
+        "fmi2SetReal: tyreStiffness = -1 N/m is below its minimum 0"
+    )
     assert r["snapThrough"] is None and r["bottomed"] is None and np.isnan(r["peakForce"])
     assert system.run([("rig.tyreStiffness", 0.0)], 0.01, STEP)["status"] == "ok", "the bound itself is in"
 

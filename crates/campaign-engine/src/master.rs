@@ -885,7 +885,7 @@ impl System {
                     None
                 );
                 // What the FMU accepted but its modelDescription excludes
-                // (a bound it does not check, e.g. of an unused parameter).
+                // (an FMU that does not check its bounds; the FMI layer of ours does).
                 if bounds(v).is_some_and(|(min, max)| {
                     min.is_some_and(|m| value < m) || max.is_some_and(|m| value > m)
                 }) {
