@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import fmus
+from ..docs_section import write_section
 
 SSP = fmus.SSP_DIR / "DropTest.ssp"
 STEP, STOP = 1e-5, 0.3
@@ -336,13 +337,7 @@ def main() -> None:
     text = "\n".join(lines) + "\n"
     print(text)
     if args.markdown:
-        p = Path(args.markdown)
-        doc = p.read_text()
-        if BEGIN in doc and END in doc:
-            doc = doc[: doc.index(BEGIN)] + text + doc[doc.index(END) + len(END) + 1 :]
-        else:
-            doc = doc.rstrip("\n") + "\n\n" + text
-        p.write_text(doc)
+        write_section(args.markdown, text, BEGIN, END)
 
 
 if __name__ == "__main__":

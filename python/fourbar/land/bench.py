@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
+from ..docs_section import write_section
 from . import aircraft as ac
 from . import coupling
 
@@ -169,13 +170,7 @@ def main() -> None:
     text = table(results)
     print(text)
     if args.markdown:
-        p = Path(args.markdown)
-        doc = p.read_text()
-        if BEGIN in doc and END in doc:
-            doc = doc[: doc.index(BEGIN)] + text + doc[doc.index(END) + len(END) + 1 :]
-        else:
-            doc = doc.rstrip("\n") + "\n\n" + text
-        p.write_text(doc)
+        write_section(args.markdown, text, BEGIN, END)
 
 
 if __name__ == "__main__":
